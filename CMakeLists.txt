@@ -1,0 +1,84 @@
+cmake_minimum_required(VERSION 3.22)
+project(depostress VERSION 0.1.0 LANGUAGES C CXX)
+
+# Release by default: the production path is a numerical code, Debug is opt-in.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(DEPOSTRESS_WERROR "Treat warnings in project code as errors" ON)
+option(DEPOSTRESS_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(DEPOSTRESS_BUILD_BENCH "Build the Google Benchmark targets" ON)
+option(DEPOSTRESS_NATIVE "Tune for the build machine (-march=native)" OFF)
+
+# ---- dependencies (all from Debian packages; nothing is downloaded) -------------------------
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(MPI REQUIRED COMPONENTS C)
+# deal.II links the OpenMPI flavour of HDF5; one binary must never load both flavours, so we ask
+# for the C API of the parallel build only (the CXX component would drag in the serial library).
+set(HDF5_PREFER_PARALLEL ON)
+find_package(HDF5 REQUIRED COMPONENTS C)
+if(NOT HDF5_IS_PARALLEL)
+  message(WARNING "HDF5 found is not the parallel flavour; deal.II's FEM reference may clash")
+endif()
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+
+set(DEPOSTRESS_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
+# GCC 12 reports -Wrestrict false positives inside libstdc++'s string concatenation (GCC PR 105329).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  list(APPEND DEPOSTRESS_WARNINGS -Wno-restrict)
+endif()
+if(DEPOSTRESS_WERROR)
+  list(APPEND DEPOSTRESS_WARNINGS -Werror)
+endif()
+
+# Project code gets warnings-as-errors; dependencies are included as SYSTEM headers.
+function(depostress_target_defaults target)
+  target_compile_options(${target} PRIVATE ${DEPOSTRESS_WARNINGS})
+  if(DEPOSTRESS_NATIVE)
+    target_compile_options(${target} PRIVATE -march=native)
+  endif()
+endfunction()
+
+add_subdirectory(core)
+
+# ---- FEM reference: optional, ON when deal.II is found ---------------------------------------
+find_package(deal.II 9.3 QUIET HINTS /usr/share/deal.II/cmake /usr/lib/x86_64-linux-gnu/cmake/deal.II)
+if(deal.II_FOUND AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fem_reference/CMakeLists.txt)
+  set(DEPOSTRESS_FEM_DEFAULT ON)
+else()
+  set(DEPOSTRESS_FEM_DEFAULT OFF)
+endif()
+option(DEPOSTRESS_FEM "Build the deal.II FEM reference (depostress-fem)" ${DEPOSTRESS_FEM_DEFAULT})
+if(DEPOSTRESS_FEM)
+  add_subdirectory(fem_reference)
+endif()
+
+if(DEPOSTRESS_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(DEPOSTRESS_BUILD_BENCH)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_subdirectory(verification/benchmarks)
+  else()
+    set(DEPOSTRESS_BUILD_BENCH OFF)
+  endif()
+endif()
+
+message(STATUS "depostress ${PROJECT_VERSION} (${CMAKE_BUILD_TYPE})")
+message(STATUS "  core library + CLI : ON")
+message(STATUS "  FEM reference      : ${DEPOSTRESS_FEM} (deal.II found: ${deal.II_FOUND})")
+message(STATUS "  tests              : ${DEPOSTRESS_BUILD_TESTS}")
+message(STATUS "  benchmarks         : ${DEPOSTRESS_BUILD_BENCH}")

@@ -1,0 +1,34 @@
+# Thin wrapper over CMake: the two README commands and a few conveniences.
+BUILD_DIR ?= build
+JOBS      ?= $(shell nproc)
+SCENE     ?= paper_figures/scenes/zohdi2016.toml
+DEMO_OUT  ?= results/demo
+
+.PHONY: deps configure build demo test test-all study bench clean
+
+deps:
+	@scripts/install-deps.sh
+
+configure: deps
+	@cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release >/dev/null || cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release
+	@grep -q . $(BUILD_DIR)/CMakeCache.txt
+
+build: configure
+	@cmake --build $(BUILD_DIR) -j $(JOBS)
+
+# The paper's deposition scene (MODEL.md section 10) with its defaults.
+demo: build
+	@$(BUILD_DIR)/core/depostress run $(SCENE) -o $(DEMO_OUT)
+
+# Default labels: unit, integration, fem. Long studies and benchmarks run on demand.
+test: build
+	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) -LE 'study|bench'
+
+study: build
+	@cd $(BUILD_DIR) && ctest --output-on-failure -L study
+
+bench: build
+	@cd $(BUILD_DIR) && ctest --output-on-failure -L bench -V
+
+clean:
+	@rm -rf $(BUILD_DIR)

@@ -1,0 +1,35 @@
+# depostress_core: the production path (never deal.II). depostress: the CLI.
+add_library(depostress_core
+  common/types.cpp
+  scene/scene.cpp
+  scene/toml_reader.cpp
+  scene/scene_parser.cpp
+  particles/particle_set.cpp
+  particles/sources.cpp
+  neighbors/neighbor_list.cpp
+  dynamics/force_model.cpp
+  dynamics/phi_integrator.cpp
+  dynamics/simulation.cpp
+  substrate/stress_tensor.cpp
+  substrate/superposition.cpp
+  substrate/volume_metric.cpp
+  io/hdf5_file.cpp
+  io/csv.cpp
+  io/run_writer.cpp
+  pipeline/evaluation_sets.cpp
+  pipeline/frame_stress.cpp
+  pipeline/progress.cpp
+  pipeline/run.cpp
+)
+add_library(depostress::core ALIAS depostress_core)
+target_include_directories(depostress_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(depostress_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
+target_link_libraries(depostress_core PUBLIC
+  Eigen3::Eigen tomlplusplus::tomlplusplus OpenMP::OpenMP_CXX MPI::MPI_C ${HDF5_C_LIBRARIES} PkgConfig::FFTW3)
+target_compile_definitions(depostress_core PUBLIC ${HDF5_DEFINITIONS} EIGEN_DONT_PARALLELIZE)
+depostress_target_defaults(depostress_core)
+
+add_executable(depostress cli/main.cpp)
+target_link_libraries(depostress PRIVATE depostress_core CLI11::CLI11)
+target_compile_definitions(depostress PRIVATE DEPOSTRESS_VERSION="${PROJECT_VERSION}")
+depostress_target_defaults(depostress)

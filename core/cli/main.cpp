@@ -1,0 +1,167 @@
+// depostress: the command-line face of the production path.
+//   run SCENE       the deposition simulation with substrate stresses (run.h5 + run.xdmf)
+//   validate SCENE  check a scene without doing any work
+//   stress          superpose contact loads from a CSV onto points from a CSV
+// Exit codes: 0 ok, 2 bad input, 3 numerical failure, 1 internal error.
+#include "common/types.h"
+#include "io/csv.h"
+#include "pipeline/run.h"
+#include "scene/scene_parser.h"
+#include "substrate/superposition.h"
+
+#include <CLI/CLI.hpp>
+#include <omp.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#ifndef DEPOSTRESS_VERSION
+#define DEPOSTRESS_VERSION "unknown"
+#endif
+
+namespace ds = depostress;
+
+namespace {
+
+int report(const ds::InputError& e) {
+  std::cerr << e.what() << "\n";
+  return ds::kExitBadInput;
+}
+
+int cmd_validate(const std::string& scene_path, const std::vector<std::string>& sets) {
+  const ds::Scene scene = ds::load_scene(scene_path, sets);
+  int n = 0;
+  for (const auto& s : scene.sources) n += s.type == ds::SourceType::RsaCylinder ? s.count : 0;
+  std::cout << scene_path << ": ok (" << scene.sources.size() << " source(s), " << n << " RSA particles, "
+            << scene.output.planes.size() + scene.output.lines.size() + scene.output.probes.size()
+            << " evaluation set(s), " << scene.realizations.count << " realization(s))\n";
+  return ds::kExitOk;
+}
+
+int cmd_run(const std::string& scene_path, const std::vector<std::string>& sets, std::string out_dir, bool quiet,
+            bool no_stress) {
+  const ds::Scene scene = ds::load_scene(scene_path, sets);  // validates before anything is created
+  if (out_dir.empty()) out_dir = (std::filesystem::path("results") / std::filesystem::path(scene_path).stem()).string();
+  ds::RunOptions opt{out_dir, quiet, !no_stress};
+  const ds::RunSummary s = ds::run_scene(scene, opt);
+  std::cout << std::setprecision(4);
+  std::cout << "depostress run: " << scene_path << "\n"
+            << "  results        : " << s.h5_path << " (open " << s.xdmf_path << " in ParaView)\n"
+            << "  realizations   : " << s.realizations << ", simulated " << s.final_time << " s each\n"
+            << "  particles      : " << s.n_particles << " (" << s.n_settled << " settled, |v| < 0.05 m/s; "
+            << s.n_substrate_contacts << " touching the substrate at the end)\n"
+            << "  steps          : " << s.steps << " accepted, " << s.restarts << " restarts, " << s.evaluations
+            << " force evaluations (" << std::setprecision(3)
+            << (s.steps ? double(s.evaluations) / double(s.steps) : 0.0) << " per step)\n";
+  for (const auto& [name, peak] : s.peak_dev_norm)
+    std::cout << "  peak |s'| " << std::left << std::setw(8) << name << std::right << ": " << std::setprecision(4)
+              << peak << " Pa (over all frames)\n";
+  if (scene.output.volume.enabled && !no_stress)
+    std::cout << "  peak metric(24): " << s.peak_volume_metric << " Pa\n";
+  std::cout << std::setprecision(3) << "  wall time      : " << s.wall_seconds << " s (DEM " << s.dem_seconds
+            << " s, stress " << s.stress_seconds << " s, output " << s.output_seconds << " s)\n";
+  return ds::kExitOk;
+}
+
+int cmd_stress(const std::string& loads_path, const std::string& points_path, double nu, const std::string& kernel,
+               const std::string& out_path) {
+  (void)kernel;  // only the point kernel exists so far (CLI11 rejects other names)
+  if (!(nu > -1.0 && nu < 0.5))
+    throw ds::InputError("error: --nu:0: nu: value " + std::to_string(nu) + " is out of range (expected (-1, 0.5))");
+  const ds::CsvTable lt = ds::read_csv(loads_path, {"x", "y", "fx", "fy", "fz"}, {"a"});
+  const ds::CsvTable pt = ds::read_csv(points_path, {"x", "y", "z"}, {});
+  ds::ContactLoads loads;
+  for (const auto& r : lt.rows) {
+    ds::ContactLoad l;
+    l.position = ds::Vec2(r[lt.column("x")], r[lt.column("y")]);
+    l.force = ds::Vec3(r[lt.column("fx")], r[lt.column("fy")], r[lt.column("fz")]);
+    if (lt.column("a") >= 0) l.contact_radius = r[lt.column("a")];
+    loads.push_back(l);
+  }
+  std::vector<ds::Vec3> points;
+  int line = 1;
+  for (const auto& r : pt.rows) {
+    ++line;
+    if (r[pt.column("z")] <= 0.0)
+      throw ds::InputError("error: " + points_path + ":" + std::to_string(line) +
+                           ": z: depth must be > 0 for the point kernel (the field is singular at the surface)");
+    points.emplace_back(r[pt.column("x")], r[pt.column("y")], r[pt.column("z")]);
+  }
+  const auto stress = ds::superpose_point_loads(loads, points, nu);
+  const auto derived = ds::derive_fields(stress);
+  for (double v : derived.dev_norm)
+    if (!std::isfinite(v)) throw ds::NumericalError("stress: a non-finite stress was computed");
+  std::ostringstream out;
+  out << std::setprecision(17) << "x,y,z,sxx,syy,szz,sxy,syz,szx,dev_norm,von_mises\n";
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const auto& s = stress[i];
+    out << points[i].x() << ',' << points[i].y() << ',' << points[i].z() << ',' << s.xx << ',' << s.yy << ',' << s.zz
+        << ',' << s.xy << ',' << s.yz << ',' << s.zx << ',' << derived.dev_norm[i] << ',' << derived.von_mises[i]
+        << '\n';
+  }
+  std::ofstream f(out_path);
+  if (!f) throw ds::InputError("error: " + out_path + ":0: (output): cannot create the output file");
+  f << out.str();
+  return ds::kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"depostress: deposition-induced substrate stresses (Zohdi 2016) - DEM + half-space superposition"};
+  app.set_version_flag("--version", std::string("depostress ") + DEPOSTRESS_VERSION);
+  app.require_subcommand(1);
+  int threads = 0;
+  app.add_option("--threads", threads, "OpenMP threads (default: all cores)")->check(CLI::PositiveNumber);
+
+  std::string scene_path, out_dir;
+  std::vector<std::string> sets;
+  bool quiet = false, no_stress = false;
+  CLI::App* run = app.add_subcommand("run", "Run a scene: DEM, contact loads, substrate stresses -> DIR/run.h5");
+  run->add_option("scene", scene_path, "Scene file (TOML)")->required();
+  run->add_option("-o,--output", out_dir, "Output folder (default results/<scene name>)");
+  run->add_option("--set", sets, "Override a scene key: section.key=value (repeatable)");
+  run->add_option("--threads", threads, "OpenMP threads (default: all cores)")->check(CLI::PositiveNumber);
+  run->add_flag("-q,--quiet", quiet, "No progress output");
+  run->add_flag("--no-stress", no_stress, "Skip the stress evaluation (DEM and contact loads only)");
+
+  CLI::App* validate = app.add_subcommand("validate", "Check a scene file and exit (0 ok, 2 errors)");
+  validate->add_option("scene", scene_path, "Scene file (TOML)")->required();
+  validate->add_option("--set", sets, "Override a scene key: section.key=value (repeatable)");
+
+  std::string loads_path, points_path, out_path, kernel = "point";
+  double nu = 0.3;
+  CLI::App* stress = app.add_subcommand("stress", "Superpose contact loads (CSV) at points (CSV) -> OUT.csv");
+  stress->add_option("--loads", loads_path, "CSV with header x,y,fx,fy,fz[,a] (fz > 0 presses)")->required();
+  stress->add_option("--points", points_path, "CSV with header x,y,z (z = depth > 0)")->required();
+  stress->add_option("--nu", nu, "Poisson ratio of the substrate");
+  stress->add_option("--kernel", kernel, "Load kernel")->check(CLI::IsMember({"point"}));
+  stress->add_option("-o,--output", out_path, "Output CSV")->required();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? ds::kExitOk : ds::kExitBadInput;
+  }
+  if (threads > 0) omp_set_num_threads(threads);
+
+  try {
+    if (*validate) return cmd_validate(scene_path, sets);
+    if (*run) return cmd_run(scene_path, sets, out_dir, quiet, no_stress);
+    if (*stress) return cmd_stress(loads_path, points_path, nu, kernel, out_path);
+  } catch (const ds::InputError& e) {
+    return report(e);
+  } catch (const ds::NumericalError& e) {
+    std::cerr << "error: numerical failure: " << e.what() << "\n";
+    return ds::kExitNumerical;
+  } catch (const std::exception& e) {
+    std::cerr << "error: internal: " << e.what() << "\n";
+    return ds::kExitInternal;
+  }
+  return ds::kExitInternal;
+}

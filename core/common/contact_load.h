@@ -1,0 +1,22 @@
+// The contract between the DEM and both stress paths (analytic superposition, FEM reference):
+// one particle-substrate contact of one frame, in the substrate frame of DESIGN.md
+// (x, y in the surface, depth = z_s - z >= 0 into the solid).
+#pragma once
+
+#include "common/types.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace depostress {
+
+struct ContactLoad {
+  std::int64_t particle_id = -1;
+  Vec2 position{0.0, 0.0};        // [m] contact point (x_i, y_i) on the surface
+  Vec3 force{0.0, 0.0, 0.0};      // [N] load ON the substrate: (Fx, Fy, Fz), Fz > 0 presses into it
+  double contact_radius = 0.0;    // [m] a of the contact law (patch kernels)
+};
+
+using ContactLoads = std::vector<ContactLoad>;
+
+}  // namespace depostress

@@ -1,0 +1,31 @@
+// Adhesive bonding (16)-(17). In contact with |E| >= E* a normal bond pulls i toward j with
+// K_nb |E|^pb A n_ij and a rotational bond of stick form K_rb |v_tau,rel| A dt tau acts.
+// Persistence rule ([choice], README): a bond that formed stays active while the bodies stay in
+// contact even if |E| falls below E* again (hysteresis), and breaks when they separate (delta <= 0),
+// where law (16) carries no force anyway (A = 0). Bond state is updated only at accepted states.
+#pragma once
+
+#include "contact/normal_laws.h"
+#include "common/types.h"
+
+namespace depostress {
+
+struct NoBonding {
+  static constexpr bool active = false;
+};
+
+struct AdhesiveBond {
+  static constexpr bool active = true;
+  double e_star = 0.02;
+  double knb = 0.0;
+  double pb = 2.0;
+  double krb = 0.0;
+
+  bool activates(double strain) const { return strain >= e_star; }
+  // Attractive normal magnitude (acts along +n_ij on i).
+  double normal(double strain, double area) const { return knb * strain_power(strain, pb) * area; }
+  // Rotational bond force on i (17), v_tau_rel = v_tau,j^c - v_tau,i^c.
+  Vec3 rotational(const Vec3& v_tau_rel, double area, double dt) const { return (krb * area * dt) * v_tau_rel; }
+};
+
+}  // namespace depostress

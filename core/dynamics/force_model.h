@@ -1,0 +1,98 @@
+// The force model of MODEL.md (1): assembled once from the scene so that only the enabled laws
+// exist. Contact categories (normal, dissipation, friction, bonding) are std::variant members
+// with a `No...` alternative; one std::visit per evaluation picks the instantiation of the pair
+// loop, so a switched-off law has neither code nor a branch in the hot loop. Body forces are a
+// list of enabled terms, each applied in its own tight loop.
+#pragma once
+
+#include "common/contact_load.h"
+#include "contact/bonding.h"
+#include "contact/dissipation.h"
+#include "contact/friction.h"
+#include "contact/normal_laws.h"
+#include "fields/body_forces.h"
+#include "neighbors/neighbor_list.h"
+#include "particles/particle_set.h"
+#include "scene/scene.h"
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+#include <variant>
+#include <vector>
+
+namespace depostress {
+
+// Substrate surface at the evaluation time.
+struct WallState {
+  double surface_z = 0.0;          // [m]
+  Vec3 velocity{0.0, 0.0, 0.0};    // [m/s]
+};
+
+// Kinematic state the forces are evaluated at (an iterate, not necessarily the accepted state).
+struct StateRef {
+  const std::vector<Vec3>& x;
+  const std::vector<Vec3>& v;
+  const std::vector<Vec3>& w;
+};
+
+// Output and per-contact scratch of one evaluation, reused across evaluations (no allocation in
+// the step once sized).
+struct ForceBuffers {
+  std::vector<Vec3> force;   // [N] total per particle
+  std::vector<Vec3> moment;  // [N m] (only when rotation is active)
+  // per pair candidate k (force and moments on the row particle i / on the partner j)
+  std::vector<Vec3> pair_force, pair_moment_i, pair_moment_j;
+  std::vector<std::uint8_t> pair_bonded;  // persistent bond state (see contact/bonding.h)
+  // per wall candidate m
+  std::vector<Vec3> wall_force;           // [N] on the particle
+  std::vector<double> wall_contact_radius;  // [m], 0 when not touching
+  std::vector<std::uint8_t> wall_bonded;  // per particle
+  int n_pair_contacts = 0;
+  int n_wall_contacts = 0;
+};
+
+class ForceModel {
+ public:
+  explicit ForceModel(const Scene& scene);
+
+  // Sets the per-particle constants the laws need (K_p,i after thermal softening) for
+  // particles [first, size).
+  void initialize_particles(ParticleSet& p, std::size_t first) const;
+
+  // Evaluates every enabled force at `state` for time step `dt` (friction (11) depends on it).
+  // With `update_bonds` the persistent bond flags are updated (only at accepted states).
+  void evaluate(const ParticleSet& p, const StateRef& state, const NeighborList& nl, const WallState& wall,
+                double dt, bool update_bonds, ForceBuffers& out) const;
+
+  // Sizes the per-contact buffers after a neighbour rebuild, carrying bond flags over.
+  void resize_after_rebuild(const NeighborList& old_nl, const NeighborList& new_nl, std::size_t n_particles,
+                            ForceBuffers& buf) const;
+
+  // The loads the particles apply to the substrate, from the last evaluation.
+  ContactLoads contact_loads(const ParticleSet& p, const NeighborList& nl, const ForceBuffers& buf) const;
+
+  bool rotation_active() const { return rotation_; }
+  double pair_cutoff() const { return near_field_ ? near_field_->cutoff : 0.0; }
+  std::string describe() const;
+
+ private:
+  using NormalVariant = std::variant<OverlapPowerLaw, HertzLaw>;
+  using DampingVariant = std::variant<NoDamping, ContactDashpot>;
+  using FrictionVariant = std::variant<NoFriction, RegularizedFriction>;
+  using BondVariant = std::variant<NoBonding, AdhesiveBond>;
+  using BodyTerm = std::variant<Gravity, StokesDamping, LorentzForce, MagneticGradientForce>;
+
+  NormalVariant normal_;
+  DampingVariant damping_;
+  FrictionVariant friction_, wall_friction_;
+  BondVariant bonding_, wall_bonding_;
+  std::vector<BodyTerm> body_terms_;
+  std::optional<NearFieldLaw> near_field_;
+  NearFieldScaling near_field_scaling_ = NearFieldScaling::None;
+  ContactParams contact_;
+  bool rotation_ = false;
+};
+
+}  // namespace depostress

@@ -1,0 +1,51 @@
+// Time integration of Appendix A and algorithm A3 (MODEL.md section 8): the trapezoidal
+// phi-rule (26)-(28) solved by fixed-point iteration (30), the error eps_K, the step-size factor
+// Phi_K = (TOL/eps_0)^(1/(p K_d)) / (eps_K/eps_0)^(1/(p K)), Dt <= Dt_lim, and the restart of a
+// step that does not converge within K_d iterations. Rotations use the same phi-rule inside the
+// same iteration (skipped entirely when nothing produces moments).
+#pragma once
+
+#include "dynamics/force_model.h"
+#include "scene/scene.h"
+
+#include <functional>
+#include <vector>
+
+namespace depostress {
+
+struct StepResult {
+  double dt_used = 0.0;     // [s] the accepted step
+  double dt_next = 0.0;     // [s] suggestion for the next step
+  int iterations = 0;       // fixed-point iterations K of the accepted attempt
+  int restarts = 0;         // attempts thrown away before it
+  int evaluations = 0;      // force evaluations spent (all attempts)
+  double error = 0.0;       // eps_K at acceptance
+};
+
+// Fills `buf.force` (and `buf.moment`) at the given iterate state and time.
+using ForceEvaluator = std::function<void(const StateRef& state, double time, double dt, ForceBuffers& buf)>;
+
+// Phi_K of A3; exposed for tests. Returns +inf when eps_K == 0 (no change at all: grow to Dt_lim).
+double step_size_factor(double tol, double eps0, double eps_k, int k, int kd, double p);
+
+class PhiIntegrator {
+ public:
+  PhiIntegrator(const IntegratorParams& params, bool rotation);
+
+  // Advances `p` from its accepted state at time t by one accepted step of size <= min(dt, dt_cap).
+  // `buf` holds the forces at the accepted state on entry and the forces at the last iterate on
+  // exit. Throws NumericalError (with a diagnosis) when Dt falls below dt_min or the state or
+  // forces become non-finite.
+  StepResult step(ParticleSet& p, double t, double dt, double dt_cap, const ForceEvaluator& evaluate,
+                  ForceBuffers& buf);
+
+ private:
+  [[noreturn]] void fail_non_finite(const ParticleSet& p, double t, double dt, const ForceBuffers& buf) const;
+
+  IntegratorParams params_;
+  bool rotation_;
+  std::vector<Vec3> x0_, v0_, w0_, f0_, m0_, xk_, vk_, wk_;
+  std::vector<double> err_num_, err_den_;
+};
+
+}  // namespace depostress

@@ -1,0 +1,113 @@
+#include "dynamics/simulation.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace depostress {
+
+Simulation::Simulation(const Scene& scene, std::uint64_t seed)
+    : scene_(scene), model_(scene), integrator_(scene.integrator, model_.rotation_active()), dt_(scene.integrator.dt0) {
+  // Each source draws from its own stream derived from the realization seed.
+  for (std::size_t s = 0; s < scene.sources.size(); ++s) {
+    const SourceParams& src = scene.sources[s];
+    const std::uint64_t source_seed = seed * 0x9E3779B97F4A7C15ULL + 0x632BE59BD9B4E019ULL * (s + 1);
+    if (src.type == SourceType::RsaCylinder) {
+      Random rng(source_seed);
+      place_rsa_cylinder(src, static_cast<int>(s), rng, particles_, scene.file);
+    } else {
+      nozzles_.emplace_back(src, static_cast<int>(s), source_seed);
+    }
+  }
+  for (auto& nz : nozzles_) nz.emit_until(0.0, particles_);
+  model_.initialize_particles(particles_, 0);
+  nl_.build(particles_.position, particles_.radius, scene.neighbors.skin, model_.pair_cutoff(),
+            scene.substrate.surface_at(0.0));
+  model_.resize_after_rebuild(nl_scratch_, nl_, particles_.size(), buf_);
+  evaluate_at(StateRef{particles_.position, particles_.velocity, particles_.angular_velocity}, 0.0, dt_, true);
+}
+
+void Simulation::evaluate_at(const StateRef& s, double t, double dt, bool update_bonds) {
+  const WallState wall{scene_.substrate.surface_at(t), scene_.substrate.velocity_at(t)};
+  model_.evaluate(particles_, s, nl_, wall, dt, update_bonds, buf_);
+  ++evaluations_;
+}
+
+void Simulation::refresh() {
+  nl_scratch_ = nl_;
+  nl_.build(particles_.position, particles_.radius, scene_.neighbors.skin, model_.pair_cutoff(),
+            scene_.substrate.surface_at(t_));
+  model_.resize_after_rebuild(nl_scratch_, nl_, particles_.size(), buf_);
+  evaluate_at(StateRef{particles_.position, particles_.velocity, particles_.angular_velocity}, t_, dt_, true);
+}
+
+void Simulation::after_accept() {
+  const std::size_t before = particles_.size();
+  for (auto& nz : nozzles_) nz.emit_until(t_, particles_);
+  if (particles_.size() != before) model_.initialize_particles(particles_, before);
+  const double zs = scene_.substrate.surface_at(t_);
+  double v_max = scene_.substrate.velocity_at(t_).norm();
+  for (const Vec3& v : particles_.velocity) v_max = std::max(v_max, v.norm());
+  const double reach = scene_.integrator.dt_lim;
+  const double margin = 2.0 * v_max * reach + scene_.simulation.gravity.norm() * reach * reach;
+  if (particles_.size() != before || nl_.needs_rebuild(particles_.position, zs, margin)) {
+    std::swap(nl_scratch_, nl_);
+    nl_.build(particles_.position, particles_.radius, scene_.neighbors.skin, model_.pair_cutoff(), zs);
+    model_.resize_after_rebuild(nl_scratch_, nl_, particles_.size(), buf_);
+  }
+  evaluate_at(StateRef{particles_.position, particles_.velocity, particles_.angular_velocity}, t_, dt_, true);
+}
+
+StepResult Simulation::advance(double t_limit) {
+  // The lists stay valid through the iterates: the rebuild check after each accepted step keeps
+  // a margin of the coming step's travel (see NeighborList::needs_rebuild).
+  const ForceEvaluator eval = [this](const StateRef& s, double t, double dt, ForceBuffers&) {
+    evaluate_at(s, t, dt, false);
+  };
+  StepResult r = integrator_.step(particles_, t_, dt_, t_limit - t_, eval, buf_);
+  t_ += r.dt_used;
+  if (std::abs(t_ - t_limit) <= 1e-12 * std::max(1.0, std::abs(t_limit))) t_ = t_limit;
+  dt_ = r.dt_next;
+  ++steps_;
+  restarts_ += r.restarts;
+  after_accept();
+  return r;
+}
+
+StepRecord Simulation::record(const StepResult* step) const {
+  StepRecord rec;
+  rec.time = t_;
+  if (step) rec.dt = step->dt_used, rec.iterations = step->iterations, rec.restarts = step->restarts;
+  rec.kinetic_energy = particles_.kinetic_energy();
+  for (std::size_t m = 0; m < nl_.wall_candidates().size(); ++m) {
+    const Vec3& f = buf_.wall_force[m];
+    rec.substrate_force += Vec3(-f.x(), -f.y(), f.z());
+  }
+  rec.n_wall_contacts = buf_.n_wall_contacts;
+  rec.n_pair_contacts = buf_.n_pair_contacts;
+  rec.n_particles = particles_.size();
+  return rec;
+}
+
+void Simulation::run(SimulationObserver& observer) {
+  const double duration = scene_.simulation.duration;
+  const double interval = scene_.output.frame_interval;
+  std::vector<double> frame_times;
+  for (int k = 0;; ++k) {
+    const double tf = k * interval;
+    if (tf > duration * (1.0 + 1e-12)) break;
+    frame_times.push_back(std::min(tf, duration));
+  }
+  if (duration - frame_times.back() > 1e-12 * duration) frame_times.push_back(duration);
+
+  observer.on_step(record(nullptr));
+  observer.on_frame(0, t_, particles_, contact_loads());
+  for (std::size_t f = 1; f < frame_times.size(); ++f) {
+    while (t_ < frame_times[f]) {
+      const StepResult r = advance(frame_times[f]);
+      observer.on_step(record(&r));
+    }
+    observer.on_frame(static_cast<int>(f), t_, particles_, contact_loads());
+  }
+}
+
+}  // namespace depostress

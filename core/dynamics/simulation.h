@@ -1,0 +1,80 @@
+// One realization of the computation of Fig. 4: sources -> (DEM step -> contact loads)* with
+// output frames at fixed simulated times. The observer receives every accepted step and every
+// frame; stress evaluation and file output live outside core/dynamics.
+#pragma once
+
+#include "common/contact_load.h"
+#include "dynamics/force_model.h"
+#include "dynamics/phi_integrator.h"
+#include "neighbors/neighbor_list.h"
+#include "particles/particle_set.h"
+#include "particles/sources.h"
+#include "scene/scene.h"
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+namespace depostress {
+
+struct StepRecord {
+  double time = 0.0;        // [s] after the step
+  double dt = 0.0;          // [s] accepted step size (0 for the initial record)
+  int iterations = 0;
+  int restarts = 0;
+  double kinetic_energy = 0.0;   // [J]
+  Vec3 substrate_force{0, 0, 0}; // [N] sum of the contact loads, substrate frame (Fz > 0 presses)
+  int n_wall_contacts = 0;
+  int n_pair_contacts = 0;
+  std::size_t n_particles = 0;
+};
+
+class SimulationObserver {
+ public:
+  virtual ~SimulationObserver() = default;
+  virtual void on_step(const StepRecord&) {}
+  virtual void on_frame(int /*frame*/, double /*time*/, const ParticleSet&, const ContactLoads&) {}
+};
+
+class Simulation {
+ public:
+  Simulation(const Scene& scene, std::uint64_t seed);
+
+  // Runs to scene.simulation.duration; frames at k * output.frame_interval and at the end.
+  void run(SimulationObserver& observer);
+
+  // One accepted step that does not pass t_limit. For tests and drivers.
+  StepResult advance(double t_limit);
+
+  double time() const { return t_; }
+  double dt() const { return dt_; }
+  const ParticleSet& particles() const { return particles_; }
+  ParticleSet& particles_mutable() { return particles_; }  // tests: set up states by hand
+  // Re-evaluates the forces at the accepted state (after editing it by hand).
+  void refresh();
+  const ForceBuffers& forces() const { return buf_; }
+  const ForceModel& model() const { return model_; }
+  const NeighborList& neighbors() const { return nl_; }
+  ContactLoads contact_loads() const { return model_.contact_loads(particles_, nl_, buf_); }
+  StepRecord record(const StepResult* step) const;
+  std::int64_t evaluations() const { return evaluations_; }
+  std::int64_t steps() const { return steps_; }
+  std::int64_t restarts() const { return restarts_; }
+
+ private:
+  void evaluate_at(const StateRef& s, double t, double dt, bool update_bonds);
+  void after_accept();  // emit from nozzles, rebuild lists when needed, forces at the new state
+
+  const Scene& scene_;
+  ParticleSet particles_;
+  ForceModel model_;
+  NeighborList nl_, nl_scratch_;
+  PhiIntegrator integrator_;
+  ForceBuffers buf_;
+  std::vector<NozzleSource> nozzles_;
+  double t_ = 0.0;
+  double dt_ = 0.0;
+  std::int64_t evaluations_ = 0, steps_ = 0, restarts_ = 0;
+};
+
+}  // namespace depostress

@@ -1,0 +1,168 @@
+#include "io/hdf5_file.h"
+
+#include "common/types.h"
+
+#include <stdexcept>
+
+namespace depostress::h5 {
+
+namespace {
+void check(herr_t status, const std::string& what) {
+  if (status < 0) throw std::runtime_error("HDF5: " + what + " failed");
+}
+hid_t checked(hid_t id, const std::string& what) {
+  if (id < 0) throw std::runtime_error("HDF5: " + what + " failed");
+  return id;
+}
+Handle simple_space(std::size_t rows, std::size_t cols) {
+  hsize_t dims[2] = {rows, cols};
+  return Handle(checked(H5Screate_simple(cols == 1 ? 1 : 2, dims, nullptr), "dataspace"), H5Sclose);
+}
+void write_units(hid_t dset, const std::string& units) { set_attribute(dset, "units", units); }
+
+struct Silence {  // HDF5 prints its own stack on errors; we report ours instead
+  Silence() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+};
+const Silence silence_once;
+}  // namespace
+
+Handle create_file(const std::string& path) {
+  const hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  if (id < 0) throw InputError("error: " + path + ":0: (output): cannot create the HDF5 file");
+  return Handle(id, H5Fclose);
+}
+
+Handle open_file(const std::string& path) {
+  const hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (id < 0) throw InputError("error: " + path + ":0: (input): cannot open as an HDF5 file");
+  return Handle(id, H5Fclose);
+}
+
+Handle create_group(hid_t parent, const std::string& name) {
+  return Handle(checked(H5Gcreate2(parent, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "create group " + name),
+                H5Gclose);
+}
+
+Handle open_group(hid_t parent, const std::string& name) {
+  return Handle(checked(H5Gopen2(parent, name.c_str(), H5P_DEFAULT), "open group " + name), H5Gclose);
+}
+
+bool exists(hid_t parent, const std::string& path) {
+  // Walk the path component by component (H5Lexists needs every parent to exist).
+  std::size_t pos = 0;
+  while (pos != std::string::npos) {
+    pos = path.find('/', pos + 1);
+    const std::string part = path.substr(0, pos);
+    if (H5Lexists(parent, part.c_str(), H5P_DEFAULT) <= 0) return false;
+  }
+  return true;
+}
+
+void write_doubles(hid_t parent, const std::string& name, const std::vector<double>& data, std::size_t rows,
+                   std::size_t cols, const std::string& units) {
+  if (rows * cols != data.size()) throw std::logic_error("write_doubles: shape mismatch for " + name);
+  Handle space = simple_space(rows, cols);
+  Handle dset(checked(H5Dcreate2(parent, name.c_str(), H5T_IEEE_F64LE, space.id(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                      "create dataset " + name),
+              H5Dclose);
+  if (!data.empty()) check(H5Dwrite(dset.id(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()), "write " + name);
+  write_units(dset.id(), units);
+}
+
+void write_int64(hid_t parent, const std::string& name, const std::vector<std::int64_t>& data, const std::string& units) {
+  Handle space = simple_space(data.size(), 1);
+  Handle dset(checked(H5Dcreate2(parent, name.c_str(), H5T_STD_I64LE, space.id(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                      "create dataset " + name),
+              H5Dclose);
+  if (!data.empty()) check(H5Dwrite(dset.id(), H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()), "write " + name);
+  write_units(dset.id(), units);
+}
+
+namespace {
+Handle string_type(std::size_t size) {
+  Handle t(checked(H5Tcopy(H5T_C_S1), "string type"), H5Tclose);
+  check(H5Tset_size(t.id(), size == 0 ? 1 : size), "string size");
+  check(H5Tset_cset(t.id(), H5T_CSET_UTF8), "string cset");
+  return t;
+}
+}  // namespace
+
+void write_string(hid_t parent, const std::string& name, const std::string& text) {
+  Handle type = string_type(text.size());
+  Handle space(checked(H5Screate(H5S_SCALAR), "scalar space"), H5Sclose);
+  Handle dset(checked(H5Dcreate2(parent, name.c_str(), type.id(), space.id(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                      "create dataset " + name),
+              H5Dclose);
+  const std::string padded = text.empty() ? std::string(1, '\0') : text;
+  check(H5Dwrite(dset.id(), type.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, padded.data()), "write " + name);
+}
+
+void set_attribute(hid_t object, const std::string& name, double value) {
+  Handle space(checked(H5Screate(H5S_SCALAR), "scalar space"), H5Sclose);
+  Handle attr(checked(H5Acreate2(object, name.c_str(), H5T_IEEE_F64LE, space.id(), H5P_DEFAULT, H5P_DEFAULT),
+                      "create attribute " + name),
+              H5Aclose);
+  check(H5Awrite(attr.id(), H5T_NATIVE_DOUBLE, &value), "write attribute " + name);
+}
+
+void set_attribute(hid_t object, const std::string& name, const std::string& value) {
+  Handle type = string_type(value.size());
+  Handle space(checked(H5Screate(H5S_SCALAR), "scalar space"), H5Sclose);
+  Handle attr(checked(H5Acreate2(object, name.c_str(), type.id(), space.id(), H5P_DEFAULT, H5P_DEFAULT),
+                      "create attribute " + name),
+              H5Aclose);
+  const std::string padded = value.empty() ? std::string(1, '\0') : value;
+  check(H5Awrite(attr.id(), type.id(), padded.data()), "write attribute " + name);
+}
+
+std::vector<double> read_doubles(hid_t parent, const std::string& name, std::size_t* rows, std::size_t* cols) {
+  Handle dset(checked(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), "open dataset " + name), H5Dclose);
+  Handle space(H5Dget_space(dset.id()), H5Sclose);
+  hsize_t dims[2] = {0, 1};
+  const int rank = H5Sget_simple_extent_ndims(space.id());
+  H5Sget_simple_extent_dims(space.id(), dims, nullptr);
+  if (rank == 1) dims[1] = 1;
+  std::vector<double> data(dims[0] * dims[1]);
+  if (!data.empty()) check(H5Dread(dset.id(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()), "read " + name);
+  if (rows) *rows = dims[0];
+  if (cols) *cols = dims[1];
+  return data;
+}
+
+std::vector<std::int64_t> read_int64(hid_t parent, const std::string& name) {
+  Handle dset(checked(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), "open dataset " + name), H5Dclose);
+  Handle space(H5Dget_space(dset.id()), H5Sclose);
+  const hssize_t n = H5Sget_simple_extent_npoints(space.id());
+  std::vector<std::int64_t> data(static_cast<std::size_t>(n));
+  if (n > 0) check(H5Dread(dset.id(), H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()), "read " + name);
+  return data;
+}
+
+std::string read_string(hid_t parent, const std::string& name) {
+  Handle dset(checked(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), "open dataset " + name), H5Dclose);
+  Handle type(H5Dget_type(dset.id()), H5Tclose);
+  std::string s(H5Tget_size(type.id()), '\0');
+  check(H5Dread(dset.id(), type.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, s.data()), "read " + name);
+  while (!s.empty() && s.back() == '\0') s.pop_back();
+  return s;
+}
+
+double read_attribute_double(hid_t object, const std::string& name) {
+  Handle attr(checked(H5Aopen(object, name.c_str(), H5P_DEFAULT), "open attribute " + name), H5Aclose);
+  double v = 0.0;
+  check(H5Aread(attr.id(), H5T_NATIVE_DOUBLE, &v), "read attribute " + name);
+  return v;
+}
+
+std::string read_attribute_string(hid_t object, const std::string& name) {
+  Handle attr(checked(H5Aopen(object, name.c_str(), H5P_DEFAULT), "open attribute " + name), H5Aclose);
+  Handle type(H5Aget_type(attr.id()), H5Tclose);
+  std::string s(H5Tget_size(type.id()), '\0');
+  check(H5Aread(attr.id(), type.id(), s.data()), "read attribute " + name);
+  while (!s.empty() && s.back() == '\0') s.pop_back();
+  return s;
+}
+
+void flush(hid_t file) { H5Fflush(file, H5F_SCOPE_GLOBAL); }
+
+}  // namespace depostress::h5

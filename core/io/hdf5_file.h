@@ -1,0 +1,61 @@
+// Thin RAII layer over HDF5's C API (the parallel flavour deal.II also links; see CMakeLists).
+// Datasets carry a `units` attribute; frames are flushed as written.
+#pragma once
+
+#include <hdf5.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace depostress::h5 {
+
+class Handle {
+ public:
+  Handle() = default;
+  Handle(hid_t id, herr_t (*close)(hid_t)) : id_(id), close_(close) {}
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+  Handle(Handle&& o) noexcept : id_(o.id_), close_(o.close_) { o.id_ = -1; }
+  Handle& operator=(Handle&& o) noexcept {
+    if (this != &o) reset(), id_ = o.id_, close_ = o.close_, o.id_ = -1;
+    return *this;
+  }
+  ~Handle() { reset(); }
+  void reset() {
+    if (id_ >= 0 && close_) close_(id_);
+    id_ = -1;
+  }
+  hid_t id() const { return id_; }
+  explicit operator bool() const { return id_ >= 0; }
+
+ private:
+  hid_t id_ = -1;
+  herr_t (*close_)(hid_t) = nullptr;
+};
+
+Handle create_file(const std::string& path);  // truncates
+Handle open_file(const std::string& path);    // read-only
+Handle create_group(hid_t parent, const std::string& name);
+Handle open_group(hid_t parent, const std::string& name);
+bool exists(hid_t parent, const std::string& path);
+
+// rows x cols doubles (cols = 1 for a vector).
+void write_doubles(hid_t parent, const std::string& name, const std::vector<double>& data, std::size_t rows,
+                   std::size_t cols, const std::string& units);
+void write_int64(hid_t parent, const std::string& name, const std::vector<std::int64_t>& data,
+                 const std::string& units = "1");
+void write_string(hid_t parent, const std::string& name, const std::string& text);
+void set_attribute(hid_t object, const std::string& name, double value);
+void set_attribute(hid_t object, const std::string& name, const std::string& value);
+
+std::vector<double> read_doubles(hid_t parent, const std::string& name, std::size_t* rows = nullptr,
+                                 std::size_t* cols = nullptr);
+std::vector<std::int64_t> read_int64(hid_t parent, const std::string& name);
+std::string read_string(hid_t parent, const std::string& name);
+double read_attribute_double(hid_t object, const std::string& name);
+std::string read_attribute_string(hid_t object, const std::string& name);
+
+void flush(hid_t file);
+
+}  // namespace depostress::h5

@@ -1,0 +1,238 @@
+#include "io/run_writer.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+namespace depostress {
+
+namespace {
+
+std::string frame_name(int frame) {
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "%06d", frame);
+  return buf;
+}
+
+std::vector<double> flatten(const std::vector<Vec3>& v) {
+  std::vector<double> out;
+  out.reserve(3 * v.size());
+  for (const Vec3& x : v) out.insert(out.end(), {x.x(), x.y(), x.z()});
+  return out;
+}
+
+h5::Handle ensure_group(hid_t file, const std::string& path) {
+  std::string partial;
+  std::size_t pos = 0;
+  while (pos < path.size()) {
+    std::size_t next = path.find('/', pos + 1);
+    if (next == std::string::npos) next = path.size();
+    partial = path.substr(0, next);
+    if (!h5::exists(file, partial)) h5::create_group(file, partial);
+    pos = next;
+  }
+  return h5::open_group(file, path);
+}
+
+}  // namespace
+
+RunWriter::RunWriter(const std::string& h5_path, const std::string& resolved_scene, const std::string& scene_file,
+                     const std::vector<EvaluationSet>& sets, bool write_particles)
+    : h5_path_(h5_path), file_(h5::create_file(h5_path)), sets_(sets), write_particles_(write_particles) {
+  h5::write_string(file_.id(), "scene", resolved_scene);
+  h5::Handle root = h5::open_group(file_.id(), "/");
+  h5::set_attribute(root.id(), "scene_file", scene_file);
+  h5::set_attribute(root.id(), "format", std::string("depostress run v1"));
+  h5::set_attribute(root.id(), "stress_frame",
+                    std::string("substrate frame: x, y in the surface (world axes), z = depth below the surface"));
+  h5::create_group(file_.id(), "frames");
+  h5::Handle g = h5::create_group(file_.id(), "sets");
+  for (const EvaluationSet& s : sets_) {
+    h5::Handle sg = h5::create_group(g.id(), s.name);
+    h5::set_attribute(sg.id(), "kind", std::string(kind_name(s.kind)));
+    h5::set_attribute(sg.id(), "nx", static_cast<double>(s.nx));
+    h5::set_attribute(sg.id(), "ny", static_cast<double>(s.ny));
+    h5::write_doubles(sg.id(), "points", flatten(s.points), s.points.size(), 3, "m");
+    // For display: world-like coordinates (x, y, -depth) with the surface at z = 0.
+    std::vector<Vec3> display = s.points;
+    for (Vec3& q : display) q.z() = -q.z();
+    h5::write_doubles(sg.id(), "display_points", flatten(display), s.points.size(), 3, "m");
+  }
+  flush();
+}
+
+std::string RunWriter::base(int realization) const {
+  if (realization == 0) return "";
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "/realizations/%04d", realization);
+  return buf;
+}
+
+void RunWriter::write_frame(int realization, int frame, double time, const ParticleSet& p, const ContactLoads& loads,
+                            const FrameStress* stress) {
+  h5::Handle fg = ensure_group(file_.id(), base(realization) + "/frames/" + frame_name(frame));
+  h5::set_attribute(fg.id(), "time", time);
+  if (write_particles_) {
+    h5::Handle pg = h5::create_group(fg.id(), "particles");
+    h5::write_int64(pg.id(), "id", p.id);
+    h5::write_doubles(pg.id(), "position", flatten(p.position), p.size(), 3, "m");
+    h5::write_doubles(pg.id(), "velocity", flatten(p.velocity), p.size(), 3, "m/s");
+    h5::write_doubles(pg.id(), "angular_velocity", flatten(p.angular_velocity), p.size(), 3, "rad/s");
+    h5::write_doubles(pg.id(), "radius", p.radius, p.size(), 1, "m");
+    h5::write_doubles(pg.id(), "mass", p.mass, p.size(), 1, "kg");
+  }
+  {
+    h5::Handle cg = h5::create_group(fg.id(), "contact_loads");
+    h5::set_attribute(cg.id(), "frame", std::string("substrate frame; force is the load ON the substrate, fz > 0 presses"));
+    std::vector<std::int64_t> ids;
+    std::vector<double> pos, force, radius;
+    for (const ContactLoad& l : loads) {
+      ids.push_back(l.particle_id);
+      pos.insert(pos.end(), {l.position.x(), l.position.y()});
+      force.insert(force.end(), {l.force.x(), l.force.y(), l.force.z()});
+      radius.push_back(l.contact_radius);
+    }
+    h5::write_int64(cg.id(), "particle_id", ids);
+    h5::write_doubles(cg.id(), "position", pos, loads.size(), 2, "m");
+    h5::write_doubles(cg.id(), "force", force, loads.size(), 3, "N");
+    h5::write_doubles(cg.id(), "contact_radius", radius, loads.size(), 1, "m");
+  }
+  if (stress) {
+    h5::Handle sg = h5::create_group(fg.id(), "stress");
+    h5::set_attribute(sg.id(), "volume_metric", stress->volume_metric);
+    for (std::size_t k = 0; k < sets_.size(); ++k) {
+      const SetStress& s = stress->sets[k];
+      h5::Handle g = h5::create_group(sg.id(), sets_[k].name);
+      h5::write_doubles(g.id(), "points", flatten(sets_[k].points), sets_[k].points.size(), 3, "m");
+      std::vector<double> t;
+      t.reserve(6 * s.tensor.size());
+      for (const Stress& x : s.tensor) t.insert(t.end(), {x.xx, x.yy, x.zz, x.xy, x.yz, x.zx});
+      h5::write_doubles(g.id(), "tensor", t, s.tensor.size(), 6, "Pa");
+      h5::write_doubles(g.id(), "dev_norm", s.derived.dev_norm, s.tensor.size(), 1, "Pa");
+      h5::write_doubles(g.id(), "von_mises", s.derived.von_mises, s.tensor.size(), 1, "Pa");
+    }
+  }
+  if (realization == 0) frames0_.push_back({frame, time, p.size()});
+  flush();
+}
+
+void RunWriter::write_timeseries(int realization, const std::vector<TimeseriesRow>& steps,
+                                 const std::vector<FrameSeriesRow>& frames) {
+  h5::Handle g = ensure_group(file_.id(), base(realization) + "/timeseries");
+  h5::set_attribute(g.id(), "rows", std::string("one row per accepted step (row 0: initial state); frame_* per output frame"));
+  std::vector<double> time, dt, it, rs, ke, sf, nw, np, npart;
+  for (const TimeseriesRow& r : steps) {
+    time.push_back(r.time), dt.push_back(r.dt), it.push_back(r.iterations), rs.push_back(r.restarts);
+    ke.push_back(r.kinetic_energy);
+    sf.insert(sf.end(), {r.substrate_force.x(), r.substrate_force.y(), r.substrate_force.z()});
+    nw.push_back(r.n_wall_contacts), np.push_back(r.n_pair_contacts), npart.push_back(r.n_particles);
+  }
+  const std::size_t n = steps.size();
+  h5::write_doubles(g.id(), "time", time, n, 1, "s");
+  h5::write_doubles(g.id(), "dt", dt, n, 1, "s");
+  h5::write_doubles(g.id(), "iterations", it, n, 1, "1");
+  h5::write_doubles(g.id(), "restarts", rs, n, 1, "1");
+  h5::write_doubles(g.id(), "kinetic_energy", ke, n, 1, "J");
+  h5::write_doubles(g.id(), "substrate_force", sf, n, 3, "N");
+  h5::write_doubles(g.id(), "n_wall_contacts", nw, n, 1, "1");
+  h5::write_doubles(g.id(), "n_pair_contacts", np, n, 1, "1");
+  h5::write_doubles(g.id(), "n_particles", npart, n, 1, "1");
+  std::vector<double> ft, vm, nl;
+  for (const FrameSeriesRow& f : frames) ft.push_back(f.time), vm.push_back(f.volume_metric), nl.push_back(f.n_loads);
+  h5::write_doubles(g.id(), "frame_time", ft, frames.size(), 1, "s");
+  h5::write_doubles(g.id(), "volume_metric", vm, frames.size(), 1, "Pa");
+  h5::write_doubles(g.id(), "frame_n_loads", nl, frames.size(), 1, "1");
+  for (std::size_t k = 0; k < sets_.size(); ++k) {
+    std::vector<double> peak;
+    for (const FrameSeriesRow& f : frames) peak.push_back(k < f.peak_dev_norm.size() ? f.peak_dev_norm[k] : 0.0);
+    h5::write_doubles(g.id(), "peak_dev_norm_" + sets_[k].name, peak, frames.size(), 1, "Pa");
+  }
+  flush();
+}
+
+void RunWriter::write_statistics(const std::vector<double>& frame_times,
+                                 const std::vector<std::vector<std::vector<double>>>& set_mean,
+                                 const std::vector<std::vector<std::vector<double>>>& set_std,
+                                 const std::vector<std::vector<std::vector<double>>>& set_max,
+                                 const std::vector<std::vector<double>>& metric_samples) {
+  h5::Handle g = ensure_group(file_.id(), "/statistics");
+  h5::set_attribute(g.id(), "realizations", static_cast<double>(metric_samples.size()));
+  const std::size_t nf = frame_times.size();
+  std::vector<double> mean(nf, 0.0), sd(nf, 0.0), mx(nf, 0.0), lo(nf), hi(nf);
+  const double m = static_cast<double>(metric_samples.size());
+  for (std::size_t f = 0; f < nf; ++f) {
+    double s = 0.0, s2 = 0.0, best = 0.0;
+    for (const auto& r : metric_samples) s += r[f], best = std::max(best, r[f]);
+    const double mu = s / m;
+    for (const auto& r : metric_samples) s2 += (r[f] - mu) * (r[f] - mu);
+    mean[f] = mu, sd[f] = m > 1 ? std::sqrt(s2 / (m - 1)) : 0.0, mx[f] = best;
+    // 95 % band of the mean (normal approximation).
+    lo[f] = mu - 1.96 * sd[f] / std::sqrt(m), hi[f] = mu + 1.96 * sd[f] / std::sqrt(m);
+  }
+  h5::write_doubles(g.id(), "frame_time", frame_times, nf, 1, "s");
+  h5::write_doubles(g.id(), "volume_metric_mean", mean, nf, 1, "Pa");
+  h5::write_doubles(g.id(), "volume_metric_std", sd, nf, 1, "Pa");
+  h5::write_doubles(g.id(), "volume_metric_max", mx, nf, 1, "Pa");
+  h5::write_doubles(g.id(), "volume_metric_ci95_low", lo, nf, 1, "Pa");
+  h5::write_doubles(g.id(), "volume_metric_ci95_high", hi, nf, 1, "Pa");
+  for (std::size_t f = 0; f < set_mean.size(); ++f) {
+    h5::Handle fg = ensure_group(file_.id(), "/statistics/frames/" + frame_name(static_cast<int>(f)));
+    h5::set_attribute(fg.id(), "time", frame_times[f]);
+    for (std::size_t k = 0; k < sets_.size(); ++k) {
+      h5::Handle sg = h5::create_group(fg.id(), sets_[k].name);
+      const std::size_t n = set_mean[f][k].size();
+      h5::write_doubles(sg.id(), "dev_norm_mean", set_mean[f][k], n, 1, "Pa");
+      h5::write_doubles(sg.id(), "dev_norm_std", set_std[f][k], n, 1, "Pa");
+      h5::write_doubles(sg.id(), "dev_norm_max", set_max[f][k], n, 1, "Pa");
+    }
+  }
+  flush();
+}
+
+void RunWriter::write_xdmf(const std::string& xdmf_path) const {
+  const std::string h5 = std::filesystem::path(h5_path_).filename().string();
+  std::ofstream x(xdmf_path);
+  x << std::setprecision(17);
+  x << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n<Domain>\n";
+  if (write_particles_) {
+    x << "<Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+    for (const FrameInfo& f : frames0_) {
+      const std::string fp = h5 + ":/frames/" + frame_name(f.frame) + "/particles/";
+      x << " <Grid Name=\"particles_" << f.frame << "\" GridType=\"Uniform\">\n"
+        << "  <Time Value=\"" << f.time << "\"/>\n"
+        << "  <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << f.n_particles << "\"/>\n"
+        << "  <Geometry GeometryType=\"XYZ\"><DataItem Dimensions=\"" << f.n_particles
+        << " 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << fp << "position</DataItem></Geometry>\n"
+        << "  <Attribute Name=\"radius\" Center=\"Node\"><DataItem Dimensions=\"" << f.n_particles
+        << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << fp << "radius</DataItem></Attribute>\n"
+        << "  <Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Node\"><DataItem Dimensions=\""
+        << f.n_particles << " 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << fp
+        << "velocity</DataItem></Attribute>\n </Grid>\n";
+    }
+    x << "</Grid>\n";
+  }
+  for (const EvaluationSet& s : sets_) {
+    if (s.kind != SetKind::Plane) continue;
+    x << "<Grid Name=\"" << s.name << "\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+    for (const FrameInfo& f : frames0_) {
+      const std::string sp = h5 + ":/frames/" + frame_name(f.frame) + "/stress/" + s.name + "/";
+      x << " <Grid Name=\"" << s.name << "_" << f.frame << "\" GridType=\"Uniform\">\n"
+        << "  <Time Value=\"" << f.time << "\"/>\n"
+        << "  <Topology TopologyType=\"3DSMesh\" Dimensions=\"1 " << s.ny << " " << s.nx << "\"/>\n"
+        << "  <Geometry GeometryType=\"XYZ\"><DataItem Dimensions=\"" << s.points.size()
+        << " 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << h5 << ":/sets/" << s.name
+        << "/display_points</DataItem></Geometry>\n"
+        << "  <Attribute Name=\"dev_norm\" Center=\"Node\"><DataItem Dimensions=\"" << s.points.size()
+        << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << sp << "dev_norm</DataItem></Attribute>\n"
+        << "  <Attribute Name=\"von_mises\" Center=\"Node\"><DataItem Dimensions=\"" << s.points.size()
+        << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << sp << "von_mises</DataItem></Attribute>\n"
+        << " </Grid>\n";
+    }
+    x << "</Grid>\n";
+  }
+  x << "</Domain>\n</Xdmf>\n";
+}
+
+}  // namespace depostress

@@ -1,0 +1,67 @@
+// Writes run.h5 (layout in README "Output") and its XDMF sidecar for ParaView. Each frame is
+// flushed as it is written, so an interrupted run keeps every completed frame readable.
+#pragma once
+
+#include "common/contact_load.h"
+#include "io/hdf5_file.h"
+#include "particles/particle_set.h"
+#include "pipeline/evaluation_sets.h"
+#include "pipeline/frame_stress.h"
+
+#include <string>
+#include <vector>
+
+namespace depostress {
+
+struct TimeseriesRow {
+  double time, dt;
+  int iterations, restarts;
+  double kinetic_energy;
+  Vec3 substrate_force;
+  int n_wall_contacts, n_pair_contacts;
+  double n_particles;
+};
+
+struct FrameSeriesRow {
+  double time;
+  double volume_metric;
+  std::vector<double> peak_dev_norm;  // per evaluation set
+  int n_loads;
+};
+
+class RunWriter {
+ public:
+  RunWriter(const std::string& h5_path, const std::string& resolved_scene, const std::string& scene_file,
+            const std::vector<EvaluationSet>& sets, bool write_particles);
+
+  // `realization` 0 writes under /, others under /realizations/NNNN.
+  void write_frame(int realization, int frame, double time, const ParticleSet& particles, const ContactLoads& loads,
+                   const FrameStress* stress);
+  void write_timeseries(int realization, const std::vector<TimeseriesRow>& steps,
+                        const std::vector<FrameSeriesRow>& frames);
+  // Across-realization statistics of ||s'|| per set and of the frame series.
+  void write_statistics(const std::vector<double>& frame_times,
+                        const std::vector<std::vector<std::vector<double>>>& set_mean,  // [frame][set][point]
+                        const std::vector<std::vector<std::vector<double>>>& set_std,
+                        const std::vector<std::vector<std::vector<double>>>& set_max,
+                        const std::vector<std::vector<double>>& metric_samples);  // [realization][frame]
+  // The XDMF sidecar for realization 0 (particles as points, planes as structured grids).
+  void write_xdmf(const std::string& xdmf_path) const;
+  void flush() { h5::flush(file_.id()); }
+
+ private:
+  std::string base(int realization) const;
+
+  std::string h5_path_;
+  h5::Handle file_;
+  std::vector<EvaluationSet> sets_;
+  bool write_particles_;
+  struct FrameInfo {
+    int frame;
+    double time;
+    std::size_t n_particles;
+  };
+  std::vector<FrameInfo> frames0_;
+};
+
+}  // namespace depostress

@@ -1,0 +1,113 @@
+#include "neighbors/neighbor_list.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace depostress {
+
+void NeighborList::build(const std::vector<Vec3>& x, const std::vector<double>& radius, double skin,
+                         double extra_cutoff, double surface_z) {
+  const std::size_t n = x.size();
+  ++n_builds_;
+  skin_ = skin;
+  x_build_ = x;
+  surface_build_ = surface_z;
+  row_start_.assign(n + 1, 0);
+  col_.clear();
+  row_of_.clear();
+  wall_.clear();
+  if (n == 0) {
+    t_start_.assign(1, 0);
+    t_pair_.clear();
+    return;
+  }
+
+  double r_max = 0.0;
+  Vec3 lo = x[0], hi = x[0];
+  for (std::size_t i = 0; i < n; ++i) {
+    r_max = std::max(r_max, radius[i]);
+    lo = lo.cwiseMin(x[i]);
+    hi = hi.cwiseMax(x[i]);
+  }
+  // Cell edge >= the largest candidate distance, so the 27 surrounding cells hold every candidate.
+  double h = std::max(2.0 * r_max, extra_cutoff) + skin;
+  const Vec3 extent = (hi - lo).cwiseMax(Vec3::Constant(1e-12));
+  // Keep the cell count O(N) even for a scattered cloud.
+  const double max_cells = 8.0 * static_cast<double>(n) + 1000.0;
+  while ((std::floor(extent.x() / h) + 1) * (std::floor(extent.y() / h) + 1) * (std::floor(extent.z() / h) + 1) >
+         max_cells)
+    h *= 1.26;
+  const int nx = static_cast<int>(extent.x() / h) + 1;
+  const int ny = static_cast<int>(extent.y() / h) + 1;
+  const int nz = static_cast<int>(extent.z() / h) + 1;
+  const std::size_t n_cells = static_cast<std::size_t>(nx) * ny * nz;
+
+  auto cell_coord = [&](const Vec3& p, int axis, int nmax) {
+    return std::min(nmax - 1, static_cast<int>((p[axis] - lo[axis]) / h));
+  };
+  cell_of_.resize(n);
+  cell_start_.assign(n_cells + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const int c = (cell_coord(x[i], 2, nz) * ny + cell_coord(x[i], 1, ny)) * nx + cell_coord(x[i], 0, nx);
+    cell_of_[i] = c;
+    ++cell_start_[c + 1];
+  }
+  for (std::size_t c = 0; c < n_cells; ++c) cell_start_[c + 1] += cell_start_[c];
+  cell_items_.resize(n);
+  {
+    std::vector<int> fill(cell_start_.begin(), cell_start_.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) cell_items_[fill[cell_of_[i]]++] = static_cast<int>(i);
+  }
+
+  for (std::size_t i = 0; i < n; ++i) {
+    const int cx = cell_coord(x[i], 0, nx), cy = cell_coord(x[i], 1, ny), cz = cell_coord(x[i], 2, nz);
+    const std::size_t row_first = col_.size();
+    for (int dz = -1; dz <= 1; ++dz) {
+      const int z = cz + dz;
+      if (z < 0 || z >= nz) continue;
+      for (int dy = -1; dy <= 1; ++dy) {
+        const int y = cy + dy;
+        if (y < 0 || y >= ny) continue;
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int xx = cx + dx;
+          if (xx < 0 || xx >= nx) continue;
+          const int c = (z * ny + y) * nx + xx;
+          for (int m = cell_start_[c]; m < cell_start_[c + 1]; ++m) {
+            const int j = cell_items_[m];
+            if (j <= static_cast<int>(i)) continue;
+            const double reach = std::max(radius[i] + radius[j], extra_cutoff) + skin;
+            if ((x[j] - x[i]).squaredNorm() < reach * reach) col_.push_back(j);
+          }
+        }
+      }
+    }
+    // Sorted partners: a layout independent of the cell traversal, and friendlier to the cache.
+    std::sort(col_.begin() + static_cast<long>(row_first), col_.end());
+    row_start_[i + 1] = static_cast<int>(col_.size());
+    if (x[i].z() - radius[i] - surface_z < skin) wall_.push_back(static_cast<int>(i));
+  }
+
+  row_of_.resize(col_.size());
+  for (std::size_t i = 0; i < n; ++i)
+    for (int k = row_start_[i]; k < row_start_[i + 1]; ++k) row_of_[k] = static_cast<int>(i);
+  t_start_.assign(n + 1, 0);
+  for (int j : col_) ++t_start_[j + 1];
+  for (std::size_t i = 0; i < n; ++i) t_start_[i + 1] += t_start_[i];
+  t_pair_.resize(col_.size());
+  std::vector<int> fill(t_start_.begin(), t_start_.end() - 1);
+  for (std::size_t k = 0; k < col_.size(); ++k) t_pair_[fill[col_[k]]++] = static_cast<int>(k);
+}
+
+bool NeighborList::needs_rebuild(const std::vector<Vec3>& x, double surface_z, double margin) const {
+  if (x.size() != x_build_.size()) return true;
+  const double half = 0.5 * skin_ - margin;
+  if (half <= 0.0) return true;
+  if (std::abs(surface_z - surface_build_) > half) return true;
+  const double limit = half * half;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    if ((x[i] - x_build_[i]).squaredNorm() > limit) return true;
+  return false;
+}
+
+}  // namespace depostress
+

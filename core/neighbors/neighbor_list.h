@@ -1,0 +1,52 @@
+// Linked-cell neighbour lists with a Verlet skin. Half pair list in CSR form (j > i per row) plus
+// its transpose, so force loops can gather per particle deterministically without atomics;
+// a wall candidate list holds the particles that can touch the substrate before the next rebuild.
+// Rebuild rule: any particle moved more than skin/2 since the build, or the surface did.
+#pragma once
+
+#include "common/types.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace depostress {
+
+class NeighborList {
+ public:
+  // `pair_range_extra`: candidates are pairs with d < R_i + R_j + skin, or d < extra_cutoff + skin
+  // when a longer-ranged pair law (near field) is on (pass 0 otherwise).
+  void build(const std::vector<Vec3>& x, const std::vector<double>& radius, double skin, double extra_cutoff,
+             double surface_z);
+  // `margin` [m]: how far a particle may still move before the next check (about 2 |v|max dt), so
+  // the lists stay valid through every iterate of the coming step.
+  bool needs_rebuild(const std::vector<Vec3>& x, double surface_z, double margin) const;
+
+  std::size_t n_pairs() const { return col_.size(); }
+  std::size_t n_particles() const { return row_start_.empty() ? 0 : row_start_.size() - 1; }
+  std::int64_t n_builds() const { return n_builds_; }
+
+  // Row i: pair indices k in [row_begin(i), row_end(i)), partner col(k) > i.
+  int row_begin(std::size_t i) const { return row_start_[i]; }
+  int row_end(std::size_t i) const { return row_start_[i + 1]; }
+  int col(int k) const { return col_[k]; }
+  // Column i: pair indices k (in rows of lower particles) where i is the partner.
+  int tcol_begin(std::size_t i) const { return t_start_[i]; }
+  int tcol_end(std::size_t i) const { return t_start_[i + 1]; }
+  int tpair(int m) const { return t_pair_[m]; }
+  int row_of_pair(int k) const { return row_of_[k]; }
+
+  const std::vector<int>& wall_candidates() const { return wall_; }
+
+ private:
+  std::vector<int> row_start_, col_, row_of_;
+  std::vector<int> t_start_, t_pair_;
+  std::vector<int> wall_;
+  std::vector<Vec3> x_build_;
+  double surface_build_ = 0.0;
+  double skin_ = 0.0;
+  std::int64_t n_builds_ = 0;
+  // scratch reused across builds
+  std::vector<int> cell_start_, cell_items_, cell_of_;
+};
+
+}  // namespace depostress

@@ -1,0 +1,45 @@
+// Structure-of-arrays particle storage: accepted state (r, v, omega) and per-particle constants.
+// Sphere inertia I = 2/5 m R^2 (MODEL.md section 1).
+#pragma once
+
+#include "common/types.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace depostress {
+
+struct ParticleProperties {
+  double radius = 0.05;       // [m]
+  double density = 2000.0;    // [kg/m^3]
+  double temperature = 500.0; // [K]
+  double charge = 0.0;        // [C]
+  double magnetic_gamma = 0.0;
+  int source = 0;             // index of the emitting source
+};
+
+struct ParticleSet {
+  // state
+  std::vector<Vec3> position;          // [m] world frame, z up
+  std::vector<Vec3> velocity;          // [m/s]
+  std::vector<Vec3> angular_velocity;  // [rad/s]
+  // constants
+  std::vector<std::int64_t> id;
+  std::vector<double> radius;       // [m]
+  std::vector<double> mass;         // [kg]
+  std::vector<double> inv_mass;     // [1/kg]
+  std::vector<double> inv_inertia;  // [1/(kg m^2)]
+  std::vector<double> temperature;  // [K]
+  std::vector<double> charge;       // [C]
+  std::vector<double> magnetic_gamma;
+  std::vector<double> stiffness;    // [N/m^2] K_p,i after thermal softening (35)-(37)
+  std::vector<int> source;
+
+  std::size_t size() const { return position.size(); }
+  void reserve(std::size_t n);
+  // Appends one sphere; stiffness is set later by the force model (it knows the contact law).
+  std::size_t add(const Vec3& x, const Vec3& v, const ParticleProperties& p);
+  double kinetic_energy() const;  // translational + rotational [J]
+};
+
+}  // namespace depostress

@@ -1,0 +1,158 @@
+#include "pipeline/run.h"
+
+#include "dynamics/simulation.h"
+#include "io/run_writer.h"
+#include "pipeline/evaluation_sets.h"
+#include "pipeline/frame_stress.h"
+#include "pipeline/progress.h"
+#include "substrate/statistics.h"
+
+#include <chrono>
+#include <filesystem>
+#include <memory>
+#include <optional>
+
+namespace depostress {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// Collects one realization: the step series, and per frame the stresses (written at once).
+class RealizationObserver : public SimulationObserver {
+ public:
+  RealizationObserver(const Scene& scene, int realization, RunWriter& writer, const std::vector<EvaluationSet>& sets,
+                      bool stress, Progress& progress, const Simulation*& sim)
+      : scene_(scene), realization_(realization), writer_(writer), sets_(sets), stress_(stress),
+        progress_(progress), sim_(sim) {
+    if (scene.output.volume.enabled) volume_ = volume_zone(scene.output.volume);
+  }
+
+  void on_step(const StepRecord& r) override {
+    steps.push_back({r.time, r.dt, r.iterations, r.restarts, r.kinetic_energy, r.substrate_force, r.n_wall_contacts,
+                     r.n_pair_contacts, static_cast<double>(r.n_particles)});
+    if (sim_) progress_.update(r.time, sim_->dt(), r.iterations, sim_->steps());
+  }
+
+  void on_frame(int frame, double time, const ParticleSet& particles, const ContactLoads& loads) override {
+    FrameSeriesRow row{time, 0.0, {}, static_cast<int>(loads.size())};
+    std::optional<FrameStress> fs;
+    if (stress_) {
+      const auto t0 = Clock::now();
+      fs = evaluate_frame_stress(loads, sets_, volume_, scene_.substrate.poisson);
+      stress_seconds += seconds_since(t0);
+      row.volume_metric = fs->volume_metric;
+      std::vector<std::vector<double>> dev;
+      for (const SetStress& s : fs->sets) row.peak_dev_norm.push_back(s.peak_dev_norm), dev.push_back(s.derived.dev_norm);
+      dev_norm_frames.push_back(std::move(dev));
+    }
+    const auto t1 = Clock::now();
+    writer_.write_frame(realization_, frame, time, particles, loads, fs ? &*fs : nullptr);
+    output_seconds += seconds_since(t1);
+    frames.push_back(row);
+  }
+
+  std::vector<TimeseriesRow> steps;
+  std::vector<FrameSeriesRow> frames;
+  std::vector<std::vector<std::vector<double>>> dev_norm_frames;  // [frame][set][point]
+  double stress_seconds = 0.0, output_seconds = 0.0;
+
+ private:
+  const Scene& scene_;
+  int realization_;
+  RunWriter& writer_;
+  const std::vector<EvaluationSet>& sets_;
+  bool stress_;
+  Progress& progress_;
+  const Simulation*& sim_;
+  std::optional<BoxZone> volume_;
+};
+
+}  // namespace
+
+RunSummary run_scene(const Scene& scene, const RunOptions& options) {
+  const auto t_start = Clock::now();
+  // Realization 0 is set up before anything is written, so a source that cannot be placed (bad
+  // input) leaves no output folder behind.
+  auto first = std::make_unique<Simulation>(scene, scene.realizations.seed_of(0, scene.simulation.seed));
+  std::filesystem::create_directories(options.output_dir);
+  RunSummary summary;
+  summary.h5_path = (std::filesystem::path(options.output_dir) / "run.h5").string();
+  summary.xdmf_path = (std::filesystem::path(options.output_dir) / "run.xdmf").string();
+  const std::vector<EvaluationSet> sets = options.stress ? build_evaluation_sets(scene.output) : std::vector<EvaluationSet>{};
+  RunWriter writer(summary.h5_path, scene.resolved_toml, scene.file, sets, scene.output.particles);
+
+  const int m = scene.realizations.count;
+  std::vector<FieldStatistics> stats;  // per (frame, set), flattened
+  std::vector<std::vector<double>> metric_samples;
+  std::vector<double> frame_times;
+  std::vector<double> peak(sets.size(), 0.0);
+
+  for (int r = 0; r < m; ++r) {
+    const std::uint64_t seed = scene.realizations.seed_of(r, scene.simulation.seed);
+    Progress progress(!options.quiet, scene.simulation.duration,
+                      m > 1 ? "[" + std::to_string(r + 1) + "/" + std::to_string(m) + "]" : std::string("run"));
+    const Simulation* sim_ptr = nullptr;
+    RealizationObserver obs(scene, r, writer, sets, options.stress, progress, sim_ptr);
+    const auto t0 = Clock::now();
+    std::unique_ptr<Simulation> owned = r == 0 ? std::move(first) : std::make_unique<Simulation>(scene, seed);
+    Simulation& sim = *owned;
+    sim_ptr = &sim;
+    try {
+      sim.run(obs);
+    } catch (const NumericalError&) {
+      progress.finish();
+      writer.write_timeseries(r, obs.steps, obs.frames);
+      writer.write_xdmf(summary.xdmf_path);
+      throw;
+    }
+    progress.finish();
+    const double elapsed = seconds_since(t0);
+    summary.stress_seconds += obs.stress_seconds;
+    summary.output_seconds += obs.output_seconds;
+    summary.dem_seconds += elapsed - obs.stress_seconds - obs.output_seconds;
+    writer.write_timeseries(r, obs.steps, obs.frames);
+    summary.steps += sim.steps(), summary.evaluations += sim.evaluations(), summary.restarts += sim.restarts();
+
+    std::vector<double> metric;
+    frame_times.clear();
+    for (const FrameSeriesRow& f : obs.frames) {
+      metric.push_back(f.volume_metric), frame_times.push_back(f.time);
+      summary.peak_volume_metric = std::max(summary.peak_volume_metric, f.volume_metric);
+      for (std::size_t k = 0; k < f.peak_dev_norm.size(); ++k) peak[k] = std::max(peak[k], f.peak_dev_norm[k]);
+    }
+    metric_samples.push_back(metric);
+    if (m > 1 && options.stress) {
+      if (stats.empty()) stats.resize(obs.dev_norm_frames.size() * sets.size());
+      for (std::size_t f = 0; f < obs.dev_norm_frames.size() && f * sets.size() < stats.size(); ++f)
+        for (std::size_t k = 0; k < sets.size(); ++k) stats[f * sets.size() + k].add(obs.dev_norm_frames[f][k]);
+    }
+    if (r == 0) {
+      const ParticleSet& p = sim.particles();
+      summary.n_particles = p.size();
+      summary.n_substrate_contacts = sim.forces().n_wall_contacts;
+      for (std::size_t i = 0; i < p.size(); ++i) summary.n_settled += p.velocity[i].norm() < 0.05 ? 1 : 0;
+      summary.final_time = sim.time();
+    }
+  }
+  if (m > 1) {
+    const std::size_t nf = frame_times.size(), ns = sets.size();
+    std::vector<std::vector<std::vector<double>>> mean(nf), sd(nf), mx(nf);
+    if (options.stress)
+      for (std::size_t f = 0; f < nf; ++f)
+        for (std::size_t k = 0; k < ns; ++k) {
+          const FieldStatistics& st = stats[f * ns + k];
+          mean[f].push_back(st.mean()), sd[f].push_back(st.stddev()), mx[f].push_back(st.max());
+        }
+    if (!options.stress) mean.clear(), sd.clear(), mx.clear();
+    writer.write_statistics(frame_times, mean, sd, mx, metric_samples);
+  }
+  writer.write_xdmf(summary.xdmf_path);
+  summary.realizations = m;
+  for (std::size_t k = 0; k < sets.size(); ++k) summary.peak_dev_norm.emplace_back(sets[k].name, peak[k]);
+  summary.wall_seconds = seconds_since(t_start);
+  return summary;
+}
+
+}  // namespace depostress

@@ -1,0 +1,33 @@
+// The whole job of `depostress run`: M realizations of the DEM with stresses at every output
+// frame, written to DIR/run.h5 (+ run.xdmf), and across-realization statistics.
+#pragma once
+
+#include "scene/scene.h"
+
+#include <string>
+#include <vector>
+
+namespace depostress {
+
+struct RunOptions {
+  std::string output_dir;
+  bool quiet = false;
+  bool stress = true;  // false: skip stress evaluation (--no-stress)
+};
+
+struct RunSummary {
+  std::string h5_path, xdmf_path;
+  int realizations = 0;
+  std::size_t n_particles = 0;
+  int n_settled = 0;          // particles touching the substrate or resting on others at the end
+  int n_substrate_contacts = 0;
+  std::vector<std::pair<std::string, double>> peak_dev_norm;  // per set, over all frames [Pa]
+  double peak_volume_metric = 0.0;
+  double wall_seconds = 0.0, dem_seconds = 0.0, stress_seconds = 0.0, output_seconds = 0.0;
+  long long steps = 0, evaluations = 0, restarts = 0;
+  double final_time = 0.0;
+};
+
+RunSummary run_scene(const Scene& scene, const RunOptions& options);
+
+}  // namespace depostress

@@ -1,0 +1,396 @@
+#include "scene/scene_parser.h"
+
+#include "scene/toml_reader.h"
+
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+namespace depostress {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// ---- --set overrides -------------------------------------------------------------------------
+
+struct PathSegment {
+  std::string key;
+  int index = -1;  // >= 0 for "key[index]"
+};
+
+bool split_path(const std::string& path, std::vector<PathSegment>& out) {
+  std::stringstream ss(path);
+  std::string part;
+  while (std::getline(ss, part, '.')) {
+    PathSegment seg;
+    const auto lb = part.find('[');
+    if (lb != std::string::npos) {
+      if (part.back() != ']') return false;
+      seg.key = part.substr(0, lb);
+      try {
+        seg.index = std::stoi(part.substr(lb + 1, part.size() - lb - 2));
+      } catch (...) {
+        return false;
+      }
+      if (seg.index < 0) return false;
+    } else {
+      seg.key = part;
+    }
+    if (seg.key.empty()) return false;
+    out.push_back(seg);
+  }
+  return !out.empty();
+}
+
+void apply_override(toml::table& root, const std::string& arg, ErrorSink& errors) {
+  auto fail = [&](const std::string& what) {
+    errors.add_line("error: --set:1: " + arg + ": " + what);
+  };
+  const auto eq = arg.find('=');
+  if (eq == std::string::npos || eq == 0) return fail("expected section.key=value");
+  const std::string path = arg.substr(0, eq);
+  const std::string value_text = arg.substr(eq + 1);
+  std::vector<PathSegment> segs;
+  if (!split_path(path, segs)) return fail("malformed key path (expected section.key or section.list[0].key)");
+
+  // Parse the value as a TOML value; a bare word that is not TOML becomes a string.
+  toml::table parsed;
+  try {
+    parsed = toml::parse("v = " + value_text, std::string_view("--set"));
+  } catch (const toml::parse_error&) {
+    parsed = toml::parse("v = \"\"", std::string_view("--set"));
+    parsed.insert_or_assign("v", value_text);
+  }
+  toml::node* value = parsed.get("v");
+
+  toml::table* t = &root;
+  for (std::size_t s = 0; s < segs.size(); ++s) {
+    const bool last = s + 1 == segs.size();
+    const PathSegment& seg = segs[s];
+    if (seg.index >= 0) {
+      toml::array* a = t->get(seg.key) ? t->get(seg.key)->as_array() : nullptr;
+      if (!a || seg.index >= static_cast<int>(a->size()))
+        return fail("no entry " + seg.key + "[" + std::to_string(seg.index) + "] in the scene");
+      toml::table* next = a->get(seg.index)->as_table();
+      if (!next) return fail(seg.key + "[" + std::to_string(seg.index) + "] is not a table");
+      if (last) return fail("cannot replace a whole table entry");
+      t = next;
+      continue;
+    }
+    if (last) {
+      t->insert_or_assign(seg.key, std::move(*value));
+      return;
+    }
+    toml::node* child = t->get(seg.key);
+    if (!child) {
+      auto [it, ok] = t->insert(seg.key, toml::table{});
+      (void)ok;
+      child = &it->second;
+    }
+    if (!child->is_table()) return fail(seg.key + " is not a table");
+    t = child->as_table();
+  }
+}
+
+// ---- sections ------------------------------------------------------------------------------
+
+void read_simulation(TableReader r, SimulationParams& p) {
+  p.duration = r.number("duration", p.duration, Range::positive());
+  p.gravity = r.vec3("gravity", p.gravity);
+  p.seed = static_cast<std::uint64_t>(r.integer("seed", static_cast<long long>(p.seed), 0, (1LL << 62)));
+  r.finish();
+}
+
+void read_radius(TableReader& r, RadiusSpec& spec, ErrorSink& errors) {
+  const std::string dist = r.choice("radius_distribution", "fixed", {"fixed", "uniform", "normal"});
+  spec.distribution = dist == "uniform" ? RadiusDistribution::Uniform
+                      : dist == "normal" ? RadiusDistribution::Normal
+                                         : RadiusDistribution::Fixed;
+  spec.value = r.number("radius", 0.05, Range::positive());
+  if (spec.distribution == RadiusDistribution::Fixed) return;
+  spec.min = r.number("radius_min", spec.value * 0.5, Range::positive());
+  spec.max = r.number("radius_max", spec.value * 1.5, Range::positive());
+  if (spec.distribution == RadiusDistribution::Normal)
+    spec.std = r.number("radius_std", 0.1 * spec.value, Range::non_negative());
+  if (spec.max <= spec.min)
+    errors.add(r.where(), r.path() + ".radius_max", "must exceed radius_min (expected radius_min < radius_max)");
+}
+
+void read_source(TableReader r, SourceParams& s, int index, ErrorSink& errors) {
+  s.name = r.text("name", "source" + std::to_string(index));
+  const std::string type = r.choice("type", "rsa_cylinder", {"rsa_cylinder", "nozzle"});
+  s.type = type == "nozzle" ? SourceType::Nozzle : SourceType::RsaCylinder;
+  read_radius(r, s.radius, errors);
+  s.density = r.number("density", s.density, Range::positive());
+  s.temperature = r.number("temperature", s.temperature, Range::positive());
+  s.charge = r.number("charge", s.charge, Range::any());
+  s.magnetic_gamma = r.number("magnetic_gamma", s.magnetic_gamma, Range::any());
+  if (s.type == SourceType::RsaCylinder) {
+    if (!r.has("count")) {
+      errors.add(r.where(), r.path() + ".count", "missing required key (expected an integer Np > 0)");
+    }
+    s.count = static_cast<int>(r.integer("count", 1, 1, 50'000'000));
+    s.center = r.vec2("center", s.center);
+    s.cylinder_radius = r.number("cylinder_radius", s.cylinder_radius, Range::non_negative());
+    s.z_min = r.number("z_min", s.z_min, Range::any());
+    s.z_max = r.number("z_max", s.z_max, Range::any());
+    s.velocity = r.vec3("velocity", s.velocity);
+    s.max_attempts = static_cast<int>(r.integer("max_attempts", s.max_attempts, 1, 2'000'000'000));
+    if (s.z_max < s.z_min)
+      errors.add(r.where(), r.path() + ".z_max", "must not be below z_min (expected z_min <= z_max)");
+  } else {
+    s.position = r.vec3("position", s.position);
+    s.direction = r.vec3("direction", s.direction);
+    s.exit_radius = r.number("exit_radius", s.exit_radius, Range::non_negative());
+    s.rate = r.number("rate", s.rate, Range::positive());
+    s.speed = r.number("speed", s.speed, Range::non_negative());
+    s.spread_deg = r.number("spread_deg", s.spread_deg, Range::closed(0.0, 89.0));
+    s.start_time = r.number("start_time", s.start_time, Range::non_negative());
+    s.stop_time = r.number("stop_time", 1e300, Range::non_negative());
+    s.path_velocity = r.vec3("path_velocity", s.path_velocity);
+    s.count = static_cast<int>(r.integer("count", 1'000'000, 1, 50'000'000));
+    if (s.direction.norm() == 0.0)
+      errors.add(r.where(), r.path() + ".direction", "must not be the zero vector");
+    else
+      s.direction.normalize();
+    if (s.stop_time <= s.start_time)
+      errors.add(r.where(), r.path() + ".stop_time", "must exceed start_time");
+  }
+  r.finish();
+}
+
+void read_contact(TableReader r, ContactParams& c) {
+  const std::string law = r.choice("normal_law", "overlap_power", {"overlap_power", "hertz"});
+  c.normal_law = law == "hertz" ? NormalLaw::Hertz : NormalLaw::OverlapPower;
+  c.kp0 = r.number("kp0", c.kp0, Range::positive());
+  c.pp = r.number("pp", c.pp, Range::closed(1.0, 10.0));
+  c.c_cd = r.number("c_cd", c.c_cd, Range::non_negative());
+  c.particle_youngs = r.number("particle_youngs", c.particle_youngs, Range::positive());
+  c.particle_poisson = r.number("particle_poisson", c.particle_poisson, Range::open(-1.0, 0.5));
+  {
+    TableReader t = r.sub("thermal");
+    c.thermal.enabled = t.boolean("enabled", c.thermal.enabled);
+    c.thermal.a = t.number("a", c.thermal.a, Range::non_negative());
+    c.thermal.theta_star = t.number("theta_star", c.thermal.theta_star, Range::positive());
+    c.thermal.kp_lim = t.number("kp_lim", c.thermal.kp_lim, Range::positive());
+    t.finish();
+  }
+  {
+    TableReader f = r.sub("friction");
+    c.friction.enabled = f.boolean("enabled", c.friction.enabled);
+    c.friction.kf = f.number("kf", c.friction.kf, Range::non_negative());
+    c.friction.mu_s = f.number("mu_s", c.friction.mu_s, Range::non_negative());
+    c.friction.mu_d = f.number("mu_d", c.friction.mu_d, Range::non_negative());
+    f.finish();
+  }
+  {
+    TableReader b = r.sub("bonding");
+    c.bonding.enabled = b.boolean("enabled", c.bonding.enabled);
+    c.bonding.e_star = b.number("e_star", c.bonding.e_star, Range::positive());
+    c.bonding.knb = b.number("knb", c.bonding.knb, Range::non_negative());
+    c.bonding.pb = b.number("pb", c.bonding.pb, Range::closed(1.0, 10.0));
+    c.bonding.krb = b.number("krb", c.bonding.krb, Range::non_negative());
+    b.finish();
+  }
+  r.finish();
+}
+
+void read_substrate(TableReader r, SubstrateParams& s, ErrorSink& errors) {
+  s.surface_z = r.number("surface_z", s.surface_z, Range::any());
+  s.kw = r.number("kw", s.kw, Range::positive());
+  s.velocity = r.vec3("velocity", s.velocity);
+  for (const auto& row : r.rows("velocity_table", 4))
+    s.velocity_table.push_back({row[0], Vec3(row[1], row[2], row[3])});
+  for (std::size_t k = 1; k < s.velocity_table.size(); ++k)
+    if (s.velocity_table[k].time <= s.velocity_table[k - 1].time) {
+      errors.add(r.where(), r.path() + ".velocity_table", "times must increase strictly row by row");
+      break;
+    }
+  s.poisson = r.number("poisson", s.poisson, Range::open(-1.0, 0.5));
+  s.youngs = r.number("youngs", s.youngs, Range::positive());
+  s.thickness = r.number("thickness", s.thickness, Range::positive());
+  s.friction = r.boolean("friction", s.friction);
+  s.bonding = r.boolean("bonding", s.bonding);
+  r.finish();
+}
+
+void read_damping(TableReader r, DampingParams& d) {
+  d.c_e = r.number("c_e", d.c_e, Range::non_negative());
+  d.ambient_velocity = r.vec3("ambient_velocity", d.ambient_velocity);
+  r.finish();
+}
+
+void read_fields(TableReader r, FieldParams& f) {
+  f.electric = r.vec3("electric", f.electric);
+  f.magnetic = r.vec3("magnetic", f.magnetic);
+  f.magnetic_gradient = r.mat3("magnetic_gradient", f.magnetic_gradient);
+  {
+    TableReader n = r.sub("near_field");
+    NearFieldParams& p = f.near_field;
+    p.enabled = n.boolean("enabled", p.enabled);
+    p.alpha1 = n.number("alpha1", p.alpha1, Range::non_negative());
+    p.beta1 = n.number("beta1", p.beta1, Range::closed(0.0, 20.0));
+    p.alpha2 = n.number("alpha2", p.alpha2, Range::non_negative());
+    p.beta2 = n.number("beta2", p.beta2, Range::closed(0.0, 20.0));
+    p.cutoff = n.number("cutoff", p.cutoff, Range::positive());
+    const std::string sc = n.choice("scaling", "none", {"none", "mass", "charge"});
+    p.scaling = sc == "mass" ? NearFieldScaling::Mass : sc == "charge" ? NearFieldScaling::Charge : NearFieldScaling::None;
+    n.finish();
+  }
+  r.finish();
+}
+
+void read_integrator(TableReader r, IntegratorParams& p, ErrorSink& errors) {
+  p.phi = r.number("phi", p.phi, Range::closed(0.0, 1.0));
+  p.dt0 = r.number("dt0", p.dt0, Range::positive());
+  p.dt_lim = r.number("dt_lim", p.dt_lim, Range::positive());
+  p.dt_min = r.number("dt_min", p.dt_min, Range::positive());
+  p.tol = r.number("tol", p.tol, Range::positive());
+  p.kd = static_cast<int>(r.integer("kd", p.kd, 1, 1000));
+  p.p = r.number("p", p.p, Range::positive());
+  if (p.dt0 > p.dt_lim) errors.add(r.where(), r.path() + ".dt0", "must not exceed dt_lim (expected dt0 <= dt_lim)");
+  if (p.dt_min >= p.dt0) errors.add(r.where(), r.path() + ".dt_min", "must be below dt0 (expected dt_min < dt0)");
+  r.finish();
+}
+
+void read_extent(TableReader& r, double& x_min, double& x_max, double& y_min, double& y_max, ErrorSink& errors) {
+  x_min = r.number("x_min", x_min, Range::any());
+  x_max = r.number("x_max", x_max, Range::any());
+  y_min = r.number("y_min", y_min, Range::any());
+  y_max = r.number("y_max", y_max, Range::any());
+  if (x_max <= x_min) errors.add(r.where(), r.path() + ".x_max", "must exceed x_min");
+  if (y_max <= y_min) errors.add(r.where(), r.path() + ".y_max", "must exceed y_min");
+}
+
+void read_output(TableReader r, OutputParams& o, ErrorSink& errors) {
+  o.frame_interval = r.number("frame_interval", o.frame_interval, Range::positive());
+  o.particles = r.boolean("particles", o.particles);
+  r.choice("kernel", "point", {"point"});
+  o.kernel = KernelKind::Point;
+  std::set<std::string> names;
+  auto unique_name = [&](TableReader& t, const std::string& fallback) {
+    std::string name = t.text("name", fallback);
+    if (name.empty() || name.find('/') != std::string::npos)
+      errors.add(t.where(), t.path() + ".name", "must be a non-empty name without '/'");
+    if (!names.insert(name).second)
+      errors.add(t.where(), t.path() + ".name", "duplicate evaluation-set name \"" + name + "\"");
+    return name;
+  };
+  int k = 0;
+  for (TableReader t : r.array_of_tables("planes")) {
+    PlaneSet p;
+    p.name = unique_name(t, "plane" + std::to_string(k++));
+    // The point kernel is singular at the surface: every depth must be > 0.
+    p.depth = t.required_number("depth", Range::positive());
+    read_extent(t, p.x_min, p.x_max, p.y_min, p.y_max, errors);
+    p.nx = static_cast<int>(t.integer("nx", p.nx, 1, 8192));
+    p.ny = static_cast<int>(t.integer("ny", p.ny, 1, 8192));
+    t.finish();
+    o.planes.push_back(p);
+  }
+  k = 0;
+  for (TableReader t : r.array_of_tables("lines")) {
+    LineSet l;
+    l.name = unique_name(t, "line" + std::to_string(k++));
+    l.start = t.vec3("start", l.start);
+    l.end = t.vec3("end", l.end);
+    l.n = static_cast<int>(t.integer("n", l.n, 2, 1'000'000));
+    if (l.start.z() <= 0 || l.end.z() <= 0) errors.add(t.where(), t.path() + ".start", "depths (third entry) must be > 0 (the point kernel is singular at the surface)");
+    t.finish();
+    o.lines.push_back(l);
+  }
+  k = 0;
+  for (TableReader t : r.array_of_tables("probes")) {
+    ProbeSet p;
+    p.name = unique_name(t, "probes" + std::to_string(k++));
+    p.points = t.vec3_list("points");
+    if (p.points.empty()) errors.add(t.where(), t.path() + ".points", "missing or empty (expected [[x, y, depth], ...])");
+    for (const auto& q : p.points)
+      if (q.z() <= 0) errors.add(t.where(), t.path() + ".points", "depths (third entry) must be > 0 (the point kernel is singular at the surface)");
+    t.finish();
+    o.probes.push_back(p);
+  }
+  {
+    TableReader v = r.sub("volume");
+    o.volume.enabled = v.boolean("enabled", o.volume.enabled);
+    read_extent(v, o.volume.x_min, o.volume.x_max, o.volume.y_min, o.volume.y_max, errors);
+    o.volume.depth_min = v.number("depth_min", o.volume.depth_min, Range::positive());
+    o.volume.depth_max = v.number("depth_max", o.volume.depth_max, Range::positive());
+    o.volume.nx = static_cast<int>(v.integer("nx", o.volume.nx, 1, 4096));
+    o.volume.ny = static_cast<int>(v.integer("ny", o.volume.ny, 1, 4096));
+    o.volume.nz = static_cast<int>(v.integer("nz", o.volume.nz, 1, 4096));
+    if (o.volume.depth_max <= o.volume.depth_min)
+      errors.add(v.where(), v.path() + ".depth_max", "must exceed depth_min");
+    v.finish();
+  }
+  r.finish();
+}
+
+void read_realizations(TableReader r, RealizationParams& p) {
+  p.count = static_cast<int>(r.integer("count", p.count, 1, 100000));
+  for (long long s : r.integer_list("seeds", 0, (1LL << 62))) p.seeds.push_back(static_cast<std::uint64_t>(s));
+  r.finish();
+}
+
+}  // namespace
+
+Scene parse_scene(std::string_view text, const std::string& file, const std::vector<std::string>& overrides) {
+  ErrorSink errors(file);
+  toml::table root;
+  try {
+    root = toml::parse(text, std::string_view(file));
+  } catch (const toml::parse_error& e) {
+    std::ostringstream s;
+    s << "error: " << file << ":" << e.source().begin.line << ": (syntax): " << e.description()
+      << " (expected valid TOML)";
+    throw InputError(std::vector<std::string>{s.str()});
+  }
+  for (const auto& o : overrides) apply_override(root, o, errors);
+  if (!errors.empty()) throw InputError(errors.lines());
+
+  Scene scene;
+  scene.file = file;
+  toml::table resolved;
+  TableReader top(&root, &resolved, "", errors);
+
+  read_simulation(top.sub("simulation"), scene.simulation);
+  int k = 0;
+  for (TableReader s : top.array_of_tables("sources")) {
+    SourceParams src;
+    read_source(s, src, k++, errors);
+    scene.sources.push_back(src);
+  }
+  if (!top.has("sources"))
+    errors.add(top.where(), "sources", "missing required section (expected at least one [[sources]] table)");
+  read_contact(top.sub("contact"), scene.contact);
+  read_substrate(top.sub("substrate"), scene.substrate, errors);
+  read_damping(top.sub("damping"), scene.damping);
+  read_fields(top.sub("fields"), scene.fields);
+  read_integrator(top.sub("integrator"), scene.integrator, errors);
+  {
+    TableReader n = top.sub("neighbors");
+    scene.neighbors.skin = n.number("skin", scene.neighbors.skin, Range::positive());
+    n.finish();
+  }
+  read_output(top.sub("output"), scene.output, errors);
+  read_realizations(top.sub("realizations"), scene.realizations);
+  top.finish();
+
+  if (!errors.empty()) throw InputError(errors.lines());
+  std::ostringstream out;
+  out << resolved;
+  scene.resolved_toml = out.str();
+  return scene;
+}
+
+Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(std::vector<std::string>{"error: " + path + ":0: (file): cannot open the scene file"});
+  std::stringstream buf;
+  buf << in.rdbuf();
+  return parse_scene(buf.str(), path, overrides);
+}
+
+}  // namespace depostress

@@ -1,0 +1,361 @@
+#include "scene/toml_reader.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace depostress {
+
+bool Range::contains(double x) const {
+  const bool above = lo_open ? x > lo : x >= lo;
+  const bool below = hi_open ? x < hi : x <= hi;
+  return above && below;
+}
+
+namespace {
+std::string fmt_bound(double x) {
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  std::ostringstream s;
+  s << x;
+  return s.str();
+}
+}  // namespace
+
+std::string Range::describe() const {
+  return std::string(lo_open ? "(" : "[") + fmt_bound(lo) + ", " + fmt_bound(hi) + (hi_open ? ")" : "]");
+}
+
+void ErrorSink::add(const toml::source_region& where, const std::string& key, const std::string& what) {
+  const std::string file = where.path ? *where.path : file_;
+  std::ostringstream s;
+  s << "error: " << file << ":" << where.begin.line << ": " << key << ": " << what;
+  lines_.push_back(s.str());
+}
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t sub = prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1);
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, sub});
+    }
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+TableReader::TableReader(const toml::table* in, toml::table* out, std::string path, ErrorSink& errors)
+    : in_(in), out_(out), path_(std::move(path)), errors_(&errors) {}
+
+toml::source_region TableReader::where() const {
+  if (in_) return in_->source();
+  toml::source_region r;
+  r.begin.line = 1;
+  return r;
+}
+
+bool TableReader::has(const std::string& key) const { return in_ && in_->contains(key); }
+
+const toml::node* TableReader::lookup(const std::string& key) {
+  known_.insert(key);
+  if (!in_) return nullptr;
+  return in_->get(key);
+}
+
+void TableReader::mismatch(const toml::node& n, const std::string& key, const std::string& expected) {
+  std::string got;
+  switch (n.type()) {
+    case toml::node_type::string: got = "a string"; break;
+    case toml::node_type::integer: got = "an integer"; break;
+    case toml::node_type::floating_point: got = "a float"; break;
+    case toml::node_type::boolean: got = "a boolean"; break;
+    case toml::node_type::array: got = "an array"; break;
+    case toml::node_type::table: got = "a table"; break;
+    default: got = "a date/time"; break;
+  }
+  errors_->add(n.source(), full(key), "wrong type: got " + got + " (expected " + expected + ")");
+}
+
+bool TableReader::finite_number(const toml::node& n, const std::string& key, double& value) {
+  if (auto i = n.as_integer()) {
+    value = static_cast<double>(i->get());
+    return true;
+  }
+  if (auto f = n.as_floating_point()) {
+    value = f->get();
+    if (!std::isfinite(value)) {
+      errors_->add(n.source(), full(key), "value is not finite (expected a finite number)");
+      return false;
+    }
+    return true;
+  }
+  mismatch(n, key, "a number");
+  return false;
+}
+
+double TableReader::number(const std::string& key, double fallback, Range range) {
+  double value = fallback;
+  if (const toml::node* n = lookup(key)) {
+    double v = 0.0;
+    if (finite_number(*n, key, v)) {
+      if (!range.contains(v)) {
+        std::ostringstream s;
+        s << "value " << v << " is out of range (expected a number in " << range.describe() << ")";
+        errors_->add(n->source(), full(key), s.str());
+      } else {
+        value = v;
+      }
+    }
+  }
+  out_->insert_or_assign(key, value);
+  return value;
+}
+
+double TableReader::required_number(const std::string& key, Range range) {
+  if (!has(key)) {
+    known_.insert(key);
+    errors_->add(where(), full(key), "missing required key (expected a number in " + range.describe() + ")");
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+  return number(key, 0.0, range);
+}
+
+long long TableReader::integer(const std::string& key, long long fallback, long long lo, long long hi) {
+  long long value = fallback;
+  if (const toml::node* n = lookup(key)) {
+    if (auto i = n->as_integer()) {
+      const long long v = i->get();
+      if (v < lo || v > hi) {
+        std::ostringstream s;
+        s << "value " << v << " is out of range (expected an integer in [" << lo << ", " << hi << "])";
+        errors_->add(n->source(), full(key), s.str());
+      } else {
+        value = v;
+      }
+    } else {
+      mismatch(*n, key, "an integer");
+    }
+  }
+  out_->insert_or_assign(key, static_cast<int64_t>(value));
+  return value;
+}
+
+bool TableReader::boolean(const std::string& key, bool fallback) {
+  bool value = fallback;
+  if (const toml::node* n = lookup(key)) {
+    if (auto b = n->as_boolean()) value = b->get();
+    else mismatch(*n, key, "true or false");
+  }
+  out_->insert_or_assign(key, value);
+  return value;
+}
+
+std::string TableReader::text(const std::string& key, const std::string& fallback) {
+  std::string value = fallback;
+  if (const toml::node* n = lookup(key)) {
+    if (auto s = n->as_string()) value = s->get();
+    else mismatch(*n, key, "a string");
+  }
+  out_->insert_or_assign(key, value);
+  return value;
+}
+
+std::string TableReader::choice(const std::string& key, const std::string& fallback,
+                                const std::vector<std::string>& options) {
+  std::string value = fallback;
+  std::string listed;
+  for (const auto& o : options) listed += (listed.empty() ? "" : "|") + o;
+  if (const toml::node* n = lookup(key)) {
+    if (auto s = n->as_string()) {
+      if (std::find(options.begin(), options.end(), s->get()) == options.end()) {
+        errors_->add(n->source(), full(key), "unknown choice \"" + s->get() + "\" (expected " + listed + ")");
+      } else {
+        value = s->get();
+      }
+    } else {
+      mismatch(*n, key, "one of " + listed);
+    }
+  }
+  out_->insert_or_assign(key, value);
+  return value;
+}
+
+namespace {
+toml::array to_array(const double* v, int n) {
+  toml::array a;
+  for (int i = 0; i < n; ++i) a.push_back(v[i]);
+  return a;
+}
+}  // namespace
+
+Vec3 TableReader::vec3(const std::string& key, const Vec3& fallback) {
+  Vec3 value = fallback;
+  if (const toml::node* n = lookup(key)) {
+    const toml::array* a = n->as_array();
+    if (!a || a->size() != 3) {
+      if (a) errors_->add(n->source(), full(key), "wrong length " + std::to_string(a->size()) + " (expected 3 numbers)");
+      else mismatch(*n, key, "an array of 3 numbers");
+    } else {
+      Vec3 v;
+      bool ok = true;
+      for (int i = 0; i < 3; ++i) ok = finite_number(*a->get(i), key, v[i]) && ok;
+      if (ok) value = v;
+    }
+  }
+  out_->insert_or_assign(key, to_array(value.data(), 3));
+  return value;
+}
+
+Vec2 TableReader::vec2(const std::string& key, const Vec2& fallback) {
+  Vec2 value = fallback;
+  if (const toml::node* n = lookup(key)) {
+    const toml::array* a = n->as_array();
+    if (!a || a->size() != 2) {
+      if (a) errors_->add(n->source(), full(key), "wrong length " + std::to_string(a->size()) + " (expected 2 numbers)");
+      else mismatch(*n, key, "an array of 2 numbers");
+    } else {
+      Vec2 v;
+      bool ok = true;
+      for (int i = 0; i < 2; ++i) ok = finite_number(*a->get(i), key, v[i]) && ok;
+      if (ok) value = v;
+    }
+  }
+  out_->insert_or_assign(key, to_array(value.data(), 2));
+  return value;
+}
+
+std::vector<std::vector<double>> TableReader::rows(const std::string& key, std::size_t width) {
+  std::vector<std::vector<double>> value;
+  if (const toml::node* n = lookup(key)) {
+    const toml::array* a = n->as_array();
+    if (!a) {
+      mismatch(*n, key, "an array of arrays of " + std::to_string(width) + " numbers");
+    } else {
+      for (const toml::node& row_node : *a) {
+        const toml::array* row = row_node.as_array();
+        if (!row || row->size() != width) {
+          errors_->add(row_node.source(), full(key),
+                       "each row must hold " + std::to_string(width) + " numbers");
+          continue;
+        }
+        std::vector<double> r(width);
+        bool ok = true;
+        for (std::size_t i = 0; i < width; ++i) ok = finite_number(*row->get(i), key, r[i]) && ok;
+        if (ok) value.push_back(r);
+      }
+    }
+  }
+  if (!value.empty()) {
+    toml::array out_rows;
+    for (const auto& r : value) out_rows.push_back(to_array(r.data(), static_cast<int>(r.size())));
+    out_->insert_or_assign(key, std::move(out_rows));
+  }
+  return value;
+}
+
+Mat3 TableReader::mat3(const std::string& key, const Mat3& fallback) {
+  if (!has(key)) {
+    known_.insert(key);
+    return fallback;
+  }
+  auto r = rows(key, 3);
+  if (r.size() != 3) {
+    if (const toml::node* n = in_->get(key); n && n->is_array())
+      errors_->add(n->source(), full(key), "expected a 3x3 matrix as [[a,b,c],[d,e,f],[g,h,i]]");
+    return fallback;
+  }
+  Mat3 m;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) m(i, j) = r[i][j];
+  return m;
+}
+
+std::vector<Vec3> TableReader::vec3_list(const std::string& key) {
+  std::vector<Vec3> out;
+  for (const auto& r : rows(key, 3)) out.emplace_back(r[0], r[1], r[2]);
+  return out;
+}
+
+std::vector<long long> TableReader::integer_list(const std::string& key, long long lo, long long hi) {
+  std::vector<long long> value;
+  if (const toml::node* n = lookup(key)) {
+    const toml::array* a = n->as_array();
+    if (!a) {
+      mismatch(*n, key, "an array of integers");
+    } else {
+      for (const toml::node& e : *a) {
+        auto i = e.as_integer();
+        if (!i || i->get() < lo || i->get() > hi) {
+          errors_->add(e.source(), full(key),
+                       "each entry must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+          continue;
+        }
+        value.push_back(i->get());
+      }
+    }
+  }
+  toml::array out_list;
+  for (long long v : value) out_list.push_back(static_cast<int64_t>(v));
+  out_->insert_or_assign(key, std::move(out_list));
+  return value;
+}
+
+TableReader TableReader::sub(const std::string& key) {
+  const toml::table* child = nullptr;
+  if (const toml::node* n = lookup(key)) {
+    child = n->as_table();
+    if (!child) mismatch(*n, key, "a table");
+  }
+  auto [it, inserted] = out_->insert_or_assign(key, toml::table{});
+  (void)inserted;
+  return TableReader(child, it->second.as_table(), full(key), *errors_);
+}
+
+std::vector<TableReader> TableReader::array_of_tables(const std::string& key) {
+  std::vector<TableReader> readers;
+  const toml::array* arr = nullptr;
+  if (const toml::node* n = lookup(key)) {
+    arr = n->as_array();
+    if (!arr || !arr->is_array_of_tables()) {
+      mismatch(*n, key, "an array of tables [[" + full(key) + "]]");
+      arr = nullptr;
+    }
+  }
+  if (!arr) return readers;
+  auto [it, inserted] = out_->insert_or_assign(key, toml::array{});
+  (void)inserted;
+  toml::array* out_arr = it->second.as_array();
+  for (std::size_t k = 0; k < arr->size(); ++k) out_arr->push_back(toml::table{});
+  for (std::size_t k = 0; k < arr->size(); ++k) {
+    readers.emplace_back(arr->get(k)->as_table(), out_arr->get(k)->as_table(),
+                         full(key) + "[" + std::to_string(k) + "]", *errors_);
+  }
+  return readers;
+}
+
+void TableReader::finish() {
+  if (!in_) return;
+  for (const auto& [k, node] : *in_) {
+    const std::string key(k.str());
+    if (known_.count(key)) continue;
+    std::string best;
+    std::size_t best_d = 1000;
+    for (const auto& cand : known_) {
+      const std::size_t d = edit_distance(key, cand);
+      if (d < best_d) best_d = d, best = cand;
+    }
+    std::string msg = "unknown key";
+    const std::size_t limit = std::max<std::size_t>(2, key.size() / 3);
+    if (!best.empty() && best_d <= limit) msg += " (did you mean \"" + best + "\"?)";
+    else {
+      msg += " (expected one of:";
+      for (const auto& cand : known_) msg += " " + cand;
+      msg += ")";
+    }
+    errors_->add(k.source(), full(key), msg);
+  }
+}
+
+}  // namespace depostress

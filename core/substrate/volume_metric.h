@@ -1,0 +1,26 @@
+// Volume metric (24): <s':s'>_Omega = sqrt( (1/|Omega|) int_Omega s':s' dV ) over a box target
+// zone, by the midpoint rule on nx x ny x nz cells (second-order; convergence shown in tests).
+#pragma once
+
+#include "common/contact_load.h"
+#include "common/types.h"
+
+#include <vector>
+
+namespace depostress {
+
+struct BoxZone {
+  double x_min, x_max, y_min, y_max, depth_min, depth_max;  // [m], depth into the substrate
+  int nx, ny, nz;
+};
+
+// Cell midpoints (x, y, depth), x fastest.
+std::vector<Vec3> midpoints(const BoxZone& box);
+
+// (24) from the values of s':s' at the midpoints (all cells have the same volume).
+double volume_metric_from_energy(const std::vector<double>& dev_energy);
+
+// (24) for point loads, evaluated directly.
+double volume_metric(const ContactLoads& loads, const BoxZone& box, double nu);
+
+}  // namespace depostress

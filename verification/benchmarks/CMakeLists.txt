@@ -1,0 +1,1 @@
+# Benchmarks: Google Benchmark micro-benchmarks; registered as ctest label `bench` (on demand).
