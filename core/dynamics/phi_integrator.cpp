@@ -13,14 +13,14 @@ double step_size_factor(double tol, double eps0, double eps_k, int k, int kd, do
 
 PhiIntegrator::PhiIntegrator(const IntegratorParams& params, bool rotation) : params_(params), rotation_(rotation) {}
 
-StepResult PhiIntegrator::step(ParticleSet& p, double t, double dt, double dt_cap, const ForceEvaluator& evaluate,
-                               ForceBuffers& buf) {
+StepResult PhiIntegrator::step(ParticleSet& p, double t, double dt, double dt_cap, double travel_cap,
+                               const ForceEvaluator& evaluate, ForceBuffers& buf) {
   const int n = static_cast<int>(p.size());
   const double phi = params_.phi;
   x0_ = p.position, v0_ = p.velocity, f0_ = buf.force;
   if (rotation_) w0_ = p.angular_velocity, m0_ = buf.moment;
   xk_.resize(n), vk_.resize(n), wk_.resize(n);
-  err_num_.resize(n), err_den_.resize(n);
+  err_num_.resize(n), err_den_.resize(n), too_far_.resize(n);
 
   StepResult result;
   const bool clipped = dt_cap < dt;
@@ -48,6 +48,7 @@ StepResult PhiIntegrator::step(ParticleSet& p, double t, double dt, double dt_ca
         const Vec3 x_new = x0_[i] + h * (phi * v_new + (1.0 - phi) * v0_[i]);                      // (27)
         err_num_[i] = (x_new - xk_[i]).norm();
         err_den_[i] = (x_new - x0_[i]).norm();
+        too_far_[i] = err_den_[i] > std::min(travel_cap, params_.max_travel * p.radius[i]);
         xk_[i] = x_new;
         vk_[i] = v_new;
       }
@@ -58,10 +59,12 @@ StepResult PhiIntegrator::step(ParticleSet& p, double t, double dt, double dt_ca
       }
       // Serial sums: the error (and so every decision on Dt) is identical for any thread count.
       double num = 0.0, den = 0.0;
-      for (int i = 0; i < n; ++i) num += err_num_[i], den += err_den_[i];
+      bool jumped = false;
+      for (int i = 0; i < n; ++i) num += err_num_[i], den += err_den_[i], jumped |= too_far_[i] != 0;
       eps = den > 0.0 ? num / den : (num > 0.0 ? 1.0 : 0.0);
       if (!std::isfinite(eps)) fail_non_finite(p, t, h, buf);
       if (k == 1) eps0 = eps;
+      if (jumped) break;  // an iterate left the region the step can trust: restart smaller
       if (eps <= params_.tol) {
         converged = true;
         break;
@@ -78,9 +81,11 @@ StepResult PhiIntegrator::step(ParticleSet& p, double t, double dt, double dt_ca
       result.dt_next = std::min(next, params_.dt_lim);
       break;
     }
-    // Not converged within K_d: restart from t with Phi_Kd Dt (< 1 since eps > TOL).
+    // Not converged within K_d: restart from t with Phi_Kd Dt (< 1 since eps > TOL); a jump
+    // beyond the travel limit halves the step.
+    const bool jumped = k <= params_.kd;
     const double factor = step_size_factor(params_.tol, eps0, eps, params_.kd, params_.kd, params_.p);
-    h *= std::min(factor, 0.9);
+    h *= jumped ? 0.5 : std::min(factor, 0.9);
     ++result.restarts;
     if (h < params_.dt_min) {
       double f_max = 0.0;
@@ -90,7 +95,8 @@ StepResult PhiIntegrator::step(ParticleSet& p, double t, double dt, double dt_ca
       std::ostringstream m;
       m << "the phi-scheme did not converge: at t = " << t << " s the step size fell to " << h
         << " s (below integrator.dt_min = " << params_.dt_min << " s) after " << result.restarts
-        << " restarts; last fixed-point error " << eps << " > tol " << params_.tol << "; largest force "
+        << " restarts; last fixed-point error " << eps << " (tol " << params_.tol << ")"
+        << (jumped ? ", an iterate moved a particle beyond the travel limit" : "") << "; largest force "
         << f_max << " N on particle " << p.id[i_max] << " at (" << x0_[i_max].transpose()
         << ") m. Try a smaller dt_lim, a larger kd, or softer contact parameters.";
       throw NumericalError(m.str());

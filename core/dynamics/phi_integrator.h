@@ -36,8 +36,11 @@ class PhiIntegrator {
   // `buf` holds the forces at the accepted state on entry and the forces at the last iterate on
   // exit. Throws NumericalError (with a diagnosis) when Dt falls below dt_min or the state or
   // forces become non-finite.
-  StepResult step(ParticleSet& p, double t, double dt, double dt_cap, const ForceEvaluator& evaluate,
-                  ForceBuffers& buf);
+  // `travel_cap` [m]: no particle may move farther than this within the step (the neighbour
+  // lists stay valid); an iterate that does, or that moves a particle more than
+  // max_travel * R_i, restarts the step at half the size ([choice], README).
+  StepResult step(ParticleSet& p, double t, double dt, double dt_cap, double travel_cap,
+                  const ForceEvaluator& evaluate, ForceBuffers& buf);
 
  private:
   [[noreturn]] void fail_non_finite(const ParticleSet& p, double t, double dt, const ForceBuffers& buf) const;
@@ -46,6 +49,7 @@ class PhiIntegrator {
   bool rotation_;
   std::vector<Vec3> x0_, v0_, w0_, f0_, m0_, xk_, vk_, wk_;
   std::vector<double> err_num_, err_den_;
+  std::vector<std::uint8_t> too_far_;
 };
 
 }  // namespace depostress

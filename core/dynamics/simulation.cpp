@@ -48,7 +48,9 @@ void Simulation::after_accept() {
   double v_max = scene_.substrate.velocity_at(t_).norm();
   for (const Vec3& v : particles_.velocity) v_max = std::max(v_max, v.norm());
   const double reach = scene_.integrator.dt_lim;
-  const double margin = 2.0 * v_max * reach + scene_.simulation.gravity.norm() * reach * reach;
+  // Keep at least a tenth of the skin in hand so the next step always has room to move.
+  const double margin = std::max(2.0 * v_max * reach + scene_.simulation.gravity.norm() * reach * reach,
+                                 0.1 * scene_.neighbors.skin);
   if (particles_.size() != before || nl_.needs_rebuild(particles_.position, zs, margin)) {
     std::swap(nl_scratch_, nl_);
     nl_.build(particles_.position, particles_.radius, scene_.neighbors.skin, model_.pair_cutoff(), zs);
@@ -63,7 +65,10 @@ StepResult Simulation::advance(double t_limit) {
   const ForceEvaluator eval = [this](const StateRef& s, double t, double dt, ForceBuffers&) {
     evaluate_at(s, t, dt, false);
   };
-  StepResult r = integrator_.step(particles_, t_, dt_, t_limit - t_, eval, buf_);
+  // Wall motion eats into the same allowance as particle motion.
+  const double wall_travel = scene_.substrate.velocity_at(t_).norm() * dt_;
+  const double allowance = nl_.travel_allowance(particles_.position) - wall_travel;
+  StepResult r = integrator_.step(particles_, t_, dt_, t_limit - t_, std::max(allowance, 0.0), eval, buf_);
   t_ += r.dt_used;
   if (std::abs(t_ - t_limit) <= 1e-12 * std::max(1.0, std::abs(t_limit))) t_ = t_limit;
   dt_ = r.dt_next;

@@ -109,5 +109,10 @@ bool NeighborList::needs_rebuild(const std::vector<Vec3>& x, double surface_z, d
   return false;
 }
 
-}  // namespace depostress
+double NeighborList::travel_allowance(const std::vector<Vec3>& x) const {
+  double worst = 0.0;
+  for (std::size_t i = 0; i < x.size() && i < x_build_.size(); ++i) worst = std::max(worst, (x[i] - x_build_[i]).squaredNorm());
+  return 0.5 * skin_ - std::sqrt(worst);
+}
 
+}  // namespace depostress

@@ -21,6 +21,10 @@ class NeighborList {
   // the lists stay valid through every iterate of the coming step.
   bool needs_rebuild(const std::vector<Vec3>& x, double surface_z, double margin) const;
 
+  // How far every particle may still move before the lists can miss a contact: skin/2 minus
+  // the largest displacement since the build.
+  double travel_allowance(const std::vector<Vec3>& x) const;
+
   std::size_t n_pairs() const { return col_.size(); }
   std::size_t n_particles() const { return row_start_.empty() ? 0 : row_start_.size() - 1; }
   std::int64_t n_builds() const { return n_builds_; }

@@ -146,6 +146,7 @@ struct IntegratorParams {
   double tol = 5e-4;
   int kd = 10;
   double p = 2.0;          // order exponent p of Phi_K
+  double max_travel = 0.5; // [-] largest displacement per step as a fraction of the radius
 };
 
 struct NeighborParams {

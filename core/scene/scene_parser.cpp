@@ -250,6 +250,7 @@ void read_integrator(TableReader r, IntegratorParams& p, ErrorSink& errors) {
   p.tol = r.number("tol", p.tol, Range::positive());
   p.kd = static_cast<int>(r.integer("kd", p.kd, 1, 1000));
   p.p = r.number("p", p.p, Range::positive());
+  p.max_travel = r.number("max_travel", p.max_travel, Range::positive());
   if (p.dt0 > p.dt_lim) errors.add(r.where(), r.path() + ".dt0", "must not exceed dt_lim (expected dt0 <= dt_lim)");
   if (p.dt_min >= p.dt0) errors.add(r.where(), r.path() + ".dt_min", "must be below dt0 (expected dt_min < dt0)");
   r.finish();
