@@ -140,6 +140,16 @@ void read_source(TableReader r, SourceParams& s, int index, ErrorSink& errors) {
     s.max_attempts = static_cast<int>(r.integer("max_attempts", s.max_attempts, 1, 2'000'000'000));
     if (s.z_max < s.z_min)
       errors.add(r.where(), r.path() + ".z_max", "must not be below z_min (expected z_min <= z_max)");
+    // RSA jams near a volume fraction of 0.38 (Widom/Feder); refuse what cannot be placed.
+    const double rr = s.radius.distribution == RadiusDistribution::Fixed ? s.radius.value : 0.5 * (s.radius.min + s.radius.max);
+    const double box = M_PI * std::pow(s.cylinder_radius + rr, 2) * (s.z_max - s.z_min + 2.0 * rr);
+    const double fraction = s.count * 4.0 / 3.0 * M_PI * rr * rr * rr / box;
+    if (fraction > 0.36) {
+      std::ostringstream m;
+      m << "requests a volume fraction of " << fraction
+        << " in its cylinder (expected below RSA's jamming limit, ~0.36 here: fewer particles or a larger cylinder)";
+      errors.add(r.where(), r.path() + ".count", m.str());
+    }
   } else {
     s.position = r.vec3("position", s.position);
     s.direction = r.vec3("direction", s.direction);

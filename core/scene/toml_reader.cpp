@@ -354,7 +354,8 @@ void TableReader::finish() {
       for (const auto& cand : known_) msg += " " + cand;
       msg += ")";
     }
-    errors_->add(k.source(), full(key), msg);
+    // A key added by --set has no position of its own; its value knows where it came from.
+    errors_->add(k.source().begin.line > 0 ? k.source() : node.source(), full(key), msg);
   }
 }
 

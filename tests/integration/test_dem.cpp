@@ -293,7 +293,7 @@ TEST(Rsa, PlacesTheCountWithoutOverlapReproducibly) {
 
 TEST(Rsa, ImpossibleCountIsABadInputNamingTheKey) {
   const ds::Scene scene = ds::parse_scene(
-      "[[sources]]\ncount = 5000\ncylinder_radius = 0.2\nz_min = 0.1\nz_max = 0.5\nmax_attempts = 20000\n", "dense.toml");
+      "[[sources]]\ncount = 200\ncylinder_radius = 0.3\nz_min = 0.1\nz_max = 1.0\nmax_attempts = 210\n", "dense.toml");
   try {
     ds::Simulation sim(scene, 1);
     FAIL() << "expected an InputError";

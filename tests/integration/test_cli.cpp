@@ -1,0 +1,139 @@
+// The depostress executable: exit codes, no output on bad input, the stress CSV interface,
+// and a short end-to-end run.
+#include "io/hdf5_file.h"
+#include "substrate/superposition.h"
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace ds = depostress;
+namespace fs = std::filesystem;
+
+namespace {
+
+int run(const std::string& args, std::string* output = nullptr) {
+  // ctest runs the cases of this suite in parallel processes: one log file per process and call.
+  static int calls = 0;
+  const fs::path log = fs::temp_directory_path() /
+                       ("depostress_cli_" + std::to_string(::getpid()) + "_" + std::to_string(calls++) + ".log");
+  const std::string cmd = std::string(DEPOSTRESS_EXE) + " " + args + " > " + log.string() + " 2>&1";
+  const int status = std::system(cmd.c_str());
+  if (output) {
+    std::ifstream in(log);
+    std::stringstream s;
+    s << in.rdbuf();
+    *output = s.str();
+  }
+  fs::remove(log);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+fs::path write(const std::string& name, const std::string& text) {
+  const fs::path p = fs::temp_directory_path() / (std::to_string(::getpid()) + "_" + name);
+  std::ofstream(p) << text;
+  return p;
+}
+
+}  // namespace
+
+TEST(Cli, BadScenesExitWithTwoAndCreateNothing) {
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {"[[sources]]\ncount = 10\n[integrator]\nphii = 0.5\n", "integrator.phii"},
+      {"[[sources]]\ncount = 0\n", "sources[0].count"},
+      {"[[sources]]\ncount = 10\n[substrate]\npoisson = 0.7\n", "substrate.poisson"},
+      {"[[sources]]\ncount = 10\n[integrator\n", "(syntax)"},
+      {"[[sources]]\ncount = 100000\ncylinder_radius = 0.1\nz_min = 0.1\nz_max = 0.2\n", "sources[0].count"},
+  };
+  for (const auto& [text, key] : cases) {
+    const fs::path scene = write("depostress_bad.toml", text);
+    const fs::path out = fs::temp_directory_path() / ("depostress_bad_out_" + std::to_string(::getpid()));
+    fs::remove_all(out);
+    std::string msg;
+    EXPECT_EQ(run("validate " + scene.string(), &msg), 2) << msg;
+    EXPECT_NE(msg.find(key), std::string::npos) << msg;
+    EXPECT_EQ(run("run " + scene.string() + " -q -o " + out.string(), &msg), 2) << msg;
+    EXPECT_NE(msg.find(key), std::string::npos) << msg;
+    EXPECT_FALSE(fs::exists(out)) << "output created for a bad scene: " << key;
+  }
+  std::string msg;
+  EXPECT_EQ(run("run " + write("depostress_ok.toml", "[[sources]]\ncount = 1\n").string() +
+                    " --set integrator.phi=3 -q -o /tmp/depostress_never",
+                &msg),
+            2);
+  EXPECT_NE(msg.find("error: --set:1: integrator.phi"), std::string::npos) << msg;
+  EXPECT_FALSE(fs::exists("/tmp/depostress_never"));
+}
+
+TEST(Cli, StressCsvMatchesTheLibrary) {
+  const fs::path loads = write("depostress_loads.csv", "x,y,fx,fy,fz\n0.0,0.0,0.5,0.0,10.0\n0.2,-0.1,0.0,-1.0,5.0\n");
+  const fs::path points = write("depostress_points.csv", "x,y,z\n0.0,0.0,0.1\n0.3,0.2,0.25\n");
+  const fs::path out = fs::temp_directory_path() / (std::to_string(::getpid()) + "_stress.csv");
+  ASSERT_EQ(run("stress --loads " + loads.string() + " --points " + points.string() + " --nu 0.25 -o " + out.string()), 0);
+  std::ifstream in(out);
+  std::string header, line;
+  std::getline(in, header);
+  EXPECT_EQ(header, "x,y,z,sxx,syy,szz,sxy,syz,szx,dev_norm,von_mises");
+  ds::ContactLoads l(2);
+  l[0].force = ds::Vec3(0.5, 0, 10);
+  l[1].position = ds::Vec2(0.2, -0.1), l[1].force = ds::Vec3(0, -1, 5);
+  const auto ref = ds::superpose_point_loads(l, {ds::Vec3(0, 0, 0.1), ds::Vec3(0.3, 0.2, 0.25)}, 0.25);
+  for (const auto& s : ref) {
+    ASSERT_TRUE(std::getline(in, line));
+    std::vector<double> v;
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) v.push_back(std::stod(cell));
+    ASSERT_EQ(v.size(), 11u);
+    EXPECT_NEAR(v[3], s.xx, 1e-12 * std::abs(s.xx));
+    EXPECT_NEAR(v[5], s.zz, 1e-12 * std::abs(s.zz));
+    EXPECT_NEAR(v[8], s.zx, 1e-12 * std::abs(s.zx) + 1e-14);
+    EXPECT_NEAR(v[9], ds::deviatoric_norm(s), 1e-12 * ds::deviatoric_norm(s));
+  }
+  // Bad CSV: named file, line and column; exit 2; no output file.
+  fs::remove(out);
+  std::string msg;
+  const fs::path bad = write("depostress_badloads.csv", "x,y,fx,fy,fz\n0,0,0,0,abc\n");
+  EXPECT_EQ(run("stress --loads " + bad.string() + " --points " + points.string() + " -o " + out.string(), &msg), 2);
+  EXPECT_NE(msg.find(bad.string() + ":2: fz"), std::string::npos) << msg;
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_EQ(run("stress --loads " + loads.string() + " --points " + points.string() + " --kernel magic -o " + out.string()), 2);
+}
+
+TEST(Cli, ShortRunWritesFramesLoadsAndStress) {
+  const fs::path scene = write("depostress_short.toml",
+                               "[[sources]]\ncount = 50\ncylinder_radius = 0.2\nz_min = 0.06\nz_max = 0.6\n"
+                               "[simulation]\nduration = 0.4\n[output]\nframe_interval = 0.1\n"
+                               "[[output.planes]]\nname = \"top\"\ndepth = 0.05\nnx = 8\nny = 8\n"
+                               "[output.volume]\nenabled = true\nnx = 4\nny = 4\nnz = 2\n");
+  const fs::path out = fs::temp_directory_path() / ("depostress_short_out_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  std::string msg;
+  ASSERT_EQ(run("run " + scene.string() + " -q -o " + out.string(), &msg), 0) << msg;
+  EXPECT_TRUE(fs::exists(out / "run.xdmf"));
+  ds::h5::Handle f = ds::h5::open_file((out / "run.h5").string());
+  for (const char* frame : {"frames/000000", "frames/000004"}) EXPECT_TRUE(ds::h5::exists(f.id(), frame)) << frame;
+  EXPECT_FALSE(ds::h5::exists(f.id(), "frames/000005"));
+  const auto force = ds::h5::read_doubles(f.id(), "frames/000004/contact_loads/force");
+  ASSERT_FALSE(force.empty());
+  for (std::size_t k = 2; k < force.size(); k += 3) EXPECT_GT(force[k], 0.0);  // presses into the substrate
+  EXPECT_EQ(ds::h5::read_doubles(f.id(), "frames/000004/stress/top/dev_norm").size(), 64u);
+  const auto vm = ds::h5::read_doubles(f.id(), "timeseries/volume_metric");
+  ASSERT_EQ(vm.size(), 5u);
+  EXPECT_EQ(vm[0], 0.0);
+  EXPECT_GT(vm[4], 0.0);
+  EXPECT_NE(msg.find("peak |s'| top"), std::string::npos) << msg;
+}
+
+TEST(Cli, VersionAndHelp) {
+  std::string msg;
+  EXPECT_EQ(run("--version", &msg), 0);
+  EXPECT_NE(msg.find("depostress"), std::string::npos);
+  EXPECT_EQ(run("run --help", &msg), 0);
+  EXPECT_NE(msg.find("--set"), std::string::npos);
+}
