@@ -144,7 +144,7 @@ void read_source(TableReader r, SourceParams& s, int index, ErrorSink& errors) {
     const double rr = s.radius.distribution == RadiusDistribution::Fixed ? s.radius.value : 0.5 * (s.radius.min + s.radius.max);
     const double box = M_PI * std::pow(s.cylinder_radius + rr, 2) * (s.z_max - s.z_min + 2.0 * rr);
     const double fraction = s.count * 4.0 / 3.0 * M_PI * rr * rr * rr / box;
-    if (fraction > 0.36) {
+    if (s.count >= 20 && fraction > 0.36) {  // a statistical limit: meaningless for a handful
       std::ostringstream m;
       m << "requests a volume fraction of " << fraction
         << " in its cylinder (expected below RSA's jamming limit, ~0.36 here: fewer particles or a larger cylinder)";
