@@ -56,7 +56,8 @@ int cmd_run(const std::string& scene_path, const std::vector<std::string>& sets,
             << s.n_substrate_contacts << " touching the substrate at the end)\n"
             << "  steps          : " << s.steps << " accepted, " << s.restarts << " restarts, " << s.evaluations
             << " force evaluations (" << std::setprecision(3)
-            << (s.steps ? double(s.evaluations) / double(s.steps) : 0.0) << " per step)\n";
+            << (s.steps ? double(s.evaluations) / double(s.steps) : 0.0) << " per step), " << s.neighbor_builds
+            << " neighbour rebuilds\n";
   for (const auto& [name, peak] : s.peak_dev_norm)
     std::cout << "  peak |s'| " << std::left << std::setw(8) << name << std::right << ": " << std::setprecision(4)
               << peak << " Pa (over all frames)\n";

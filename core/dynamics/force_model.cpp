@@ -1,5 +1,7 @@
 #include "dynamics/force_model.h"
 
+#include "common/parallel.h"
+
 #include "contact/thermal_softening.h"
 
 #include <algorithm>
@@ -21,7 +23,7 @@ void pair_contacts(const Normal& normal, const Damping& damping, const Friction&
   constexpr bool kTangential = Friction::active || Bond::active;
   const int n = static_cast<int>(p.size());
   int contacts = 0;
-#pragma omp parallel for schedule(static) reduction(+ : contacts)
+#pragma omp parallel for schedule(static) reduction(+ : contacts) if(n >= parallel_threshold())
   for (int i = 0; i < n; ++i) {
     const Vec3 xi = s.x[i];
     const double ri = p.radius[i];
@@ -79,7 +81,7 @@ void wall_contacts(const Normal& normal, const Damping& damping, const Friction&
   const auto& cand = nl.wall_candidates();
   const int n = static_cast<int>(cand.size());
   int contacts = 0;
-#pragma omp parallel for schedule(static) reduction(+ : contacts)
+#pragma omp parallel for schedule(static) reduction(+ : contacts) if(n >= parallel_threshold())
   for (int m = 0; m < n; ++m) {
     const int i = cand[m];
     const double r = p.radius[i];
@@ -121,7 +123,7 @@ void wall_contacts(const Normal& normal, const Damping& damping, const Friction&
 void near_field_pairs(const NearFieldLaw& law, NearFieldScaling scaling, const ParticleSet& p, const StateRef& s,
                       const NeighborList& nl, ForceBuffers& out) {
   const int n = static_cast<int>(p.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if(n >= parallel_threshold())
   for (int i = 0; i < n; ++i) {
     for (int k = nl.row_begin(i); k < nl.row_end(i); ++k) {
       const int j = nl.col(k);
@@ -192,12 +194,12 @@ void ForceModel::evaluate(const ParticleSet& p, const StateRef& s, const Neighbo
   const int n = static_cast<int>(p.size());
 
   // Body forces: one tight loop per enabled term.
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if(n >= parallel_threshold())
   for (int i = 0; i < n; ++i) out.force[i].setZero();
   for (const BodyTerm& term : body_terms_) {
     std::visit(
         [&](const auto& law) {
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if(n >= parallel_threshold())
           for (int i = 0; i < n; ++i)
             out.force[i] += law(BodyInput{s.x[i], s.v[i], p.mass[i], p.radius[i], p.charge[i], p.magnetic_gamma[i]});
         },
@@ -210,7 +212,7 @@ void ForceModel::evaluate(const ParticleSet& p, const StateRef& s, const Neighbo
   if (near_field_) near_field_pairs(*near_field_, near_field_scaling_, p, s, nl, out);
 
   // Gather: row contributions minus transposed ones, in a fixed order.
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if(n >= parallel_threshold())
   for (int i = 0; i < n; ++i) {
     Vec3 f = out.force[i];
     for (int k = nl.row_begin(i); k < nl.row_end(i); ++k) f += out.pair_force[k];
@@ -220,7 +222,7 @@ void ForceModel::evaluate(const ParticleSet& p, const StateRef& s, const Neighbo
   if (rotation_) {
     const bool pair_tangential =
         !std::holds_alternative<NoFriction>(friction_) || !std::holds_alternative<NoBonding>(bonding_);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if(n >= parallel_threshold())
     for (int i = 0; i < n; ++i) {
       Vec3 mo = Vec3::Zero();
       if (pair_tangential) {

@@ -1,5 +1,7 @@
 #include "dynamics/phi_integrator.h"
 
+#include "common/parallel.h"
+
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -42,7 +44,7 @@ StepResult PhiIntegrator::step(ParticleSet& p, double t, double dt, double dt_ca
         fk = &buf.force;
         mk = &buf.moment;
       }
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if(n >= parallel_threshold())
       for (int i = 0; i < n; ++i) {
         const Vec3 v_new = v0_[i] + (h * p.inv_mass[i]) * (phi * (*fk)[i] + (1.0 - phi) * f0_[i]);   // (26)
         const Vec3 x_new = x0_[i] + h * (phi * v_new + (1.0 - phi) * v0_[i]);                      // (27)
@@ -53,7 +55,7 @@ StepResult PhiIntegrator::step(ParticleSet& p, double t, double dt, double dt_ca
         vk_[i] = v_new;
       }
       if (rotation_) {
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if(n >= parallel_threshold())
         for (int i = 0; i < n; ++i)
           wk_[i] = w0_[i] + (h * p.inv_inertia[i]) * (phi * (*mk)[i] + (1.0 - phi) * m0_[i]);
       }

@@ -54,33 +54,36 @@ void NeighborList::build(const std::vector<Vec3>& x, const std::vector<double>& 
   }
   for (std::size_t c = 0; c < n_cells; ++c) cell_start_[c + 1] += cell_start_[c];
   cell_items_.resize(n);
+  cell_pos_.resize(n);
+  cell_rad_.resize(n);
   {
     std::vector<int> fill(cell_start_.begin(), cell_start_.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) cell_items_[fill[cell_of_[i]]++] = static_cast<int>(i);
+    for (std::size_t i = 0; i < n; ++i) {
+      const int m = fill[cell_of_[i]]++;
+      cell_items_[m] = static_cast<int>(i);
+      cell_pos_[m] = x[i];  // contiguous copies: the distance checks stream through memory
+      cell_rad_[m] = radius[i];
+    }
   }
 
   for (std::size_t i = 0; i < n; ++i) {
     const int cx = cell_coord(x[i], 0, nx), cy = cell_coord(x[i], 1, ny), cz = cell_coord(x[i], 2, nz);
     const std::size_t row_first = col_.size();
-    for (int dz = -1; dz <= 1; ++dz) {
-      const int z = cz + dz;
-      if (z < 0 || z >= nz) continue;
-      for (int dy = -1; dy <= 1; ++dy) {
-        const int y = cy + dy;
-        if (y < 0 || y >= ny) continue;
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int xx = cx + dx;
-          if (xx < 0 || xx >= nx) continue;
-          const int c = (z * ny + y) * nx + xx;
-          for (int m = cell_start_[c]; m < cell_start_[c + 1]; ++m) {
-            const int j = cell_items_[m];
-            if (j <= static_cast<int>(i)) continue;
-            const double reach = std::max(radius[i] + radius[j], extra_cutoff) + skin;
-            if ((x[j] - x[i]).squaredNorm() < reach * reach) col_.push_back(j);
-          }
+    const Vec3 xi = x[i];
+    const double ri = radius[i];
+    for (int z = std::max(cz - 1, 0); z <= std::min(cz + 1, nz - 1); ++z)
+      for (int y = std::max(cy - 1, 0); y <= std::min(cy + 1, ny - 1); ++y) {
+        // The three cells along x are adjacent in memory: one contiguous range.
+        const int row = (z * ny + y) * nx;
+        const int first = cell_start_[row + std::max(cx - 1, 0)];
+        const int last = cell_start_[row + std::min(cx + 1, nx - 1) + 1];
+        for (int m = first; m < last; ++m) {
+          const int j = cell_items_[m];
+          if (j <= static_cast<int>(i)) continue;
+          const double reach = std::max(ri + cell_rad_[m], extra_cutoff) + skin;
+          if ((cell_pos_[m] - xi).squaredNorm() < reach * reach) col_.push_back(j);
         }
       }
-    }
     // Sorted partners: a layout independent of the cell traversal, and friendlier to the cache.
     std::sort(col_.begin() + static_cast<long>(row_first), col_.end());
     row_start_[i + 1] = static_cast<int>(col_.size());

@@ -51,6 +51,8 @@ class NeighborList {
   std::int64_t n_builds_ = 0;
   // scratch reused across builds
   std::vector<int> cell_start_, cell_items_, cell_of_;
+  std::vector<Vec3> cell_pos_;
+  std::vector<double> cell_rad_;
 };
 
 }  // namespace depostress

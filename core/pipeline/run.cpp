@@ -114,6 +114,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
     summary.dem_seconds += elapsed - obs.stress_seconds - obs.output_seconds;
     writer.write_timeseries(r, obs.steps, obs.frames);
     summary.steps += sim.steps(), summary.evaluations += sim.evaluations(), summary.restarts += sim.restarts();
+    summary.neighbor_builds += sim.neighbors().n_builds();
 
     std::vector<double> metric;
     frame_times.clear();

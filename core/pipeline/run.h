@@ -24,7 +24,7 @@ struct RunSummary {
   std::vector<std::pair<std::string, double>> peak_dev_norm;  // per set, over all frames [Pa]
   double peak_volume_metric = 0.0;
   double wall_seconds = 0.0, dem_seconds = 0.0, stress_seconds = 0.0, output_seconds = 0.0;
-  long long steps = 0, evaluations = 0, restarts = 0;
+  long long steps = 0, evaluations = 0, restarts = 0, neighbor_builds = 0;
   double final_time = 0.0;
 };
 

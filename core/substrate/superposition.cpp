@@ -1,5 +1,7 @@
 #include "substrate/superposition.h"
 
+#include "common/parallel.h"
+
 #include "substrate/point_kernels.h"
 
 namespace depostress {
@@ -12,7 +14,7 @@ std::vector<Stress> superpose_point_loads(const ContactLoads& loads, const std::
   for (std::size_t k = 0; k < n_loads; ++k) lx[k] = loads[k].position.x(), ly[k] = loads[k].position.y(), lf[k] = loads[k].force;
   std::vector<Stress> out(points.size());
   const long n_points = static_cast<long>(points.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if(n_points * static_cast<long>(n_loads) >= 50 * parallel_threshold())
   for (long p = 0; p < n_points; ++p) {
     const Vec3& q = points[p];
     Stress s;

@@ -1,5 +1,6 @@
 // DEM engine against closed forms and conservation laws (issue 3, tests 1-8, 11, 12).
 #include "contact/normal_laws.h"
+#include "common/parallel.h"
 #include "dynamics/simulation.h"
 #include "test_util.h"
 
@@ -306,6 +307,8 @@ TEST(DemDeterminism, OneAndTwoThreadsGiveBitIdenticalResults) {
   const ds::Scene scene = ds::parse_scene(
       "[[sources]]\ncount = 300\ncylinder_radius = 0.3\nz_min = 0.1\nz_max = 1.5\n[contact.bonding]\nenabled = true\n",
       "threads.toml");
+  const long saved = ds::parallel_threshold();
+  ds::parallel_threshold() = 0;  // fork threads even for this small scene
   auto run = [&](int threads) {
     omp_set_num_threads(threads);
     ds::Simulation sim(scene, 11);
@@ -315,6 +318,7 @@ TEST(DemDeterminism, OneAndTwoThreadsGiveBitIdenticalResults) {
   const auto one = run(1);
   const auto two = run(2);
   omp_set_num_threads(omp_get_num_procs());
+  ds::parallel_threshold() = saved;
   EXPECT_EQ(one.first, two.first);
   EXPECT_EQ(one.second, two.second);
 }
