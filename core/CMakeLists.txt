@@ -13,6 +13,7 @@ add_library(depostress_core
   substrate/stress_tensor.cpp
   substrate/superposition.cpp
   substrate/volume_metric.cpp
+  substrate/fft_plane.cpp
   io/hdf5_file.cpp
   io/csv.cpp
   io/run_writer.cpp

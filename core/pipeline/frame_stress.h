@@ -3,7 +3,10 @@
 
 #include "common/contact_load.h"
 #include "pipeline/evaluation_sets.h"
+#include "substrate/fft_plane.h"
 #include "substrate/superposition.h"
+
+#include <memory>
 
 #include <optional>
 #include <vector>
@@ -19,6 +22,28 @@ struct SetStress {
 struct FrameStress {
   std::vector<SetStress> sets;   // parallel to the evaluation sets
   double volume_metric = 0.0;    // [Pa] (24); 0 when no volume box is declared
+};
+
+enum class PlaneMethod { Auto, Direct, Fft };
+
+// Evaluates the declared sets frame after frame; planes may use the FFT path, whose plans and
+// kernel transforms are made on first use and reused for every later frame.
+class StressEvaluator {
+ public:
+  StressEvaluator(std::vector<EvaluationSet> sets, std::optional<BoxZone> volume, double nu, PlaneMethod method,
+                  double fft_correction_radius);
+  ~StressEvaluator();
+  FrameStress evaluate(const ContactLoads& loads);
+  // Which path a plane of `n_points` takes for `n_loads` loads under Auto.
+  static bool auto_uses_fft(std::size_t n_loads, std::size_t n_points);
+
+ private:
+  std::vector<EvaluationSet> sets_;
+  std::optional<BoxZone> volume_;
+  double nu_;
+  PlaneMethod method_;
+  double correction_radius_;
+  std::vector<std::unique_ptr<FftPlane>> fft_;  // per set, created lazily
 };
 
 FrameStress evaluate_frame_stress(const ContactLoads& loads, const std::vector<EvaluationSet>& sets,

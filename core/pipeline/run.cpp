@@ -25,9 +25,9 @@ class RealizationObserver : public SimulationObserver {
   RealizationObserver(const Scene& scene, int realization, RunWriter& writer, const std::vector<EvaluationSet>& sets,
                       bool stress, Progress& progress, const Simulation*& sim)
       : scene_(scene), realization_(realization), writer_(writer), sets_(sets), stress_(stress),
-        progress_(progress), sim_(sim) {
-    if (scene.output.volume.enabled) volume_ = volume_zone(scene.output.volume);
-  }
+        progress_(progress), sim_(sim),
+        evaluator_(sets, scene.output.volume.enabled ? std::optional<BoxZone>(volume_zone(scene.output.volume)) : std::nullopt,
+                   scene.substrate.poisson, plane_method(scene.output.plane_method), scene.output.fft_correction_radius) {}
 
   void on_step(const StepRecord& r) override {
     steps.push_back({r.time, r.dt, r.iterations, r.restarts, r.kinetic_energy, r.substrate_force, r.n_wall_contacts,
@@ -40,7 +40,7 @@ class RealizationObserver : public SimulationObserver {
     std::optional<FrameStress> fs;
     if (stress_) {
       const auto t0 = Clock::now();
-      fs = evaluate_frame_stress(loads, sets_, volume_, scene_.substrate.poisson);
+      fs = evaluator_.evaluate(loads);
       stress_seconds += seconds_since(t0);
       row.volume_metric = fs->volume_metric;
       std::vector<std::vector<double>> dev;
@@ -66,7 +66,11 @@ class RealizationObserver : public SimulationObserver {
   bool stress_;
   Progress& progress_;
   const Simulation*& sim_;
-  std::optional<BoxZone> volume_;
+  StressEvaluator evaluator_;
+
+  static PlaneMethod plane_method(const std::string& m) {
+    return m == "fft" ? PlaneMethod::Fft : m == "direct" ? PlaneMethod::Direct : PlaneMethod::Auto;
+  }
 };
 
 }  // namespace

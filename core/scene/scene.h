@@ -185,6 +185,8 @@ struct OutputParams {
   double frame_interval = 0.02;  // [s]
   bool particles = true;         // write particle state per frame
   KernelKind kernel = KernelKind::Point;
+  std::string plane_method = "auto";     // auto | direct | fft
+  double fft_correction_radius = 6.0;    // [grid spacings] exact near field within this rho
   std::vector<PlaneSet> planes;
   std::vector<LineSet> lines;
   std::vector<ProbeSet> probes;

@@ -280,6 +280,8 @@ void read_output(TableReader r, OutputParams& o, ErrorSink& errors) {
   o.particles = r.boolean("particles", o.particles);
   r.choice("kernel", "point", {"point"});
   o.kernel = KernelKind::Point;
+  o.plane_method = r.choice("plane_method", o.plane_method, {"auto", "direct", "fft"});
+  o.fft_correction_radius = r.number("fft_correction_radius", o.fft_correction_radius, Range::closed(0.0, 100.0));
   std::set<std::string> names;
   auto unique_name = [&](TableReader& t, const std::string& fallback) {
     std::string name = t.text("name", fallback);

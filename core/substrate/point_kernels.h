@@ -65,11 +65,42 @@ inline Stress cerruti_y(double fy, double x, double y, double z, double nu) {
   return {t.yy, t.xx, t.zz, t.xy, t.zx, t.yz};
 }
 
-// Full point load (Fx, Fy, Fz) at the origin evaluated at (x, y, z).
+// Full point load (Fx, Fy, Fz) at the origin evaluated at (x, y, z): the three solutions above
+// fused so that rho, 1/rho^k and 1/(rho + z)^k are computed once (one sqrt, two divisions).
+// tests/unit/test_point_kernels.cpp checks it against the sum of the separate kernels.
 inline Stress point_load(const Vec3& f, double x, double y, double z, double nu) {
-  Stress s = boussinesq(f.z(), x, y, z, nu);
-  s += cerruti_x(f.x(), x, y, z, nu);
-  s += cerruti_y(f.y(), x, y, z, nu);
+  const double rho2 = x * x + y * y + z * z;
+  const double rho = std::sqrt(rho2);
+  const double i_rho = 1.0 / rho, i_rho2 = i_rho * i_rho, i_rho3 = i_rho2 * i_rho;
+  const double p5 = 3.0 * i_rho3 * i_rho2;  // 3/rho^5
+  const double i_s = 1.0 / (rho + z), i_s2 = i_s * i_s;
+  const double b = i_rho * i_s2;                     // 1/(rho (rho+z)^2)
+  const double cd = i_rho3 * i_s2 + 2.0 * i_rho2 * i_s2 * i_s;  // 1/(rho^3 (rho+z)^2) + 2/(rho^2 (rho+z)^3)
+  const double c = 1.0 / (2.0 * std::numbers::pi);
+  const double a = 1.0 - 2.0 * nu;
+  Stress s;
+  // Boussinesq (Fz).
+  {
+    const double fz = c * f.z();
+    const double s_tt = -fz * a * (i_rho * i_s - z * i_rho3);
+    const double d = fz * (a * (2.0 * rho + z) * i_rho3 * i_s2 - p5 * z);
+    const double shear = -fz * p5 * z * z;
+    s.xx = s_tt + d * x * x, s.yy = s_tt + d * y * y, s.xy = d * x * y;
+    s.zz = shear * z, s.zx = shear * x, s.yz = shear * y;
+  }
+  // Cerruti for a load along u, with v the other surface axis: returns (uu, vv, uv, vz, zu, zz).
+  auto cerruti = [&](double fu, double u, double v, double& uu, double& vv, double& uv, double& vz, double& zu,
+                     double& zz) {
+    const double k = c * fu;
+    uu += k * (-p5 * u * u * u + a * (u * i_rho3 - 3.0 * u * b + u * u * u * cd));
+    vv += k * (-p5 * u * v * v + a * (u * i_rho3 - u * b + u * v * v * cd));
+    uv += k * (-p5 * u * u * v + a * (-v * b + u * u * v * cd));
+    vz += -k * p5 * u * v * z;
+    zu += -k * p5 * u * u * z;
+    zz += -k * p5 * u * z * z;
+  };
+  cerruti(f.x(), x, y, s.xx, s.yy, s.xy, s.yz, s.zx, s.zz);
+  cerruti(f.y(), y, x, s.yy, s.xx, s.xy, s.zx, s.yz, s.zz);
   return s;
 }
 

@@ -19,6 +19,8 @@ struct Stress {
   }
   Stress operator*(double s) const { return {xx * s, yy * s, zz * s, xy * s, yz * s, zx * s}; }
   double trace() const { return xx + yy + zz; }
+  // Component c in storage order (xx, yy, zz, xy, yz, zx).
+  double* data() { return &xx; }
   Mat3 matrix() const {
     Mat3 m;
     m << xx, xy, zx, xy, yy, yz, zx, yz, zz;
@@ -26,6 +28,8 @@ struct Stress {
   }
   static Stress from_matrix(const Mat3& m) { return {m(0, 0), m(1, 1), m(2, 2), m(0, 1), m(1, 2), m(2, 0)}; }
 };
+
+static_assert(sizeof(Stress) == 6 * sizeof(double), "Stress must be six packed doubles");
 
 inline Stress deviator(const Stress& s) {
   const double p = s.trace() / 3.0;

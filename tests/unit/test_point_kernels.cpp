@@ -205,3 +205,15 @@ TEST(Superposition, SumsShiftedKernels) {
     EXPECT_NEAR(s[p].zx, ref.zx, 1e-12 * std::abs(ref.zx) + 1e-15);
   }
 }
+
+TEST(PointKernels, FusedPointLoadEqualsTheSumOfTheSeparateKernels) {
+  for (const auto& q : {ds::Vec3(0.3, -0.2, 0.1), ds::Vec3(0.0, 0.0, 0.4), ds::Vec3(-1.2, 0.7, 0.05), ds::Vec3(0.02, 0.5, 2.0)}) {
+    const ds::Vec3 f(0.7, -1.3, 9.0);
+    ds::Stress ref = ds::boussinesq(f.z(), q.x(), q.y(), q.z(), kNu);
+    ref += ds::cerruti_x(f.x(), q.x(), q.y(), q.z(), kNu);
+    ref += ds::cerruti_y(f.y(), q.x(), q.y(), q.z(), kNu);
+    ds::Stress s = ds::point_load(f, q.x(), q.y(), q.z(), kNu);
+    const double scale = ref.matrix().norm();
+    for (int c = 0; c < 6; ++c) EXPECT_NEAR(s.data()[c], ref.data()[c], 1e-13 * scale) << c;
+  }
+}

@@ -1,0 +1,228 @@
+#include "substrate/fft_plane.h"
+
+#include "substrate/point_kernels.h"
+
+#include <fftw3.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <complex>
+#include <stdexcept>
+
+namespace depostress {
+
+void cubic_lagrange_weights(double t, double w[4]) {
+  // Nodes at -1, 0, 1, 2.
+  w[0] = -t * (t - 1.0) * (t - 2.0) / 6.0;
+  w[1] = (t + 1.0) * (t - 1.0) * (t - 2.0) / 2.0;
+  w[2] = -(t + 1.0) * t * (t - 2.0) / 2.0;
+  w[3] = (t + 1.0) * t * (t - 1.0) / 6.0;
+}
+
+namespace {
+
+constexpr int kComponents = 6;  // xx, yy, zz, xy, yz, zx
+constexpr int kForces = 3;      // fx, fy, fz
+constexpr int kPairs = kComponents * kForces;
+
+// Smallest n' >= n with only the factors 2, 3, 5, 7 (fast FFTW sizes).
+int fast_size(int n) {
+  for (int m = std::max(n, 1);; ++m) {
+    int r = m;
+    for (int f : {2, 3, 5, 7})
+      while (r % f == 0) r /= f;
+    if (r == 1) return m;
+  }
+}
+
+std::array<double, kPairs> kernel_samples(double x, double y, double z, double nu) {
+  std::array<double, kPairs> out{};
+  for (int f = 0; f < kForces; ++f) {
+    Vec3 unit = Vec3::Zero();
+    unit[f] = 1.0;
+    const Stress s = point_load(unit, x, y, z, nu);
+    const double c[kComponents] = {s.xx, s.yy, s.zz, s.xy, s.yz, s.zx};
+    for (int k = 0; k < kComponents; ++k) out[k * kForces + f] = c[k];
+  }
+  return out;
+}
+
+}  // namespace
+
+struct FftPlane::Impl {
+  int px = 0, py = 0, pxc = 0;
+  double nu = 0.3;
+  double* real = nullptr;
+  fftw_complex* spec = nullptr;
+  fftw_plan forward = nullptr, inverse = nullptr;
+  std::vector<std::complex<double>> kernel_hat[kPairs];
+  std::vector<std::complex<double>> load_hat[kForces];
+  std::vector<double> load_grid[kForces];
+  // Near-field table of kernel samples at node offsets |di|, |dj| <= r_table.
+  int r_table = 0;
+  double r_correct = 0.0;  // [m] correction radius in rho
+  std::vector<double> table;
+
+  const double* sample(int di, int dj) const {
+    return &table[(static_cast<std::size_t>(dj + r_table) * (2 * r_table + 1) + (di + r_table)) * kPairs];
+  }
+};
+
+FftPlane::FftPlane(const PlaneGrid& g, double nu, double correction_radius) : impl_(std::make_unique<Impl>()), grid_(g) {
+  if (!(g.depth > 0.0)) throw std::invalid_argument("FftPlane: depth must be > 0");
+  Impl& m = *impl_;
+  m.nu = nu;
+  m.px = fast_size(2 * g.nx - 1);
+  m.py = fast_size(2 * g.ny - 1);
+  m.pxc = m.px / 2 + 1;
+  const std::size_t n_real = static_cast<std::size_t>(m.px) * m.py;
+  const std::size_t n_spec = static_cast<std::size_t>(m.pxc) * m.py;
+  m.real = fftw_alloc_real(n_real);
+  m.spec = fftw_alloc_complex(n_spec);
+  // Row-major (y rows, x fastest). FFTW_ESTIMATE: quick to plan and deterministic.
+  m.forward = fftw_plan_dft_r2c_2d(m.py, m.px, m.real, m.spec, FFTW_ESTIMATE);
+  m.inverse = fftw_plan_dft_c2r_2d(m.py, m.px, m.spec, m.real, FFTW_ESTIMATE);
+
+  // Kernel transforms: samples at every node offset of the linear convolution.
+  std::vector<std::array<double, kPairs>> samples(n_real);
+  for (int dj = -(g.ny - 1); dj <= g.ny - 1; ++dj)
+    for (int di = -(g.nx - 1); di <= g.nx - 1; ++di) {
+      const int i = (di + m.px) % m.px, j = (dj + m.py) % m.py;
+      samples[static_cast<std::size_t>(j) * m.px + i] = kernel_samples(di * g.hx, dj * g.hy, g.depth, nu);
+    }
+  for (int k = 0; k < kPairs; ++k) {
+    for (std::size_t q = 0; q < n_real; ++q) m.real[q] = samples[q][k];
+    fftw_execute(m.forward);
+    m.kernel_hat[k].assign(reinterpret_cast<std::complex<double>*>(m.spec),
+                           reinterpret_cast<std::complex<double>*>(m.spec) + n_spec);
+  }
+  for (int f = 0; f < kForces; ++f) m.load_grid[f].assign(n_real, 0.0), m.load_hat[f].resize(n_spec);
+
+  const double h = std::max(g.hx, g.hy);
+  m.r_correct = correction_radius * h;
+  m.r_table = static_cast<int>(std::ceil(m.r_correct / std::min(g.hx, g.hy))) + 3;
+  m.table.resize(static_cast<std::size_t>(2 * m.r_table + 1) * (2 * m.r_table + 1) * kPairs);
+  for (int dj = -m.r_table; dj <= m.r_table; ++dj)
+    for (int di = -m.r_table; di <= m.r_table; ++di) {
+      const auto s = kernel_samples(di * g.hx, dj * g.hy, g.depth, nu);
+      std::copy(s.begin(), s.end(), const_cast<double*>(m.sample(di, dj)));
+    }
+}
+
+FftPlane::~FftPlane() {
+  if (!impl_) return;
+  fftw_destroy_plan(impl_->forward);
+  fftw_destroy_plan(impl_->inverse);
+  fftw_free(impl_->real);
+  fftw_free(impl_->spec);
+}
+
+std::size_t FftPlane::memory_bytes() const {
+  const Impl& m = *impl_;
+  const std::size_t n_spec = static_cast<std::size_t>(m.pxc) * m.py, n_real = static_cast<std::size_t>(m.px) * m.py;
+  return (kPairs + kForces) * n_spec * 16 + (kForces + 1) * n_real * 8 + n_spec * 16 + m.table.size() * 8;
+}
+
+std::vector<Stress> FftPlane::evaluate(const ContactLoads& loads) {
+  Impl& m = *impl_;
+  const PlaneGrid& g = grid_;
+  const std::size_t n_real = static_cast<std::size_t>(m.px) * m.py;
+  const std::size_t n_spec = static_cast<std::size_t>(m.pxc) * m.py;
+  std::vector<Stress> out(static_cast<std::size_t>(g.nx) * g.ny);
+
+  struct Spread {
+    const ContactLoad* load;
+    int ib, jb;  // node 0 of the stencil (nodes ib-1 .. ib+2)
+    double wx[4], wy[4];
+  };
+  std::vector<Spread> gridded;
+  std::vector<const ContactLoad*> direct;
+  for (auto& lg : m.load_grid) std::fill(lg.begin(), lg.end(), 0.0);
+  for (const ContactLoad& l : loads) {
+    const double u = (l.position.x() - g.x0) / g.hx, v = (l.position.y() - g.y0) / g.hy;
+    const double fu = std::floor(u), fv = std::floor(v);
+    const int ib = static_cast<int>(fu), jb = static_cast<int>(fv);
+    if (!(ib - 1 >= 0 && ib + 2 < g.nx && jb - 1 >= 0 && jb + 2 < g.ny)) {
+      direct.push_back(&l);
+      continue;
+    }
+    Spread s{&l, ib, jb, {}, {}};
+    cubic_lagrange_weights(u - fu, s.wx);
+    cubic_lagrange_weights(v - fv, s.wy);
+    for (int b = 0; b < 4; ++b)
+      for (int a = 0; a < 4; ++a) {
+        const std::size_t q = static_cast<std::size_t>(jb - 1 + b) * m.px + (ib - 1 + a);
+        const double w = s.wx[a] * s.wy[b];
+        for (int f = 0; f < kForces; ++f) m.load_grid[f][q] += w * l.force[f];
+      }
+    gridded.push_back(s);
+  }
+
+  if (!gridded.empty()) {
+    for (int f = 0; f < kForces; ++f) {
+      std::copy(m.load_grid[f].begin(), m.load_grid[f].end(), m.real);
+      fftw_execute(m.forward);
+      std::copy(reinterpret_cast<std::complex<double>*>(m.spec), reinterpret_cast<std::complex<double>*>(m.spec) + n_spec,
+                m.load_hat[f].begin());
+    }
+    const double scale = 1.0 / static_cast<double>(n_real);
+    auto* spec = reinterpret_cast<std::complex<double>*>(m.spec);
+    for (int c = 0; c < kComponents; ++c) {
+      const auto& k0 = m.kernel_hat[c * kForces + 0];
+      const auto& k1 = m.kernel_hat[c * kForces + 1];
+      const auto& k2 = m.kernel_hat[c * kForces + 2];
+      for (std::size_t q = 0; q < n_spec; ++q)
+        spec[q] = k0[q] * m.load_hat[0][q] + k1[q] * m.load_hat[1][q] + k2[q] * m.load_hat[2][q];
+      fftw_execute(m.inverse);
+      for (int j = 0; j < g.ny; ++j)
+        for (int i = 0; i < g.nx; ++i) {
+          double& dst = out[static_cast<std::size_t>(j) * g.nx + i].data()[c];
+          dst = m.real[static_cast<std::size_t>(j) * m.px + i] * scale;
+        }
+    }
+  }
+
+  // Near field: exact minus gridded wherever rho < r_correct.
+  const double r2_lim = m.r_correct * m.r_correct - g.depth * g.depth;
+  if (r2_lim > 0.0) {
+    const double r_lim = std::sqrt(r2_lim);
+    for (const Spread& s : gridded) {
+      const ContactLoad& l = *s.load;
+      double stencil_force[16][kForces];
+      for (int b = 0; b < 4; ++b)
+        for (int a = 0; a < 4; ++a)
+          for (int f = 0; f < kForces; ++f) stencil_force[b * 4 + a][f] = s.wx[a] * s.wy[b] * l.force[f];
+      const int i_lo = std::max(0, static_cast<int>(std::ceil((l.position.x() - r_lim - g.x0) / g.hx)));
+      const int i_hi = std::min(g.nx - 1, static_cast<int>(std::floor((l.position.x() + r_lim - g.x0) / g.hx)));
+      const int j_lo = std::max(0, static_cast<int>(std::ceil((l.position.y() - r_lim - g.y0) / g.hy)));
+      const int j_hi = std::min(g.ny - 1, static_cast<int>(std::floor((l.position.y() + r_lim - g.y0) / g.hy)));
+      for (int j = j_lo; j <= j_hi; ++j)
+        for (int i = i_lo; i <= i_hi; ++i) {
+          const double dx = g.x0 + i * g.hx - l.position.x(), dy = g.y0 + j * g.hy - l.position.y();
+          if (dx * dx + dy * dy >= r2_lim) continue;
+          double corr[kComponents] = {0, 0, 0, 0, 0, 0};
+          for (int b = 0; b < 4; ++b)
+            for (int a = 0; a < 4; ++a) {
+              const double* t = m.sample(i - (s.ib - 1 + a), j - (s.jb - 1 + b));
+              const double* fq = stencil_force[b * 4 + a];
+              for (int c = 0; c < kComponents; ++c)
+                corr[c] -= t[c * kForces] * fq[0] + t[c * kForces + 1] * fq[1] + t[c * kForces + 2] * fq[2];
+            }
+          const Stress exact = point_load(l.force, dx, dy, g.depth, m.nu);
+          const double e[kComponents] = {exact.xx, exact.yy, exact.zz, exact.xy, exact.yz, exact.zx};
+          double* dst = out[static_cast<std::size_t>(j) * g.nx + i].data();
+          for (int c = 0; c < kComponents; ++c) dst[c] += e[c] + corr[c];
+        }
+    }
+  }
+
+  for (const ContactLoad* l : direct)
+    for (int j = 0; j < g.ny; ++j)
+      for (int i = 0; i < g.nx; ++i)
+        out[static_cast<std::size_t>(j) * g.nx + i] +=
+            point_load(l->force, g.x0 + i * g.hx - l->position.x(), g.y0 + j * g.hy - l->position.y(), g.depth, m.nu);
+  return out;
+}
+
+}  // namespace depostress

@@ -1,0 +1,52 @@
+// Fast superposition (23) on a plane grid at fixed depth: zero-padded (linear, not periodic) FFT
+// convolution of gridded loads with the point kernels, plus an exact near-field correction.
+//
+//  1. Each load is spread onto the 4x4 grid nodes around it with tensor cubic-Lagrange weights:
+//     the gridded field is then the cubic interpolant of the exact field in the load position,
+//     exact for loads on nodes and O((h/rho)^4) away from them.
+//  2. The 18 kernel transforms (6 stress components x 3 force components) are computed once per
+//     plane; each frame costs 3 forward and 6 inverse FFTs (FFTW plans made once).
+//  3. Where the kernel varies on the grid scale (rho = sqrt(r^2 + depth^2) < correction_radius h)
+//     the gridded contribution is replaced by the exact one, from a small table of kernel samples.
+//  4. Loads whose stencil leaves the grid are added directly (exact).
+// Evaluation points are the plane's nodes: x0 + i hx, y0 + j hy, i < nx, j < ny (x fastest).
+#pragma once
+
+#include "common/contact_load.h"
+#include "substrate/stress_tensor.h"
+
+#include <memory>
+#include <vector>
+
+namespace depostress {
+
+struct PlaneGrid {
+  double x0 = 0, y0 = 0;   // [m] node (0, 0)
+  double hx = 1, hy = 1;   // [m] spacing
+  int nx = 1, ny = 1;
+  double depth = 1;        // [m] > 0
+};
+
+class FftPlane {
+ public:
+  // correction_radius in units of the larger spacing (6 keeps the far-field error near 1e-4 of
+  // the peak; see tests/unit/test_fft_plane.cpp).
+  FftPlane(const PlaneGrid& grid, double nu, double correction_radius = 6.0);
+  ~FftPlane();
+  FftPlane(const FftPlane&) = delete;
+  FftPlane& operator=(const FftPlane&) = delete;
+
+  std::vector<Stress> evaluate(const ContactLoads& loads);
+  const PlaneGrid& grid() const { return grid_; }
+  std::size_t memory_bytes() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  PlaneGrid grid_;
+};
+
+// Cubic Lagrange weights on nodes -1, 0, 1, 2 for a position t in [0, 1) past node 0.
+void cubic_lagrange_weights(double t, double w[4]);
+
+}  // namespace depostress

@@ -1,0 +1,100 @@
+// FFT plane superposition against the direct sum (issue 4).
+#include "substrate/fft_plane.h"
+#include "substrate/point_kernels.h"
+#include "substrate/superposition.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+namespace ds = depostress;
+
+namespace {
+
+std::vector<ds::Vec3> nodes(const ds::PlaneGrid& g) {
+  std::vector<ds::Vec3> p;
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i) p.emplace_back(g.x0 + i * g.hx, g.y0 + j * g.hy, g.depth);
+  return p;
+}
+
+// Largest component difference relative to the largest component of the reference.
+double relative_difference(const std::vector<ds::Stress>& a, const std::vector<ds::Stress>& b) {
+  double diff = 0.0, scale = 0.0;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    const double* x = const_cast<ds::Stress&>(a[k]).data();
+    const double* y = const_cast<ds::Stress&>(b[k]).data();
+    for (int c = 0; c < 6; ++c) diff = std::max(diff, std::abs(x[c] - y[c])), scale = std::max(scale, std::abs(y[c]));
+  }
+  return diff / scale;
+}
+
+ds::ContactLoads random_loads(int n, const ds::PlaneGrid& g, bool on_nodes, unsigned seed, double margin = 0.0) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> ux(g.x0 + margin, g.x0 + (g.nx - 1) * g.hx - margin);
+  std::uniform_real_distribution<double> uy(g.y0 + margin, g.y0 + (g.ny - 1) * g.hy - margin);
+  std::uniform_real_distribution<double> f(-1.0, 1.0);
+  ds::ContactLoads loads(n);
+  for (auto& l : loads) {
+    double x = ux(rng), y = uy(rng);
+    if (on_nodes) x = g.x0 + std::round((x - g.x0) / g.hx) * g.hx, y = g.y0 + std::round((y - g.y0) / g.hy) * g.hy;
+    l.position = ds::Vec2(x, y);
+    l.force = ds::Vec3(0.3 * f(rng), 0.3 * f(rng), 10.0 + 5.0 * f(rng));
+  }
+  return loads;
+}
+
+}  // namespace
+
+TEST(CubicLagrange, ReproducesCubicsAndSumsToOne) {
+  for (double t : {0.0, 0.25, 0.5, 0.9}) {
+    double w[4];
+    ds::cubic_lagrange_weights(t, w);
+    for (int k = 0; k <= 3; ++k) {
+      double m = 0.0;
+      for (int a = 0; a < 4; ++a) m += w[a] * std::pow(a - 1.0, k);
+      EXPECT_NEAR(m, std::pow(t, k), 1e-14) << "t " << t << " moment " << k;
+    }
+  }
+}
+
+TEST(FftPlane, MatchesDirectSumForLoadsOnNodes) {
+  // Same discretized loads: agreement to 1e-8 relative on every plane point.
+  const ds::PlaneGrid g{-1.0, -0.8, 0.05, 0.05, 41, 33, 0.05};
+  const auto loads = random_loads(300, g, true, 1, 0.1);
+  ds::FftPlane fft(g, 0.3);
+  const auto a = fft.evaluate(loads);
+  const auto b = ds::superpose_point_loads(loads, nodes(g), 0.3);
+  EXPECT_LT(relative_difference(a, b), 1e-8);
+}
+
+TEST(FftPlane, OffGridLoadsAgreeWithTheDirectSum) {
+  // Shallow plane (depth = h: the near-field correction works) and a deep one (depth = 10 h).
+  for (double depth : {0.05, 0.5}) {
+    const ds::PlaneGrid g{-1.0, -1.0, 0.05, 0.05, 41, 41, depth};
+    const auto loads = random_loads(400, g, false, 2, 0.1);
+    ds::FftPlane fft(g, 0.3);
+    const auto a = fft.evaluate(loads);
+    const auto b = ds::superpose_point_loads(loads, nodes(g), 0.3);
+    EXPECT_LT(relative_difference(a, b), 2e-4) << "depth " << depth;
+  }
+}
+
+TEST(FftPlane, LoadsOutsideTheGridAreAddedExactly) {
+  const ds::PlaneGrid g{0.0, 0.0, 0.1, 0.1, 16, 16, 0.2};
+  ds::ContactLoads loads(2);
+  loads[0].position = ds::Vec2(-0.5, 0.7), loads[0].force = ds::Vec3(0.2, 0.1, 5.0);  // off the plane
+  loads[1].position = ds::Vec2(1.5, 1.5), loads[1].force = ds::Vec3(0.0, 0.0, 3.0);   // on the last node
+  ds::FftPlane fft(g, 0.25);
+  EXPECT_LT(relative_difference(fft.evaluate(loads), ds::superpose_point_loads(loads, nodes(g), 0.25)), 1e-12);
+}
+
+TEST(FftPlane, ReusesItsPlansAcrossFrames) {
+  const ds::PlaneGrid g{-0.5, -0.5, 0.05, 0.05, 21, 21, 0.1};
+  ds::FftPlane fft(g, 0.3);
+  const auto l1 = random_loads(50, g, false, 3, 0.1), l2 = random_loads(80, g, false, 4, 0.1);
+  const auto first = fft.evaluate(l1);
+  fft.evaluate(l2);
+  const auto again = fft.evaluate(l1);  // no state leaks from one frame into the next
+  EXPECT_LT(relative_difference(again, first), 1e-14);
+}
