@@ -5,6 +5,7 @@
 #include "dynamics/force_model.h"
 #include "dynamics/simulation.h"
 #include "scene/scene_parser.h"
+#include "substrate/fft_plane.h"
 #include "substrate/superposition.h"
 
 #include <benchmark/benchmark.h>
@@ -90,11 +91,49 @@ void BM_DirectKernel(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(state.iterations()) * loads.size() * pts.size(), benchmark::Counter::kIsRate);
 }
 
+ds::ContactLoads stream_loads(int n) {
+  // Loads scattered like a landed stream: a disc of radius 1.2 m, random forces ~10 N.
+  ds::ContactLoads loads(n);
+  for (int k = 0; k < n; ++k) {
+    const double r = 1.2 * std::sqrt((k + 0.5) / n), th = 2.399963 * k;  // golden-angle spiral
+    loads[k].position = ds::Vec2(r * std::cos(th), r * std::sin(th));
+    loads[k].force = ds::Vec3(0.3 * std::sin(7.0 * k), 0.3 * std::cos(5.0 * k), 10.0 + 3.0 * std::sin(3.0 * k));
+  }
+  return loads;
+}
+
+// FFT plane of n x n nodes over [-1.5, 1.5]^2 at `depth`, 2000 loads (plans made outside the loop).
+void BM_FftPlane(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const double depth = state.range(1) / 1000.0;
+  const double h = 3.0 / (n - 1);
+  ds::FftPlane plane(ds::PlaneGrid{-1.5, -1.5, h, h, n, n, depth}, 0.3);
+  const auto loads = stream_loads(2000);
+  for (auto _ : state) benchmark::DoNotOptimize(plane.evaluate(loads).data());
+  state.counters["MB"] = plane.memory_bytes() / 1e6;
+  state.counters["h_over_depth"] = h / depth;
+}
+
+// The direct sum on the same plane and loads, for the speed-up ratio.
+void BM_DirectPlane(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const double depth = state.range(1) / 1000.0;
+  std::vector<ds::Vec3> pts;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) pts.emplace_back(-1.5 + 3.0 * i / (n - 1), -1.5 + 3.0 * j / (n - 1), depth);
+  const auto loads = stream_loads(2000);
+  for (auto _ : state) benchmark::DoNotOptimize(ds::superpose_point_loads(loads, pts, 0.3).data());
+}
+
 const bool registered = [] {
   for (const auto& [name, sets] : variants())
     benchmark::RegisterBenchmark(("ForceEvaluation/" + name).c_str(), BM_ForceEvaluation, name)->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark("NeighborRebuild", BM_NeighborRebuild)->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark("DirectKernel/1000loads_64x64", BM_DirectKernel)->Unit(benchmark::kMillisecond);
+  // Args: nodes per side, depth in mm (50 = one particle radius, the paper's top map; 500 = bottom).
+  benchmark::RegisterBenchmark("FftPlane/2000loads", BM_FftPlane)
+      ->Args({256, 50})->Args({256, 500})->Args({1024, 50})->Args({1024, 500})->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("DirectPlane/2000loads", BM_DirectPlane)->Args({256, 50})->Iterations(1)->Unit(benchmark::kMillisecond);
   return true;
 }();
 

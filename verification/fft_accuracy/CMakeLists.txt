@@ -1,0 +1,4 @@
+add_executable(depostress_fft_accuracy fft_accuracy.cpp)
+target_link_libraries(depostress_fft_accuracy PRIVATE depostress_core)
+add_test(NAME study_fft_accuracy COMMAND depostress_fft_accuracy)
+set_tests_properties(study_fft_accuracy PROPERTIES LABELS study)
