@@ -45,6 +45,7 @@ class BlockElasticity::Impl {
     make_grid(mesh_loads);
     setup_system();
     assemble_matrix();
+    info_.matrix_seconds = timer.wall_time();
     build_preconditioner();
     info_.setup_seconds = timer.wall_time();
   }
@@ -115,7 +116,8 @@ class BlockElasticity::Impl {
         for (const ContactLoad& load : loads) {
           const double dx = c[0] - load.position.x(), dy = c[1] - load.position.y();
           const double reach = 1.5 * cell_h + load.contact_radius;
-          if (dx * dx + dy * dy < reach * reach && -c[2] < 1.5 * cell_h + load.contact_radius) {
+          // The refined zone reaches 4 a deep: the axis closed forms are compared down to 3 a.
+          if (dx * dx + dy * dy < reach * reach && -c[2] < 1.5 * cell_h + 4.0 * load.contact_radius) {
             cell->set_refine_flag();
             any = true;
             break;
@@ -161,19 +163,21 @@ class BlockElasticity::Impl {
     const unsigned int n = fe_.n_dofs_per_cell();
     FullMatrix<double> cell_matrix(n, n);
     std::vector<types::global_dof_index> dofs(n);
+    std::vector<SymmetricTensor<2, 3>> eps(n);
+    std::vector<double> div(n);
     for (const auto& cell : dof_handler_.active_cell_iterators()) {
       fe_values.reinit(cell);
       cell_matrix = 0;
-      for (unsigned int q = 0; q < quadrature.size(); ++q)
-        for (unsigned int i = 0; i < n; ++i) {
-          const auto eps_i = fe_values[u].symmetric_gradient(i, q);
-          const double div_i = fe_values[u].divergence(i, q);
-          for (unsigned int j = 0; j < n; ++j)
-            // (lambda div u, div v) + (2 mu eps(u), eps(v))
-            cell_matrix(i, j) += (lambda_ * div_i * fe_values[u].divergence(j, q) +
-                                  2 * mu_ * scalar_product(eps_i, fe_values[u].symmetric_gradient(j, q))) *
-                                 fe_values.JxW(q);
-        }
+      for (unsigned int q = 0; q < quadrature.size(); ++q) {
+        for (unsigned int i = 0; i < n; ++i) eps[i] = fe_values[u].symmetric_gradient(i, q), div[i] = fe_values[u].divergence(i, q);
+        const double jxw = fe_values.JxW(q);
+        for (unsigned int i = 0; i < n; ++i)
+          for (unsigned int j = 0; j <= i; ++j)
+            // (lambda div u, div v) + (2 mu eps(u), eps(v)); symmetric, lower half first
+            cell_matrix(i, j) += (lambda_ * div[i] * div[j] + 2 * mu_ * (eps[i] * eps[j])) * jxw;
+      }
+      for (unsigned int i = 0; i < n; ++i)
+        for (unsigned int j = i + 1; j < n; ++j) cell_matrix(i, j) = cell_matrix(j, i);
       cell->get_dof_indices(dofs);
       constraints_.distribute_local_to_global(cell_matrix, dofs, matrix_);
     }
@@ -187,7 +191,8 @@ class BlockElasticity::Impl {
     data.elliptic = true;
     data.higher_order_elements = params_.degree > 1;
     data.smoother_sweeps = 2;
-    data.aggregation_threshold = 0.02;
+    // ML's default threshold: 0.02 halved the CG iterations' cost but tripled the setup (measured).
+    data.aggregation_threshold = 1e-4;
     DoFTools::extract_constant_modes(dof_handler_, ComponentMask(3, true), data.constant_modes);
     data.set_parameters(ml_parameters_, constant_modes_, matrix_);
     if (params_.rigid_body_modes) {

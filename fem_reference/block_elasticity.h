@@ -40,6 +40,7 @@ struct BlockParameters {
 struct SolveInfo {
   std::size_t n_dofs = 0, n_cells = 0;
   unsigned int cg_iterations = 0;
+  double matrix_seconds = 0.0;  // mesh, DoFs and matrix (part of setup)
   double setup_seconds = 0.0, assemble_seconds = 0.0, solve_seconds = 0.0;
   double applied_force[3] = {0, 0, 0};  // [N] integrated patch tractions, substrate frame
 };

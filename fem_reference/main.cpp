@@ -61,7 +61,7 @@ int single_patch(double radius, double force, double tangential, const std::stri
             << " N tangential (requested " << force << ", " << tangential << ")\n"
             << "  CG iterations  : " << info.cg_iterations
             << (rigid_modes ? " (AMG, rigid-body modes as near-null space)" : " (AMG, translations only)") << "\n"
-            << "  time           : setup " << info.setup_seconds << " s, assemble " << info.assemble_seconds << " s, solve "
+            << "  time           : setup " << info.setup_seconds << " s (mesh + matrix " << info.matrix_seconds << " s), assemble " << info.assemble_seconds << " s, solve "
             << info.solve_seconds << " s\n"
             << "  vs closed form : max |szz - exact| / p_mean = " << worst_z << ", max |srr - exact| / p_mean = " << worst_r
             << " on 0.25a <= z <= 3a" << (tangential != 0.0 ? " (normal part only)" : "") << "\n"

@@ -22,3 +22,11 @@ depostress_test(test_fields_and_sources unit unit/test_fields_and_sources.cpp)
 depostress_test(test_dem integration integration/test_dem.cpp)
 depostress_test(test_cli integration integration/test_cli.cpp)
 add_dependencies(test_cli depostress)
+
+if(TARGET depostress_fem)
+  add_executable(test_fem_single_patch fem/test_fem_single_patch.cpp)
+  target_link_libraries(test_fem_single_patch depostress_fem GTest::gtest)  # plain: deal_ii_setup_target
+  deal_ii_setup_target(test_fem_single_patch)
+  gtest_discover_tests(test_fem_single_patch PROPERTIES LABELS fem ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive"
+                       DISCOVERY_TIMEOUT 120)
+endif()
