@@ -4,7 +4,7 @@ JOBS      ?= $(shell nproc)
 SCENE     ?= paper_figures/scenes/zohdi2016.toml
 DEMO_OUT  ?= results/demo
 
-.PHONY: deps configure build demo test test-all study bench clean
+.PHONY: deps configure build demo test study bench figures clean
 
 deps:
 	@scripts/install-deps.sh
@@ -23,6 +23,11 @@ demo: build
 # Default labels: unit, integration, fem. Long studies and benchmarks run on demand.
 test: build
 	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) -LE 'study|bench'
+
+# Figs 5-8 of the paper from the demo's run.h5 (runs the demo first if needed).
+figures: build
+	@[ -f $(DEMO_OUT)/run.h5 ] || $(BUILD_DIR)/core/depostress run $(SCENE) -o $(DEMO_OUT)
+	@/usr/bin/python3 paper_figures/plot_figures.py $(DEMO_OUT)/run.h5 -o results/figures
 
 study: build
 	@cd $(BUILD_DIR) && ctest --output-on-failure -L study

@@ -137,3 +137,36 @@ TEST(Cli, VersionAndHelp) {
   EXPECT_EQ(run("run --help", &msg), 0);
   EXPECT_NE(msg.find("--set"), std::string::npos);
 }
+
+TEST(Cli, RealizationsWriteStatistics) {
+  const fs::path scene = write("depostress_m3.toml",
+                               "[[sources]]\ncount = 40\ncylinder_radius = 0.2\nz_min = 0.06\nz_max = 0.5\n"
+                               "[simulation]\nduration = 0.3\n[output]\nframe_interval = 0.1\n"
+                               "[[output.planes]]\nname = \"top\"\ndepth = 0.05\nnx = 6\nny = 6\n"
+                               "[output.volume]\nenabled = true\nnx = 3\nny = 3\nnz = 2\n[realizations]\ncount = 3\n");
+  const fs::path out = fs::temp_directory_path() / ("depostress_m3_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  std::string msg;
+  ASSERT_EQ(run("run " + scene.string() + " -q -o " + out.string(), &msg), 0) << msg;
+  ds::h5::Handle f = ds::h5::open_file((out / "run.h5").string());
+  EXPECT_TRUE(ds::h5::exists(f.id(), "realizations/0001/frames/000003"));
+  EXPECT_TRUE(ds::h5::exists(f.id(), "realizations/0002/timeseries/volume_metric"));
+  // Statistics over the three realizations, frame by frame.
+  std::vector<std::vector<double>> metric{ds::h5::read_doubles(f.id(), "timeseries/volume_metric"),
+                                          ds::h5::read_doubles(f.id(), "realizations/0001/timeseries/volume_metric"),
+                                          ds::h5::read_doubles(f.id(), "realizations/0002/timeseries/volume_metric")};
+  const auto mean = ds::h5::read_doubles(f.id(), "statistics/volume_metric_mean");
+  const auto mx = ds::h5::read_doubles(f.id(), "statistics/volume_metric_max");
+  const auto sd = ds::h5::read_doubles(f.id(), "statistics/volume_metric_std");
+  ASSERT_EQ(mean.size(), 4u);
+  for (std::size_t k = 0; k < mean.size(); ++k) {
+    const double m = (metric[0][k] + metric[1][k] + metric[2][k]) / 3.0;
+    EXPECT_NEAR(mean[k], m, 1e-12 * std::max(1.0, m));
+    EXPECT_DOUBLE_EQ(mx[k], std::max({metric[0][k], metric[1][k], metric[2][k]}));
+    double v = 0;
+    for (const auto& r : metric) v += (r[k] - m) * (r[k] - m);
+    EXPECT_NEAR(sd[k], std::sqrt(v / 2.0), 1e-9 * std::max(1.0, sd[k]));
+  }
+  EXPECT_NE(metric[0][3], metric[1][3]);  // independent seeds give different streams
+  EXPECT_EQ(ds::h5::read_doubles(f.id(), "statistics/frames/000003/top/dev_norm_mean").size(), 36u);
+}
