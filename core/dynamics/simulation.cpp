@@ -68,7 +68,12 @@ StepResult Simulation::advance(double t_limit) {
   // Wall motion eats into the same allowance as particle motion.
   const double wall_travel = scene_.substrate.velocity_at(t_).norm() * dt_;
   const double allowance = nl_.travel_allowance(particles_.position) - wall_travel;
-  StepResult r = integrator_.step(particles_, t_, dt_, t_limit - t_, std::max(allowance, 0.0), eval, buf_);
+  StepResult r;
+  try {
+    r = integrator_.step(particles_, t_, dt_, t_limit - t_, std::max(allowance, 0.0), eval, buf_);
+  } catch (const NumericalError& e) {
+    throw NumericalError("step " + std::to_string(steps_ + 1) + ": " + e.what());
+  }
   t_ += r.dt_used;
   if (std::abs(t_ - t_limit) <= 1e-12 * std::max(1.0, std::abs(t_limit))) t_ = t_limit;
   dt_ = r.dt_next;

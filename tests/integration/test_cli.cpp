@@ -170,3 +170,22 @@ TEST(Cli, RealizationsWriteStatistics) {
   EXPECT_NE(metric[0][3], metric[1][3]);  // independent seeds give different streams
   EXPECT_EQ(ds::h5::read_doubles(f.id(), "statistics/frames/000003/top/dev_norm_mean").size(), 36u);
 }
+
+TEST(Cli, NumericalFailureExitsWithThreeAndKeepsTheFramesWritten) {
+  // A wall so stiff that no step above dt_min converges at the first impact.
+  const fs::path scene = write("depostress_stiff.toml",
+                               "[[sources]]\ncount = 1\ncylinder_radius = 0.0\nz_min = 0.2\nz_max = 0.2\n"
+                               "velocity = [0.0, 0.0, -5.0]\n[substrate]\nkw = 1.0e16\n"
+                               "[integrator]\ndt0 = 1.0e-3\ndt_lim = 1.0e-3\ndt_min = 5.0e-4\n"
+                               "[simulation]\nduration = 0.2\n[output]\nframe_interval = 0.01\n");
+  const fs::path out = fs::temp_directory_path() / ("depostress_stiff_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  std::string msg;
+  EXPECT_EQ(run("run " + scene.string() + " -q -o " + out.string(), &msg), 3) << msg;
+  EXPECT_NE(msg.find("numerical failure: step"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("dt_min"), std::string::npos) << msg;
+  ds::h5::Handle f = ds::h5::open_file((out / "run.h5").string());
+  EXPECT_TRUE(ds::h5::exists(f.id(), "frames/000000"));
+  EXPECT_TRUE(ds::h5::exists(f.id(), "frames/000002"));  // free fall frames before the impact
+  EXPECT_TRUE(ds::h5::exists(f.id(), "timeseries/time"));
+}

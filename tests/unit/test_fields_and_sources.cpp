@@ -153,3 +153,17 @@ TEST(Sources, NozzleEmitsAtItsRateAlongItsPathWithoutOverlap) {
   EXPECT_NEAR(p.position[last].x(), 0.25, 0.3 + 1e-9);
   EXPECT_LT(p.velocity[last].z(), -2.9);
 }
+
+TEST(Substrate, TabulatedVelocityIsPiecewiseLinearAndItsIntegralMovesTheSurface) {
+  ds::SubstrateParams s;
+  s.surface_z = 1.0;
+  s.velocity_table = {{0.0, ds::Vec3(0, 0, 0)}, {1.0, ds::Vec3(2, 0, -1)}, {2.0, ds::Vec3(2, 0, -1)}};
+  EXPECT_NEAR(s.velocity_at(0.5).x(), 1.0, 1e-15);
+  EXPECT_NEAR(s.velocity_at(5.0).z(), -1.0, 1e-15);  // constant after the last row
+  // z_s(t) = 1 + int v_z: -t^2/2 on [0, 1], then -1/2 - (t - 1).
+  EXPECT_NEAR(s.surface_at(0.5), 1.0 - 0.125, 1e-14);
+  EXPECT_NEAR(s.surface_at(1.5), 1.0 - 0.5 - 0.5, 1e-14);
+  ds::SubstrateParams c;
+  c.velocity = ds::Vec3(0, 0, 0.2);
+  EXPECT_NEAR(c.surface_at(2.0), 0.4, 1e-15);
+}
