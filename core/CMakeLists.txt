@@ -17,6 +17,7 @@ add_library(depostress_core
   io/hdf5_file.cpp
   io/csv.cpp
   io/run_writer.cpp
+  io/run_reader.cpp
   pipeline/evaluation_sets.cpp
   pipeline/frame_stress.cpp
   pipeline/progress.cpp

@@ -2,6 +2,7 @@
 //   single-patch  one traction patch at the centre of the top face; stresses along the axis
 // Exit codes as depostress: 0 ok, 2 bad input, 3 numerical failure, 1 internal error.
 #include "block_elasticity.h"
+#include "compare.h"
 #include "substrate/patch_closed_forms.h"
 
 #include <CLI/CLI.hpp>
@@ -99,12 +100,31 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   sp->add_flag("--no-rigid-modes", no_rigid_modes, "Give ML only the translations as near-null space");
   sp->add_option("-o,--output", out, "Output CSV (z,sxx,syy,szz,sxy,syz,szx,dev_norm)");
+  fem::CompareOptions copt;
+  std::string cmp_bottom = "clamped", cmp_profile = "uniform";
+  CLI::App* cmp = app.add_subcommand("compare", "FEM block vs the superposition stored in a run.h5, per evaluation set");
+  cmp->add_option("run", copt.run_path, "run.h5 of a depostress run (with stresses)")->required()->check(CLI::ExistingFile);
+  cmp->add_option("--frames", copt.frames, "Frame numbers (default: the last)");
+  cmp->add_option("--depth", copt.depth, "Block depth [m] (default substrate.thickness)")->check(CLI::NonNegativeNumber);
+  cmp->add_option("--base-cells", copt.base_cells, "Coarse cells per side (default: cells of half the depth)");
+  cmp->add_option("--cell-size", copt.cell_size, "Refinement target near the loads [m] (default depth/4)");
+  cmp->add_option("--refinements", copt.refinements, "Refinement cycles toward the loads");
+  cmp->add_option("--bottom", cmp_bottom, "Bottom support")->check(CLI::IsMember({"clamped", "rollers"}));
+  cmp->add_option("--profile", cmp_profile, "Patch pressure profile")->check(CLI::IsMember({"uniform", "hertz"}));
+  cmp->add_option("--degree", copt.degree, "Polynomial degree")->check(CLI::Range(1, 4));
+  cmp->add_option("-o,--output", copt.output_dir, "Output folder")->required();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   try {
+    if (*cmp) {
+      copt.bottom = cmp_bottom == "rollers" ? fem::BottomSupport::Rollers : fem::BottomSupport::Clamped;
+      copt.profile = cmp_profile == "hertz" ? fem::PatchProfile::Hertz : fem::PatchProfile::Uniform;
+      fem::compare_run(copt);
+      return 0;
+    }
     if (*sp)
       return single_patch(radius, force, tangential, profile, depth, width, nu, youngs, bottom, refinements, degree,
                           base_cells, n_points, cell_size, !no_rigid_modes, out);

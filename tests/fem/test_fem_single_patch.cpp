@@ -1,10 +1,19 @@
 // FEM reference (label fem): patch force balance and agreement with the closed-form patch
 // solutions on the axis of a deep block.
 #include "block_elasticity.h"
+#include "compare.h"
+#include "io/hdf5_file.h"
+#include "io/run_writer.h"
+#include "pipeline/evaluation_sets.h"
+#include "scene/scene_parser.h"
+#include "substrate/superposition.h"
+
+#include <filesystem>
 #include "substrate/patch_closed_forms.h"
 
 #include <deal.II/base/mpi.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 namespace ds = depostress;
 namespace fem = depostress::fem;
@@ -87,6 +96,63 @@ TEST(FemPatch, RigidBodyModesDoNotSlowTheSolver) {
   // Same answer either way, to the solver tolerance.
   const auto s1 = with.stress_at({ds::Vec3(0.002, 0.001, 0.01)}), s2 = without.stress_at({ds::Vec3(0.002, 0.001, 0.01)});
   EXPECT_NEAR(s1[0].zz, s2[0].zz, 1e-6 * std::abs(s1[0].zz));
+}
+
+
+
+
+
+
+
+
+
+
+
+TEST(FemCompare, DeepBlockAgreesWithTheStoredSuperpositionAwayFromTheSurface) {
+  // A synthetic run.h5: one contact load, a plane 5 contact radii below the surface.
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("depostress_cmp_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string scene_text = "[[sources]]\ncount = 1\n[substrate]\nthickness = 0.4\npoisson = 0.3\n";
+  const ds::Scene scene = ds::parse_scene(scene_text, "cmp.toml");
+  ds::EvaluationSet plane{"mid", ds::SetKind::Plane, {}, 5, 5, 0.05};
+  for (int j = 0; j < 5; ++j)
+    for (int i = 0; i < 5; ++i) plane.points.emplace_back(-0.04 + 0.02 * i, -0.04 + 0.02 * j, 0.05);
+  ds::EvaluationSet wide{"frame", ds::SetKind::Probes, {ds::Vec3(-0.2, -0.2, 0.1), ds::Vec3(0.2, 0.2, 0.1)}, 2, 1, 0.0};
+  ds::ContactLoads loads(1);
+  loads[0].force = ds::Vec3(0.0, 0.0, 10.0), loads[0].contact_radius = 0.01;
+  {
+    ds::RunWriter w((dir / "run.h5").string(), scene.resolved_toml, "cmp.toml", {plane, wide}, false);
+    ds::FrameStress fs_;
+    for (const auto* set : {&plane, &wide}) {
+      ds::SetStress s;
+      s.tensor = ds::superpose_point_loads(loads, set->points, 0.3);
+      s.derived = ds::derive_fields(s.tensor);
+      fs_.sets.push_back(s);
+    }
+    w.write_frame(0, 0, 0.0, ds::ParticleSet{}, loads, &fs_);
+  }
+  fem::CompareOptions o;
+  o.run_path = (dir / "run.h5").string();
+  o.output_dir = (dir / "out").string();
+  o.base_cells = 4;
+  o.cell_size = 0.00625;
+  o.refinements = 6;
+  fem::compare_run(o);
+  ds::h5::Handle f = ds::h5::open_file((dir / "out" / "compare.h5").string());
+  const auto rel = ds::h5::read_doubles(f.id(), "frames/000000/mid/rel_diff_dev_norm");
+  ASSERT_EQ(rel.size(), 25u);
+  // Under the load, 5 a deep in a block 40 a deep, the FEM patch matches the uniform-disc closed
+  // form, and the reported difference is the point-vs-patch difference of the kernels (~5 %).
+  const auto fem_dev = ds::h5::read_doubles(f.id(), "frames/000000/mid/fem_dev_norm");
+  const auto an_dev = ds::h5::read_doubles(f.id(), "frames/000000/mid/analytic_dev_norm");
+  const ds::AxisStress disc = ds::uniform_disc_on_axis(10.0 / (M_PI * 1e-4), 0.01, 0.05, 0.3);
+  const double disc_dev = std::sqrt(2.0 / 3.0) * std::abs(disc.vertical - disc.radial);
+  EXPECT_NEAR(fem_dev[12], disc_dev, 0.02 * disc_dev);
+  EXPECT_NEAR(rel[12], std::abs(disc_dev - an_dev[12]) / an_dev[12], 0.015);
+  EXPECT_TRUE(fs::exists(dir / "out" / "summary.csv"));
+  fs::remove_all(dir);
 }
 
 int main(int argc, char** argv) {

@@ -1,0 +1,39 @@
+// Reads back what studies need from a run.h5: the resolved scene, the frames, each frame's
+// contact loads (the contract of DESIGN.md) and its stored stress sets.
+#pragma once
+
+#include "common/contact_load.h"
+#include "io/hdf5_file.h"
+#include "substrate/stress_tensor.h"
+
+#include <string>
+#include <vector>
+
+namespace depostress {
+
+struct StoredSet {
+  std::string name, kind;
+  int nx = 0, ny = 0;
+  std::vector<Vec3> points;  // (x, y, depth)
+};
+
+class RunReader {
+ public:
+  explicit RunReader(const std::string& path);  // InputError if it is not a depostress run file
+  std::string scene_text() const;
+  std::vector<int> frames() const;  // realization 0, ascending
+  double frame_time(int frame) const;
+  ContactLoads contact_loads(int frame) const;
+  std::vector<StoredSet> sets() const;
+  bool has_stress(int frame, const std::string& set) const;
+  std::vector<Stress> stress(int frame, const std::string& set) const;
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  h5::Handle file_;
+};
+
+std::string frame_group(int frame);  // "frames/000042"
+
+}  // namespace depostress
