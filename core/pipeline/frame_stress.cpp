@@ -3,6 +3,7 @@
 #include "substrate/volume_metric.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace depostress {
 
@@ -50,8 +51,46 @@ FrameStress StressEvaluator::evaluate(const ContactLoads& loads) {
     finish_set(s);
     fs.sets.push_back(std::move(s));
   }
-  if (volume_) fs.volume_metric = volume_metric(loads, *volume_, nu_);
+  if (volume_) {
+    // Auto judges by one layer: a small layer gains nothing from the FFT (the near-field
+    // correction alone touches ~100 nodes per load).
+    const std::size_t layer = static_cast<std::size_t>(volume_->nx) * volume_->ny;
+    const bool fft = volume_->nx >= 4 && volume_->ny >= 4 &&
+                     (method_ == PlaneMethod::Fft || (method_ == PlaneMethod::Auto && auto_uses_fft(loads.size(), layer)));
+    fs.volume_metric = fft ? volume_metric_fft(loads) : volume_metric(loads, *volume_, nu_);
+  }
   return fs;
+}
+
+double StressEvaluator::volume_metric_fft(const ContactLoads& loads) {
+  const BoxZone& b = *volume_;
+  const double hx = (b.x_max - b.x_min) / b.nx, hy = (b.y_max - b.y_min) / b.ny, hz = (b.depth_max - b.depth_min) / b.nz;
+  if (volume_layers_.empty()) {
+    // Extend the layer grids over every plane set (where the loads of interest lie).
+    double x_lo = b.x_min, x_hi = b.x_max, y_lo = b.y_min, y_hi = b.y_max;
+    for (const EvaluationSet& s : sets_)
+      if (s.kind == SetKind::Plane)
+        for (const Vec3& p : s.points)
+          x_lo = std::min(x_lo, p.x()), x_hi = std::max(x_hi, p.x()), y_lo = std::min(y_lo, p.y()), y_hi = std::max(y_hi, p.y());
+    volume_offset_x_ = static_cast<int>(std::ceil((b.x_min - x_lo) / hx)) + 2;
+    volume_offset_y_ = static_cast<int>(std::ceil((b.y_min - y_lo) / hy)) + 2;
+    const int nx = volume_offset_x_ + b.nx + static_cast<int>(std::ceil((x_hi - b.x_max) / hx)) + 2;
+    const int ny = volume_offset_y_ + b.ny + static_cast<int>(std::ceil((y_hi - b.y_max) / hy)) + 2;
+    for (int k = 0; k < b.nz; ++k) {
+      const PlaneGrid g{b.x_min + 0.5 * hx - volume_offset_x_ * hx, b.y_min + 0.5 * hy - volume_offset_y_ * hy, hx, hy, nx, ny,
+                        b.depth_min + (k + 0.5) * hz};
+      volume_layers_.push_back(std::make_unique<FftPlane>(g, nu_, correction_radius_));
+    }
+  }
+  double sum = 0.0;
+  for (auto& layer : volume_layers_) {
+    const std::vector<Stress> s = layer->evaluate(loads);
+    const int nx = layer->grid().nx;
+    for (int j = 0; j < b.ny; ++j)
+      for (int i = 0; i < b.nx; ++i)
+        sum += deviatoric_energy(s[static_cast<std::size_t>(j + volume_offset_y_) * nx + (i + volume_offset_x_)]);
+  }
+  return std::sqrt(sum / (static_cast<double>(b.nx) * b.ny * b.nz));  // (24), midpoint rule
 }
 
 FrameStress evaluate_frame_stress(const ContactLoads& loads, const std::vector<EvaluationSet>& sets,

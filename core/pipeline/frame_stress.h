@@ -44,6 +44,11 @@ class StressEvaluator {
   PlaneMethod method_;
   double correction_radius_;
   std::vector<std::unique_ptr<FftPlane>> fft_;  // per set, created lazily
+  // The volume metric by FFT, one plane per layer of cell midpoints, each grid extended (same
+  // spacing) over the planes' extent so that the loads there are gridded, not summed directly.
+  std::vector<std::unique_ptr<FftPlane>> volume_layers_;
+  int volume_offset_x_ = 0, volume_offset_y_ = 0;
+  double volume_metric_fft(const ContactLoads& loads);
 };
 
 FrameStress evaluate_frame_stress(const ContactLoads& loads, const std::vector<EvaluationSet>& sets,

@@ -98,3 +98,22 @@ TEST(FftPlane, ReusesItsPlansAcrossFrames) {
   const auto again = fft.evaluate(l1);  // no state leaks from one frame into the next
   EXPECT_LT(relative_difference(again, first), 1e-14);
 }
+
+#include "pipeline/frame_stress.h"
+
+TEST(StressEvaluator, FftAndDirectPathsAgreeOnPlanesAndTheVolumeMetric) {
+  ds::OutputParams out;
+  ds::PlaneSet plane;
+  plane.name = "top", plane.depth = 0.05, plane.x_min = plane.y_min = -1.0, plane.x_max = plane.y_max = 1.0;
+  plane.nx = plane.ny = 41;
+  out.planes.push_back(plane);
+  const auto sets = ds::build_evaluation_sets(out);
+  const ds::BoxZone box{-0.5, 0.5, -0.5, 0.5, 0.05, 0.3, 12, 12, 5};
+  const ds::PlaneGrid g{-1.0, -1.0, 0.05, 0.05, 41, 41, 0.05};
+  const auto loads = random_loads(300, g, false, 9, 0.1);
+  ds::StressEvaluator fft(sets, box, 0.3, ds::PlaneMethod::Fft, 6.0), direct(sets, box, 0.3, ds::PlaneMethod::Direct, 6.0);
+  const ds::FrameStress a = fft.evaluate(loads), b = direct.evaluate(loads);
+  EXPECT_LT(relative_difference(a.sets[0].tensor, b.sets[0].tensor), 2e-4);
+  EXPECT_NEAR(a.volume_metric, b.volume_metric, 1e-3 * b.volume_metric);
+  EXPECT_NEAR(a.sets[0].peak_dev_norm, b.sets[0].peak_dev_norm, 1e-3 * b.sets[0].peak_dev_norm);
+}
