@@ -12,6 +12,20 @@ std::string frame_group(int frame) {
   return buf;
 }
 
+namespace {
+std::vector<std::string> child_names(hid_t group) {
+  hsize_t n = 0;
+  H5Gget_num_objs(group, &n);
+  std::vector<std::string> names;
+  for (hsize_t k = 0; k < n; ++k) {
+    char name[256];
+    H5Gget_objname_by_idx(group, k, name, sizeof name);
+    names.emplace_back(name);
+  }
+  return names;
+}
+}  // namespace
+
 RunReader::RunReader(const std::string& path) : path_(path), file_(h5::open_file(path)) {
   if (!h5::exists(file_.id(), "scene") || !h5::exists(file_.id(), "frames"))
     throw InputError("error: " + path + ":0: (input): not a depostress run file (no /scene or /frames)");
@@ -22,13 +36,7 @@ std::string RunReader::scene_text() const { return h5::read_string(file_.id(), "
 std::vector<int> RunReader::frames() const {
   std::vector<int> out;
   h5::Handle g = h5::open_group(file_.id(), "frames");
-  hsize_t n = 0;
-  H5Gget_num_objs(g.id(), &n);
-  for (hsize_t k = 0; k < n; ++k) {
-    char name[64];
-    H5Gget_objname_by_idx(g.id(), k, name, sizeof name);
-    out.push_back(std::atoi(name));
-  }
+  for (const std::string& name : child_names(g.id())) out.push_back(std::atoi(name.c_str()));
   std::sort(out.begin(), out.end());
   return out;
 }
@@ -59,11 +67,7 @@ ContactLoads RunReader::contact_loads(int frame) const {
 std::vector<StoredSet> RunReader::sets() const {
   std::vector<StoredSet> out;
   h5::Handle g = h5::open_group(file_.id(), "sets");
-  hsize_t n = 0;
-  H5Gget_num_objs(g.id(), &n);
-  for (hsize_t k = 0; k < n; ++k) {
-    char name[256];
-    H5Gget_objname_by_idx(g.id(), k, name, sizeof name);
+  for (const std::string& name : child_names(g.id())) {
     StoredSet s;
     s.name = name;
     h5::Handle sg = h5::open_group(g.id(), s.name);

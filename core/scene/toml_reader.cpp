@@ -190,41 +190,30 @@ toml::array to_array(const double* v, int n) {
 }
 }  // namespace
 
-Vec3 TableReader::vec3(const std::string& key, const Vec3& fallback) {
-  Vec3 value = fallback;
+template <int N>
+Eigen::Matrix<double, N, 1> TableReader::fixed_vector(const std::string& key, const Eigen::Matrix<double, N, 1>& fallback) {
+  Eigen::Matrix<double, N, 1> value = fallback;
   if (const toml::node* n = lookup(key)) {
     const toml::array* a = n->as_array();
-    if (!a || a->size() != 3) {
-      if (a) errors_->add(n->source(), full(key), "wrong length " + std::to_string(a->size()) + " (expected 3 numbers)");
-      else mismatch(*n, key, "an array of 3 numbers");
+    if (!a || a->size() != N) {
+      if (a)
+        errors_->add(n->source(), full(key),
+                     "wrong length " + std::to_string(a->size()) + " (expected " + std::to_string(N) + " numbers)");
+      else
+        mismatch(*n, key, "an array of " + std::to_string(N) + " numbers");
     } else {
-      Vec3 v;
+      Eigen::Matrix<double, N, 1> v;
       bool ok = true;
-      for (int i = 0; i < 3; ++i) ok = finite_number(*a->get(i), key, v[i]) && ok;
+      for (int i = 0; i < N; ++i) ok = finite_number(*a->get(i), key, v[i]) && ok;
       if (ok) value = v;
     }
   }
-  out_->insert_or_assign(key, to_array(value.data(), 3));
+  out_->insert_or_assign(key, to_array(value.data(), N));
   return value;
 }
 
-Vec2 TableReader::vec2(const std::string& key, const Vec2& fallback) {
-  Vec2 value = fallback;
-  if (const toml::node* n = lookup(key)) {
-    const toml::array* a = n->as_array();
-    if (!a || a->size() != 2) {
-      if (a) errors_->add(n->source(), full(key), "wrong length " + std::to_string(a->size()) + " (expected 2 numbers)");
-      else mismatch(*n, key, "an array of 2 numbers");
-    } else {
-      Vec2 v;
-      bool ok = true;
-      for (int i = 0; i < 2; ++i) ok = finite_number(*a->get(i), key, v[i]) && ok;
-      if (ok) value = v;
-    }
-  }
-  out_->insert_or_assign(key, to_array(value.data(), 2));
-  return value;
-}
+Vec3 TableReader::vec3(const std::string& key, const Vec3& fallback) { return fixed_vector<3>(key, fallback); }
+Vec2 TableReader::vec2(const std::string& key, const Vec2& fallback) { return fixed_vector<2>(key, fallback); }
 
 std::vector<std::vector<double>> TableReader::rows(const std::string& key, std::size_t width) {
   std::vector<std::vector<double>> value;

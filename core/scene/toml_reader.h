@@ -80,6 +80,8 @@ class TableReader {
   const toml::node* lookup(const std::string& key);
   bool finite_number(const toml::node& n, const std::string& key, double& value);
   void mismatch(const toml::node& n, const std::string& key, const std::string& expected);
+  template <int N>
+  Eigen::Matrix<double, N, 1> fixed_vector(const std::string& key, const Eigen::Matrix<double, N, 1>& fallback);
 
   const toml::table* in_;
   toml::table* out_;
