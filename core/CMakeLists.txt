@@ -14,6 +14,7 @@ add_library(depostress_core
   substrate/superposition.cpp
   substrate/volume_metric.cpp
   substrate/fft_plane.cpp
+  substrate/patch_kernels.cpp
   io/hdf5_file.cpp
   io/csv.cpp
   io/run_writer.cpp

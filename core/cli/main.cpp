@@ -7,6 +7,7 @@
 #include "io/csv.h"
 #include "pipeline/run.h"
 #include "scene/scene_parser.h"
+#include "substrate/patch_kernels.h"
 #include "substrate/superposition.h"
 
 #include <CLI/CLI.hpp>
@@ -69,14 +70,19 @@ int cmd_run(const std::string& scene_path, const std::vector<std::string>& sets,
 }
 
 int cmd_stress(const std::string& loads_path, const std::string& points_path, double nu, const std::string& kernel,
-               const std::string& out_path) {
-  (void)kernel;  // only the point kernel exists so far (CLI11 rejects other names)
+               const std::string& profile, const std::string& out_path) {
   if (!(nu > -1.0 && nu < 0.5))
     throw ds::InputError("error: --nu:0: nu: value " + std::to_string(nu) + " is out of range (expected (-1, 0.5))");
   const ds::CsvTable lt = ds::read_csv(loads_path, {"x", "y", "fx", "fy", "fz"}, {"a"});
   const ds::CsvTable pt = ds::read_csv(points_path, {"x", "y", "z"}, {});
+  if (kernel == "patch" && lt.column("a") < 0)
+    throw ds::InputError("error: " + loads_path + ":1: a: missing column (expected the contact radius a for --kernel patch)");
   ds::ContactLoads loads;
+  int load_line = 1;
   for (const auto& r : lt.rows) {
+    ++load_line;
+    if (kernel == "patch" && r[lt.column("a")] < 0)
+      throw ds::InputError("error: " + loads_path + ":" + std::to_string(load_line) + ": a: must be >= 0 (expected a contact radius)");
     ds::ContactLoad l;
     l.position = ds::Vec2(r[lt.column("x")], r[lt.column("y")]);
     l.force = ds::Vec3(r[lt.column("fx")], r[lt.column("fy")], r[lt.column("fz")]);
@@ -89,10 +95,13 @@ int cmd_stress(const std::string& loads_path, const std::string& points_path, do
     ++line;
     if (r[pt.column("z")] <= 0.0)
       throw ds::InputError("error: " + points_path + ":" + std::to_string(line) +
-                           ": z: depth must be > 0 for the point kernel (the field is singular at the surface)");
+                           ": z: depth must be > 0 (the point field is singular at the surface)");
     points.emplace_back(r[pt.column("x")], r[pt.column("y")], r[pt.column("z")]);
   }
-  const auto stress = ds::superpose_point_loads(loads, points, nu);
+  ds::PatchKernelOptions patch;
+  patch.profile = profile == "hertz" ? ds::PatchProfile::Hertz : ds::PatchProfile::Uniform;
+  const auto stress =
+      kernel == "patch" ? ds::superpose_patch_loads(loads, points, nu, patch) : ds::superpose_point_loads(loads, points, nu);
   const auto derived = ds::derive_fields(stress);
   for (double v : derived.dev_norm)
     if (!std::isfinite(v)) throw ds::NumericalError("stress: a non-finite stress was computed");
@@ -134,13 +143,15 @@ int main(int argc, char** argv) {
   validate->add_option("scene", scene_path, "Scene file (TOML)")->required();
   validate->add_option("--set", sets, "Override a scene key: section.key=value (repeatable)");
 
-  std::string loads_path, points_path, out_path, kernel = "point";
+  std::string loads_path, points_path, out_path, kernel = "point", profile = "uniform";
   double nu = 0.3;
   CLI::App* stress = app.add_subcommand("stress", "Superpose contact loads (CSV) at points (CSV) -> OUT.csv");
   stress->add_option("--loads", loads_path, "CSV with header x,y,fx,fy,fz[,a] (fz > 0 presses)")->required();
   stress->add_option("--points", points_path, "CSV with header x,y,z (z = depth > 0)")->required();
   stress->add_option("--nu", nu, "Poisson ratio of the substrate");
-  stress->add_option("--kernel", kernel, "Load kernel")->check(CLI::IsMember({"point"}));
+  stress->add_option("--kernel", kernel, "Load kernel: point, or patch (each load over its contact radius a)")
+      ->check(CLI::IsMember({"point", "patch"}));
+  stress->add_option("--profile", profile, "Patch pressure profile")->check(CLI::IsMember({"uniform", "hertz"}));
   stress->add_option("-o,--output", out_path, "Output CSV")->required();
 
   try {
@@ -154,7 +165,7 @@ int main(int argc, char** argv) {
   try {
     if (*validate) return cmd_validate(scene_path, sets);
     if (*run) return cmd_run(scene_path, sets, out_dir, quiet, no_stress);
-    if (*stress) return cmd_stress(loads_path, points_path, nu, kernel, out_path);
+    if (*stress) return cmd_stress(loads_path, points_path, nu, kernel, profile, out_path);
   } catch (const ds::InputError& e) {
     return report(e);
   } catch (const ds::NumericalError& e) {

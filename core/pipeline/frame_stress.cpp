@@ -15,9 +15,14 @@ void finish_set(SetStress& s) {
 }  // namespace
 
 StressEvaluator::StressEvaluator(std::vector<EvaluationSet> sets, std::optional<BoxZone> volume, double nu,
-                                 PlaneMethod method, double fft_correction_radius)
-    : sets_(std::move(sets)), volume_(volume), nu_(nu), method_(method), correction_radius_(fft_correction_radius) {
+                                 PlaneMethod method, double fft_correction_radius, std::optional<PatchKernelOptions> patch)
+    : sets_(std::move(sets)), volume_(volume), nu_(nu), method_(method), correction_radius_(fft_correction_radius),
+      patch_(patch) {
   fft_.resize(sets_.size());
+}
+
+std::vector<Stress> StressEvaluator::direct(const ContactLoads& loads, const std::vector<Vec3>& points) const {
+  return patch_ ? superpose_patch_loads(loads, points, nu_, *patch_) : superpose_point_loads(loads, points, nu_);
 }
 
 StressEvaluator::~StressEvaluator() = default;
@@ -42,11 +47,11 @@ FrameStress StressEvaluator::evaluate(const ContactLoads& loads) {
         const double hx = set.points[1].x() - p0.x();
         const double hy = set.points[static_cast<std::size_t>(set.nx)].y() - p0.y();
         fft_[k] = std::make_unique<FftPlane>(PlaneGrid{p0.x(), p0.y(), hx, hy, set.nx, set.ny, set.depth}, nu_,
-                                             correction_radius_);
+                                             correction_radius_, patch_ ? &*patch_ : nullptr);
       }
       s.tensor = fft_[k]->evaluate(loads);
     } else {
-      s.tensor = superpose_point_loads(loads, set.points, nu_);
+      s.tensor = direct(loads, set.points);
     }
     finish_set(s);
     fs.sets.push_back(std::move(s));
@@ -57,7 +62,14 @@ FrameStress StressEvaluator::evaluate(const ContactLoads& loads) {
     const std::size_t layer = static_cast<std::size_t>(volume_->nx) * volume_->ny;
     const bool fft = volume_->nx >= 4 && volume_->ny >= 4 &&
                      (method_ == PlaneMethod::Fft || (method_ == PlaneMethod::Auto && auto_uses_fft(loads.size(), layer)));
-    fs.volume_metric = fft ? volume_metric_fft(loads) : volume_metric(loads, *volume_, nu_);
+    if (fft) {
+      fs.volume_metric = volume_metric_fft(loads);
+    } else {
+      const auto stress = direct(loads, midpoints(*volume_));
+      std::vector<double> e(stress.size());
+      for (std::size_t i = 0; i < e.size(); ++i) e[i] = deviatoric_energy(stress[i]);
+      fs.volume_metric = volume_metric_from_energy(e);
+    }
   }
   return fs;
 }
@@ -79,7 +91,7 @@ double StressEvaluator::volume_metric_fft(const ContactLoads& loads) {
     for (int k = 0; k < b.nz; ++k) {
       const PlaneGrid g{b.x_min + 0.5 * hx - volume_offset_x_ * hx, b.y_min + 0.5 * hy - volume_offset_y_ * hy, hx, hy, nx, ny,
                         b.depth_min + (k + 0.5) * hz};
-      volume_layers_.push_back(std::make_unique<FftPlane>(g, nu_, correction_radius_));
+      volume_layers_.push_back(std::make_unique<FftPlane>(g, nu_, correction_radius_, patch_ ? &*patch_ : nullptr));
     }
   }
   double sum = 0.0;

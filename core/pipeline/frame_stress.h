@@ -30,8 +30,9 @@ enum class PlaneMethod { Auto, Direct, Fft };
 // kernel transforms are made on first use and reused for every later frame.
 class StressEvaluator {
  public:
+  // `patch`: distributed-load kernels (contact radius of each load); null: point kernels.
   StressEvaluator(std::vector<EvaluationSet> sets, std::optional<BoxZone> volume, double nu, PlaneMethod method,
-                  double fft_correction_radius);
+                  double fft_correction_radius, std::optional<PatchKernelOptions> patch = std::nullopt);
   ~StressEvaluator();
   FrameStress evaluate(const ContactLoads& loads);
   // Which path a plane of `n_points` takes for `n_loads` loads under Auto.
@@ -43,6 +44,8 @@ class StressEvaluator {
   double nu_;
   PlaneMethod method_;
   double correction_radius_;
+  std::optional<PatchKernelOptions> patch_;
+  std::vector<Stress> direct(const ContactLoads& loads, const std::vector<Vec3>& points) const;
   std::vector<std::unique_ptr<FftPlane>> fft_;  // per set, created lazily
   // The volume metric by FFT, one plane per layer of cell midpoints, each grid extended (same
   // spacing) over the planes' extent so that the loads there are gridded, not summed directly.

@@ -179,12 +179,13 @@ struct VolumeBox {
   int nx = 16, ny = 16, nz = 8;                         // midpoint cells
 };
 
-enum class KernelKind { Point };
+enum class KernelKind { Point, Patch };
 
 struct OutputParams {
   double frame_interval = 0.02;  // [s]
   bool particles = true;         // write particle state per frame
   KernelKind kernel = KernelKind::Point;
+  std::string patch_profile = "uniform";  // uniform | hertz (kernel = patch)
   std::string plane_method = "auto";     // auto | direct | fft
   double fft_correction_radius = 6.0;    // [grid spacings] exact near field within this rho
   std::vector<PlaneSet> planes;

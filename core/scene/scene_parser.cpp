@@ -278,8 +278,8 @@ void read_extent(TableReader& r, double& x_min, double& x_max, double& y_min, do
 void read_output(TableReader r, OutputParams& o, ErrorSink& errors) {
   o.frame_interval = r.number("frame_interval", o.frame_interval, Range::positive());
   o.particles = r.boolean("particles", o.particles);
-  r.choice("kernel", "point", {"point"});
-  o.kernel = KernelKind::Point;
+  o.kernel = r.choice("kernel", "point", {"point", "patch"}) == "patch" ? KernelKind::Patch : KernelKind::Point;
+  o.patch_profile = r.choice("patch_profile", o.patch_profile, {"uniform", "hertz"});
   o.plane_method = r.choice("plane_method", o.plane_method, {"auto", "direct", "fft"});
   o.fft_correction_radius = r.number("fft_correction_radius", o.fft_correction_radius, Range::closed(0.0, 100.0));
   std::set<std::string> names;
@@ -295,7 +295,8 @@ void read_output(TableReader r, OutputParams& o, ErrorSink& errors) {
   for (TableReader t : r.array_of_tables("planes")) {
     PlaneSet p;
     p.name = unique_name(t, "plane" + std::to_string(k++));
-    // The point kernel is singular at the surface: every depth must be > 0.
+    // Both kernels need depth > 0 (the point kernel is singular at the surface; the patch kernel
+    // is finite but its quadrature cost grows as the depth shrinks).
     p.depth = t.required_number("depth", Range::positive());
     read_extent(t, p.x_min, p.x_max, p.y_min, p.y_max, errors);
     p.nx = static_cast<int>(t.integer("nx", p.nx, 1, 8192));

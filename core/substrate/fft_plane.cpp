@@ -69,7 +69,9 @@ struct FftPlane::Impl {
   }
 };
 
-FftPlane::FftPlane(const PlaneGrid& g, double nu, double correction_radius) : impl_(std::make_unique<Impl>()), grid_(g) {
+FftPlane::FftPlane(const PlaneGrid& g, double nu, double correction_radius, const PatchKernelOptions* patch)
+    : impl_(std::make_unique<Impl>()), grid_(g), patch_(patch != nullptr) {
+  if (patch) patch_options_ = *patch;
   if (!(g.depth > 0.0)) throw std::invalid_argument("FftPlane: depth must be > 0");
   Impl& m = *impl_;
   m.nu = nu;
@@ -209,7 +211,8 @@ std::vector<Stress> FftPlane::evaluate(const ContactLoads& loads) {
               for (int c = 0; c < kComponents; ++c)
                 corr[c] -= t[c * kForces] * fq[0] + t[c * kForces + 1] * fq[1] + t[c * kForces + 2] * fq[2];
             }
-          const Stress exact = point_load(l.force, dx, dy, g.depth, m.nu);
+          const Stress exact = patch_ ? patch_load(l.force, l.contact_radius, dx, dy, g.depth, m.nu, patch_options_)
+                                      : point_load(l.force, dx, dy, g.depth, m.nu);
           const double e[kComponents] = {exact.xx, exact.yy, exact.zz, exact.xy, exact.yz, exact.zx};
           double* dst = out[static_cast<std::size_t>(j) * g.nx + i].data();
           for (int c = 0; c < kComponents; ++c) dst[c] += e[c] + corr[c];
@@ -221,7 +224,10 @@ std::vector<Stress> FftPlane::evaluate(const ContactLoads& loads) {
     for (int j = 0; j < g.ny; ++j)
       for (int i = 0; i < g.nx; ++i)
         out[static_cast<std::size_t>(j) * g.nx + i] +=
-            point_load(l->force, g.x0 + i * g.hx - l->position.x(), g.y0 + j * g.hy - l->position.y(), g.depth, m.nu);
+            patch_ ? patch_load(l->force, l->contact_radius, g.x0 + i * g.hx - l->position.x(),
+                                g.y0 + j * g.hy - l->position.y(), g.depth, m.nu, patch_options_)
+                   : point_load(l->force, g.x0 + i * g.hx - l->position.x(), g.y0 + j * g.hy - l->position.y(), g.depth,
+                                m.nu);
   return out;
 }
 

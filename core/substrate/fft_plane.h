@@ -13,6 +13,7 @@
 #pragma once
 
 #include "common/contact_load.h"
+#include "substrate/patch_kernels.h"
 #include "substrate/stress_tensor.h"
 
 #include <memory>
@@ -31,7 +32,9 @@ class FftPlane {
  public:
   // correction_radius in units of the larger spacing (6 keeps the far-field error near 1e-4 of
   // the peak; see tests/unit/test_fft_plane.cpp).
-  FftPlane(const PlaneGrid& grid, double nu, double correction_radius = 6.0);
+  // With `patch`, the exact near field (and loads off the grid) use the patch kernel of each
+  // load's contact radius; beyond the correction radius the point kernel stands in for it.
+  FftPlane(const PlaneGrid& grid, double nu, double correction_radius = 6.0, const PatchKernelOptions* patch = nullptr);
   ~FftPlane();
   FftPlane(const FftPlane&) = delete;
   FftPlane& operator=(const FftPlane&) = delete;
@@ -44,6 +47,8 @@ class FftPlane {
   struct Impl;
   std::unique_ptr<Impl> impl_;
   PlaneGrid grid_;
+  bool patch_ = false;
+  PatchKernelOptions patch_options_;
 };
 
 // Cubic Lagrange weights on nodes -1, 0, 1, 2 for a position t in [0, 1) past node 0.

@@ -189,3 +189,35 @@ TEST(Cli, NumericalFailureExitsWithThreeAndKeepsTheFramesWritten) {
   EXPECT_TRUE(ds::h5::exists(f.id(), "frames/000002"));  // free fall frames before the impact
   EXPECT_TRUE(ds::h5::exists(f.id(), "timeseries/time"));
 }
+
+#include "substrate/patch_kernels.h"
+
+TEST(Cli, StressPatchKernelUsesTheContactRadius) {
+  const fs::path loads = write("depostress_ploads.csv", "x,y,fx,fy,fz,a\n0.0,0.0,0.0,0.0,10.0,0.01\n0.05,0.0,1.0,0.0,5.0,0.0\n");
+  const fs::path points = write("depostress_ppoints.csv", "x,y,z\n0.0,0.0,0.002\n0.02,0.01,0.01\n");
+  const fs::path out = fs::temp_directory_path() / (std::to_string(::getpid()) + "_pstress.csv");
+  ASSERT_EQ(run("stress --kernel patch --profile hertz --loads " + loads.string() + " --points " + points.string() +
+                " -o " + out.string()),
+            0);
+  ds::ContactLoads l(2);
+  l[0].force = ds::Vec3(0, 0, 10), l[0].contact_radius = 0.01;
+  l[1].position = ds::Vec2(0.05, 0.0), l[1].force = ds::Vec3(1, 0, 5);
+  ds::PatchKernelOptions o;
+  o.profile = ds::PatchProfile::Hertz;
+  const auto ref = ds::superpose_patch_loads(l, {ds::Vec3(0, 0, 0.002), ds::Vec3(0.02, 0.01, 0.01)}, 0.3, o);
+  std::ifstream in(out);
+  std::string line;
+  std::getline(in, line);
+  for (const auto& s : ref) {
+    ASSERT_TRUE(std::getline(in, line));
+    std::stringstream ss(line);
+    std::vector<double> v;
+    std::string cell;
+    while (std::getline(ss, cell, ',')) v.push_back(std::stod(cell));
+    EXPECT_NEAR(v[5], s.zz, 1e-12 * std::abs(s.zz));
+  }
+  std::string msg;
+  const fs::path no_a = write("depostress_noa.csv", "x,y,fx,fy,fz\n0,0,0,0,1\n");
+  EXPECT_EQ(run("stress --kernel patch --loads " + no_a.string() + " --points " + points.string() + " -o " + out.string(), &msg), 2);
+  EXPECT_NE(msg.find(":1: a: missing column"), std::string::npos) << msg;
+}

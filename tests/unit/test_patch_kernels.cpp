@@ -1,0 +1,73 @@
+// Patch (distributed-load) kernels against the closed forms on the axis, the far field and
+// equilibrium (issue 4).
+#include "substrate/patch_closed_forms.h"
+#include "substrate/patch_kernels.h"
+#include "substrate/point_kernels.h"
+
+#include <gtest/gtest.h>
+
+namespace ds = depostress;
+
+namespace {
+const double kNu = 0.3, kA = 0.01, kF = 10.0;
+double p_mean() { return kF / (M_PI * kA * kA); }
+}  // namespace
+
+TEST(PatchKernel, UniformDiscMatchesTheClosedFormOnTheAxis) {
+  ds::PatchKernelOptions o;
+  for (double zeta : {0.01, 0.1, 0.5, 1.0, 3.0}) {
+    const double z = zeta * kA;
+    const ds::Stress s = ds::patch_load(ds::Vec3(0, 0, kF), kA, 0.0, 0.0, z, kNu, o);
+    const ds::AxisStress e = ds::uniform_disc_on_axis(p_mean(), kA, z, kNu);
+    EXPECT_NEAR(s.zz, e.vertical, 1e-6 * std::abs(e.vertical)) << "z/a " << zeta;
+    EXPECT_NEAR(s.xx, e.radial, 1e-6 * std::abs(e.radial)) << "z/a " << zeta;
+    EXPECT_NEAR(s.yy, e.radial, 1e-6 * std::abs(e.radial)) << "z/a " << zeta;
+    EXPECT_NEAR(s.zx, 0.0, 1e-9 * p_mean());
+  }
+}
+
+TEST(PatchKernel, HertzPressureMatchesTheClosedFormOnTheAxis) {
+  ds::PatchKernelOptions o;
+  o.profile = ds::PatchProfile::Hertz;
+  const double p0 = 1.5 * p_mean();
+  for (double zeta : {0.01, 0.1, 0.5, 1.0, 3.0}) {
+    const double z = zeta * kA;
+    const ds::Stress s = ds::patch_load(ds::Vec3(0, 0, kF), kA, 0.0, 0.0, z, kNu, o);
+    const ds::AxisStress e = ds::hertz_on_axis(p0, kA, z, kNu);
+    EXPECT_NEAR(s.zz, e.vertical, 1e-6 * std::abs(e.vertical)) << "z/a " << zeta;  // -p0 / (1 + z^2/a^2)
+    EXPECT_NEAR(s.xx, e.radial, 1e-6 * std::abs(e.radial)) << "z/a " << zeta;
+  }
+}
+
+TEST(PatchKernel, SurfaceIsLoadedUnderThePatchAndFreeOutside) {
+  // Just below the surface, sigma_zz = -p inside the disc and ~0 outside.
+  ds::PatchKernelOptions o;
+  const double z = 1e-4 * kA;
+  EXPECT_NEAR(ds::patch_load(ds::Vec3(0, 0, kF), kA, 0.4 * kA, 0.2 * kA, z, kNu, o).zz, -p_mean(), 1e-3 * p_mean());
+  EXPECT_NEAR(ds::patch_load(ds::Vec3(0, 0, kF), kA, 1.6 * kA, 0.0, z, kNu, o).zz, 0.0, 1e-3 * p_mean());
+}
+
+TEST(PatchKernel, FarFieldApproachesThePointKernelLikeTheNextMultipole) {
+  // The difference from the point load decays like (a / rho)^2 relative to the field.
+  ds::PatchKernelOptions o;
+  o.far_field = 1e9;  // always integrate
+  auto rel = [&](double d) {
+    const ds::Vec3 f(2.0, -1.0, kF);
+    const ds::Stress p = ds::patch_load(f, kA, 0.6 * d, 0.8 * d, 0.5 * d, kNu, o);
+    const ds::Stress q = ds::point_load(f, 0.6 * d, 0.8 * d, 0.5 * d, kNu);
+    return (p.matrix() - q.matrix()).norm() / q.matrix().norm();
+  };
+  const double r10 = rel(10 * kA), r20 = rel(20 * kA), r40 = rel(40 * kA);
+  EXPECT_NEAR(std::log2(r10 / r20), 2.0, 0.1);
+  EXPECT_NEAR(std::log2(r20 / r40), 2.0, 0.1);
+  EXPECT_LT(r40, 1e-3);
+}
+
+TEST(PatchKernel, PointLoadWhenTheRadiusIsZeroAndFarAway) {
+  ds::PatchKernelOptions o;
+  const ds::Vec3 f(0.5, 0.2, 3.0);
+  const ds::Stress a = ds::patch_load(f, 0.0, 0.1, 0.2, 0.05, kNu, o), b = ds::point_load(f, 0.1, 0.2, 0.05, kNu);
+  EXPECT_EQ(a.zz, b.zz);
+  const ds::Stress c = ds::patch_load(f, kA, 1.0, 0.0, 0.1, kNu, o), d = ds::point_load(f, 1.0, 0.0, 0.1, kNu);
+  EXPECT_EQ(c.xx, d.xx);  // beyond far_field radii: the point kernel itself
+}
