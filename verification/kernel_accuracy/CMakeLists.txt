@@ -1,0 +1,4 @@
+add_executable(depostress_kernel_accuracy kernel_accuracy.cpp)
+target_link_libraries(depostress_kernel_accuracy PRIVATE depostress_core)
+add_test(NAME study_kernel_accuracy COMMAND depostress_kernel_accuracy)
+set_tests_properties(study_kernel_accuracy PROPERTIES LABELS study)

@@ -1,0 +1,39 @@
+// Study: error of the point and patch kernels against the exact uniform-disc and Hertz solutions
+// on the load axis, next to the cost of one kernel evaluation. Recorded in
+// verification/benchmarks/RESULTS.md. Run: build/verification/kernel_accuracy/depostress_kernel_accuracy
+#include "substrate/patch_closed_forms.h"
+#include "substrate/patch_kernels.h"
+#include "substrate/point_kernels.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+namespace ds = depostress;
+
+int main() {
+  const double a = 0.01, f = 10.0, nu = 0.3, p_mean = f / (M_PI * a * a);
+  std::printf("%-8s %-8s %14s %14s %14s %12s\n", "profile", "z/a", "point err", "patch err", "patch 1e-6 err",
+              "patch us/eval");
+  for (const auto profile : {ds::PatchProfile::Uniform, ds::PatchProfile::Hertz}) {
+    for (double zeta : {0.01, 0.1, 0.5, 1.0, 2.0, 5.0, 10.0}) {
+      const double z = zeta * a;
+      const ds::AxisStress e = profile == ds::PatchProfile::Hertz ? ds::hertz_on_axis(1.5 * p_mean, a, z, nu)
+                                                                  : ds::uniform_disc_on_axis(p_mean, a, z, nu);
+      const ds::Stress point = ds::point_load(ds::Vec3(0, 0, f), 0, 0, z, nu);
+      ds::PatchKernelOptions tight, maps;
+      tight.profile = maps.profile = profile;
+      maps.tolerance = 1e-6;
+      const ds::Stress patch = ds::patch_load(ds::Vec3(0, 0, f), a, 0, 0, z, nu, tight);
+      const auto t0 = std::chrono::steady_clock::now();
+      ds::Stress fast;
+      const int reps = 20;
+      for (int k = 0; k < reps; ++k) fast = ds::patch_load(ds::Vec3(0, 0, f), a, 1e-9 * k, 0, z, nu, maps);
+      const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() / reps;
+      auto err = [&](const ds::Stress& s) { return std::abs(s.zz - e.vertical) / std::abs(e.vertical); };
+      std::printf("%-8s %-8g %14.3e %14.3e %14.3e %12.1f\n", profile == ds::PatchProfile::Hertz ? "hertz" : "uniform", zeta,
+                  err(point), err(patch), err(fast), us);
+    }
+  }
+  return 0;
+}
