@@ -5,6 +5,10 @@
 // Exit codes: 0 ok, 2 bad input, 3 numerical failure, 1 internal error.
 #include "common/types.h"
 #include "io/csv.h"
+#include "io/run_reader.h"
+#include "io/run_writer.h"
+#include "pipeline/evaluation_sets.h"
+#include "pipeline/frame_stress.h"
 #include "pipeline/run.h"
 #include "scene/scene_parser.h"
 #include "substrate/patch_kernels.h"
@@ -119,6 +123,44 @@ int cmd_stress(const std::string& loads_path, const std::string& points_path, do
   return ds::kExitOk;
 }
 
+// Re-evaluates the stress sets of a finished run from its stored contact loads (no DEM).
+int cmd_stress_from(const std::string& run_path, const std::vector<std::string>& sets, const std::string& kernel,
+                    const std::string& profile, const std::string& method, const std::string& out_path) {
+  const ds::RunReader run(run_path);
+  std::vector<std::string> overrides = sets;
+  overrides.push_back("output.kernel=" + kernel);
+  overrides.push_back("output.patch_profile=" + profile);
+  overrides.push_back("output.plane_method=" + method);
+  const ds::Scene scene = ds::parse_scene(run.scene_text(), run_path + ":/scene", overrides);
+  const auto eval_sets = ds::build_evaluation_sets(scene.output);
+  std::optional<ds::PatchKernelOptions> patch;
+  if (kernel == "patch") {
+    patch.emplace();
+    patch->profile = profile == "hertz" ? ds::PatchProfile::Hertz : ds::PatchProfile::Uniform;
+    patch->tolerance = 1e-6;
+  }
+  ds::StressEvaluator evaluator(
+      eval_sets, scene.output.volume.enabled ? std::optional<ds::BoxZone>(ds::volume_zone(scene.output.volume)) : std::nullopt,
+      scene.substrate.poisson,
+      method == "fft" ? ds::PlaneMethod::Fft : method == "direct" ? ds::PlaneMethod::Direct : ds::PlaneMethod::Auto,
+      scene.output.fft_correction_radius, patch);
+  const std::vector<int> frames = run.frames();  // read everything before creating the output
+  ds::RunWriter writer(out_path, scene.resolved_toml, run_path, eval_sets, /*write_particles=*/false);
+  std::vector<ds::FrameSeriesRow> rows;
+  for (int f : frames) {
+    const ds::ContactLoads loads = run.contact_loads(f);
+    const ds::FrameStress fs = evaluator.evaluate(loads);
+    writer.write_frame(0, f, run.frame_time(f), ds::ParticleSet{}, loads, &fs);
+    ds::FrameSeriesRow row{run.frame_time(f), fs.volume_metric, {}, static_cast<int>(loads.size())};
+    for (const auto& s : fs.sets) row.peak_dev_norm.push_back(s.peak_dev_norm);
+    rows.push_back(row);
+  }
+  writer.write_timeseries(0, {}, rows);
+  std::cout << "depostress stress: " << frames.size() << " frames of " << run_path << " with the " << kernel
+            << " kernel -> " << out_path << "\n";
+  return ds::kExitOk;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -146,13 +188,22 @@ int main(int argc, char** argv) {
   std::string loads_path, points_path, out_path, kernel = "point", profile = "uniform";
   double nu = 0.3;
   CLI::App* stress = app.add_subcommand("stress", "Superpose contact loads (CSV) at points (CSV) -> OUT.csv");
-  stress->add_option("--loads", loads_path, "CSV with header x,y,fx,fy,fz[,a] (fz > 0 presses)")->required();
-  stress->add_option("--points", points_path, "CSV with header x,y,z (z = depth > 0)")->required();
+  std::string from_path, method = "auto";
+  auto* loads_opt = stress->add_option("--loads", loads_path, "CSV with header x,y,fx,fy,fz[,a] (fz > 0 presses)");
+  auto* points_opt = stress->add_option("--points", points_path, "CSV with header x,y,z (z = depth > 0)");
+  auto* from_opt = stress->add_option("--from", from_path, "Re-evaluate the sets of a run.h5 from its stored contact loads "
+                                                          "(-o is then an .h5 file)")
+                       ->check(CLI::ExistingFile);
+  from_opt->excludes(loads_opt)->excludes(points_opt);
+  loads_opt->needs(points_opt);
+  points_opt->needs(loads_opt);
+  stress->add_option("--method", method, "Planes with --from: auto, direct or fft")->check(CLI::IsMember({"auto", "direct", "fft"}));
+  stress->add_option("--set", sets, "With --from: override a key of the stored scene (e.g. output.planes[0].depth=0.1)");
   stress->add_option("--nu", nu, "Poisson ratio of the substrate");
   stress->add_option("--kernel", kernel, "Load kernel: point, or patch (each load over its contact radius a)")
       ->check(CLI::IsMember({"point", "patch"}));
   stress->add_option("--profile", profile, "Patch pressure profile")->check(CLI::IsMember({"uniform", "hertz"}));
-  stress->add_option("-o,--output", out_path, "Output CSV")->required();
+  stress->add_option("-o,--output", out_path, "Output CSV (or .h5 with --from)")->required();
 
   try {
     app.parse(argc, argv);
@@ -165,6 +216,9 @@ int main(int argc, char** argv) {
   try {
     if (*validate) return cmd_validate(scene_path, sets);
     if (*run) return cmd_run(scene_path, sets, out_dir, quiet, no_stress);
+    if (*stress && !from_path.empty()) return cmd_stress_from(from_path, sets, kernel, profile, method, out_path);
+    if (*stress && loads_path.empty())
+      throw ds::InputError("error: (command line):0: stress: give --loads and --points, or --from RUN.h5");
     if (*stress) return cmd_stress(loads_path, points_path, nu, kernel, profile, out_path);
   } catch (const ds::InputError& e) {
     return report(e);

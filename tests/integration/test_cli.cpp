@@ -221,3 +221,32 @@ TEST(Cli, StressPatchKernelUsesTheContactRadius) {
   EXPECT_EQ(run("stress --kernel patch --loads " + no_a.string() + " --points " + points.string() + " -o " + out.string(), &msg), 2);
   EXPECT_NE(msg.find(":1: a: missing column"), std::string::npos) << msg;
 }
+
+TEST(Cli, StressFromARunReproducesItsMapsAndSwitchesKernel) {
+  const fs::path scene = write("depostress_from.toml",
+                               "[[sources]]\ncount = 60\ncylinder_radius = 0.2\nz_min = 0.06\nz_max = 0.6\n"
+                               "[simulation]\nduration = 0.4\n[output]\nframe_interval = 0.2\n"
+                               "[[output.planes]]\nname = \"top\"\ndepth = 0.05\nx_min = -0.5\nx_max = 0.5\n"
+                               "y_min = -0.5\ny_max = 0.5\nnx = 11\nny = 11\n");
+  const fs::path out = fs::temp_directory_path() / ("depostress_from_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  ASSERT_EQ(run("run " + scene.string() + " -q -o " + out.string()), 0);
+  const std::string h5 = (out / "run.h5").string(), again = (out / "again.h5").string(), patch = (out / "patch.h5").string();
+  std::string msg;
+  ASSERT_EQ(run("stress --from " + h5 + " -o " + again, &msg), 0) << msg;
+  ASSERT_EQ(run("stress --from " + h5 + " --kernel patch -o " + patch, &msg), 0) << msg;
+  ds::h5::Handle a = ds::h5::open_file(h5), b = ds::h5::open_file(again), c = ds::h5::open_file(patch);
+  const auto d0 = ds::h5::read_doubles(a.id(), "frames/000002/stress/top/dev_norm");
+  const auto d1 = ds::h5::read_doubles(b.id(), "frames/000002/stress/top/dev_norm");
+  const auto d2 = ds::h5::read_doubles(c.id(), "frames/000002/stress/top/dev_norm");
+  ASSERT_EQ(d0.size(), 121u);
+  double peak = 0, diff_patch = 0;
+  for (std::size_t i = 0; i < d0.size(); ++i) {
+    EXPECT_NEAR(d1[i], d0[i], 1e-12 * std::max(1.0, d0[i]));
+    peak = std::max(peak, d0[i]), diff_patch = std::max(diff_patch, std::abs(d2[i] - d0[i]));
+  }
+  EXPECT_GT(peak, 0.0);
+  EXPECT_GT(diff_patch, 1e-6 * peak);  // the patch kernel changes the map...
+  EXPECT_LT(diff_patch, 0.2 * peak);   // ...but not beyond what a=mm contacts at 5 cm depth can
+  EXPECT_EQ(run("stress --from " + h5 + " --loads x.csv --points y.csv -o z.h5"), 2);  // exclusive options
+}
