@@ -34,7 +34,7 @@ void pair_contacts(const Normal& normal, const Damping& damping, const Friction&
       const double rsum = ri + p.radius[j];
       if (d2 >= rsum * rsum) {  // (5): not in contact
         out.pair_force[k].setZero();
-        if constexpr (kTangential) out.pair_moment_i[k].setZero(), out.pair_moment_j[k].setZero();
+        if constexpr (kTangential) out.pair_moment[k].setZero();
         if constexpr (Bond::active)
           if (update_bonds) out.pair_bonded[k] = 0;
         continue;
@@ -63,8 +63,8 @@ void pair_contacts(const Normal& normal, const Damping& damping, const Friction&
           if (update_bonds) out.pair_bonded[k] = bonded;
         }
         f += ft;
-        out.pair_moment_i[k] = (ri * nij).cross(ft);           // r_{i->c} x F on i
-        out.pair_moment_j[k] = (p.radius[j] * nij).cross(ft);  // (-R_j n) x (-F) on j
+        // Moments: R_i n x F on i and (-R_j n) x (-F) = R_j n x F on j; the gather scales n x F.
+        out.pair_moment[k] = nij.cross(ft);
       }
       out.pair_force[k] = f;
     }
@@ -226,10 +226,10 @@ void ForceModel::evaluate(const ParticleSet& p, const StateRef& s, const Neighbo
     for (int i = 0; i < n; ++i) {
       Vec3 mo = Vec3::Zero();
       if (pair_tangential) {
-        for (int k = nl.row_begin(i); k < nl.row_end(i); ++k) mo += out.pair_moment_i[k];
-        for (int m = nl.tcol_begin(i); m < nl.tcol_end(i); ++m) mo += out.pair_moment_j[nl.tpair(m)];
+        for (int k = nl.row_begin(i); k < nl.row_end(i); ++k) mo += out.pair_moment[k];
+        for (int m = nl.tcol_begin(i); m < nl.tcol_end(i); ++m) mo += out.pair_moment[nl.tpair(m)];
       }
-      out.moment[i] = mo;
+      out.moment[i] = p.radius[i] * mo;
     }
   }
 
@@ -261,7 +261,7 @@ void ForceModel::resize_after_rebuild(const NeighborList& old_nl, const Neighbor
   }
   buf.pair_bonded = std::move(bonded);
   buf.pair_force.resize(n_pairs);
-  if (rotation_) buf.pair_moment_i.resize(n_pairs), buf.pair_moment_j.resize(n_pairs);
+  if (rotation_) buf.pair_moment.resize(n_pairs);
   buf.force.resize(n_particles);
   buf.moment.assign(n_particles, Vec3::Zero());
   buf.wall_bonded.resize(n_particles, 0);

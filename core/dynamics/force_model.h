@@ -42,8 +42,9 @@ struct StateRef {
 struct ForceBuffers {
   std::vector<Vec3> force;   // [N] total per particle
   std::vector<Vec3> moment;  // [N m] (only when rotation is active)
-  // per pair candidate k (force and moments on the row particle i / on the partner j)
-  std::vector<Vec3> pair_force, pair_moment_i, pair_moment_j;
+  // per pair candidate k: force on the row particle i, and n_ij x F_tangential (the moment on
+  // either body is its radius times this)
+  std::vector<Vec3> pair_force, pair_moment;
   std::vector<std::uint8_t> pair_bonded;  // persistent bond state (see contact/bonding.h)
   // per wall candidate m
   std::vector<Vec3> wall_force;           // [N] on the particle
