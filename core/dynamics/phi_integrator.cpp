@@ -19,8 +19,14 @@ StepResult PhiIntegrator::step(ParticleSet& p, double t, double dt, double dt_ca
                                const ForceEvaluator& evaluate, ForceBuffers& buf) {
   const int n = static_cast<int>(p.size());
   const double phi = params_.phi;
-  x0_ = p.position, v0_ = p.velocity, f0_ = buf.force;
-  if (rotation_) w0_ = p.angular_velocity, m0_ = buf.moment;
+  // The accepted state stays in `p` (read-only) until the step is accepted; Psi(t) moves into
+  // f0_/m0_ by swapping, so no state is copied per step.
+  const std::vector<Vec3>& x0 = p.position;
+  const std::vector<Vec3>& v0 = p.velocity;
+  const std::vector<Vec3>& w0 = p.angular_velocity;
+  f0_.swap(buf.force);
+  buf.force.resize(n);
+  if (rotation_) m0_.swap(buf.moment), buf.moment.resize(n);
   xk_.resize(n), vk_.resize(n), wk_.resize(n);
   err_num_.resize(n), err_den_.resize(n), too_far_.resize(n);
 
@@ -28,9 +34,8 @@ StepResult PhiIntegrator::step(ParticleSet& p, double t, double dt, double dt_ca
   const bool clipped = dt_cap < dt;
   double h = std::min(dt, dt_cap);
   for (;;) {
-    xk_ = x0_, vk_ = v0_;
-    if (rotation_) wk_ = w0_;
-    else wk_ = p.angular_velocity;  // stays zero-effect: no moments act
+    // Without moments the angular velocities never change: evaluate with the accepted ones.
+    const std::vector<Vec3>& w_iter = rotation_ ? wk_ : w0;
     double eps0 = 0.0, eps = 0.0;
     int k = 1;
     bool converged = false;
@@ -39,17 +44,17 @@ StepResult PhiIntegrator::step(ParticleSet& p, double t, double dt, double dt_ca
       const std::vector<Vec3>* fk = &f0_;
       const std::vector<Vec3>* mk = &m0_;
       if (k > 1) {
-        evaluate(StateRef{xk_, vk_, wk_}, t + h, h, buf);
+        evaluate(StateRef{xk_, vk_, w_iter}, t + h, h, buf);
         ++result.evaluations;
         fk = &buf.force;
         mk = &buf.moment;
       }
 #pragma omp parallel for schedule(static) if(n >= parallel_threshold())
       for (int i = 0; i < n; ++i) {
-        const Vec3 v_new = v0_[i] + (h * p.inv_mass[i]) * (phi * (*fk)[i] + (1.0 - phi) * f0_[i]);   // (26)
-        const Vec3 x_new = x0_[i] + h * (phi * v_new + (1.0 - phi) * v0_[i]);                      // (27)
-        err_num_[i] = (x_new - xk_[i]).norm();
-        err_den_[i] = (x_new - x0_[i]).norm();
+        const Vec3 v_new = v0[i] + (h * p.inv_mass[i]) * (phi * (*fk)[i] + (1.0 - phi) * f0_[i]);   // (26)
+        const Vec3 x_new = x0[i] + h * (phi * v_new + (1.0 - phi) * v0[i]);                       // (27)
+        err_num_[i] = (x_new - (k == 1 ? x0[i] : xk_[i])).norm();  // the 0th iterate is r(t)
+        err_den_[i] = (x_new - x0[i]).norm();
         too_far_[i] = err_den_[i] > std::min(travel_cap, params_.max_travel * p.radius[i]);
         xk_[i] = x_new;
         vk_[i] = v_new;
@@ -57,7 +62,7 @@ StepResult PhiIntegrator::step(ParticleSet& p, double t, double dt, double dt_ca
       if (rotation_) {
 #pragma omp parallel for schedule(static) if(n >= parallel_threshold())
         for (int i = 0; i < n; ++i)
-          wk_[i] = w0_[i] + (h * p.inv_inertia[i]) * (phi * (*mk)[i] + (1.0 - phi) * m0_[i]);
+          wk_[i] = w0[i] + (h * p.inv_inertia[i]) * (phi * (*mk)[i] + (1.0 - phi) * m0_[i]);
       }
       // Serial sums: the error (and so every decision on Dt) is identical for any thread count.
       double num = 0.0, den = 0.0;
@@ -99,7 +104,7 @@ StepResult PhiIntegrator::step(ParticleSet& p, double t, double dt, double dt_ca
         << " s (below integrator.dt_min = " << params_.dt_min << " s) after " << result.restarts
         << " restarts; last fixed-point error " << eps << " (tol " << params_.tol << ")"
         << (jumped ? ", an iterate moved a particle beyond the travel limit" : "") << "; largest force "
-        << f_max << " N on particle " << p.id[i_max] << " at (" << x0_[i_max].transpose()
+        << f_max << " N on particle " << p.id[i_max] << " at (" << x0[i_max].transpose()
         << ") m. Try a smaller dt_lim, a larger kd, or softer contact parameters.";
       throw NumericalError(m.str());
     }
@@ -117,7 +122,7 @@ void PhiIntegrator::fail_non_finite(const ParticleSet& p, double t, double dt, c
   for (std::size_t i = 0; i < p.size() && shown < 5; ++i) {
     const bool bad = !xk_[i].allFinite() || !vk_[i].allFinite() || !buf.force[i].allFinite() || !f0_[i].allFinite();
     if (!bad) continue;
-    m << " particle " << p.id[i] << " (x = " << x0_[i].transpose() << ", force at step start = "
+    m << " particle " << p.id[i] << " (x = " << p.position[i].transpose() << ", force at step start = "
       << f0_[i].transpose() << ");";
     ++shown;
   }

@@ -47,7 +47,7 @@ class PhiIntegrator {
 
   IntegratorParams params_;
   bool rotation_;
-  std::vector<Vec3> x0_, v0_, w0_, f0_, m0_, xk_, vk_, wk_;
+  std::vector<Vec3> f0_, m0_, xk_, vk_, wk_;  // Psi(t), M(t) and the iterates
   std::vector<double> err_num_, err_den_;
   std::vector<std::uint8_t> too_far_;
 };
