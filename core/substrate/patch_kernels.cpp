@@ -1,5 +1,6 @@
 #include "substrate/patch_kernels.h"
 
+#include "common/gauss_legendre.h"
 #include "common/parallel.h"
 #include "substrate/point_kernels.h"
 
@@ -11,31 +12,8 @@ namespace depostress {
 
 namespace {
 
-// Gauss-Legendre nodes/weights on [-1, 1].
-struct Rule {
-  std::vector<double> x, w;
-};
-Rule gauss(int n) {
-  Rule r{std::vector<double>(n), std::vector<double>(n)};
-  for (int i = 0; i < n; ++i) {
-    double z = std::cos(std::numbers::pi * (i + 0.75) / (n + 0.5)), dp = 0.0;
-    for (int it = 0; it < 100; ++it) {
-      double p1 = 1.0, p2 = 0.0;
-      for (int j = 0; j < n; ++j) {
-        const double p3 = p2;
-        p2 = p1;
-        p1 = ((2.0 * j + 1.0) * z * p2 - j * p3) / (j + 1);
-      }
-      dp = n * (z * p1 - p2) / (z * z - 1.0);
-      const double step = p1 / dp;
-      z -= step;
-      if (std::abs(step) < 1e-16) break;
-    }
-    r.x[i] = z;
-    r.w[i] = 2.0 / ((1.0 - z * z) * dp * dp);
-  }
-  return r;
-}
+using Rule = QuadratureRule;
+Rule gauss(int n) { return gauss_legendre(n); }
 const Rule& gauss4() {
   static const Rule r = gauss(4);
   return r;
