@@ -5,6 +5,7 @@
 #include <fstream>
 #include <iomanip>
 #include <sstream>
+#include <stdexcept>
 
 namespace depostress {
 
@@ -105,7 +106,10 @@ void RunWriter::write_frame(int realization, int frame, double time, const Parti
     for (std::size_t k = 0; k < sets_.size(); ++k) {
       const SetStress& s = stress->sets[k];
       h5::Handle g = h5::create_group(sg.id(), sets_[k].name);
-      h5::write_doubles(g.id(), "points", flatten(sets_[k].points), sets_[k].points.size(), 3, "m");
+      // The points never change: a hard link to /sets/<name>/points keeps the layout at no cost.
+      if (H5Lcreate_hard(file_.id(), ("/sets/" + sets_[k].name + "/points").c_str(), g.id(), "points", H5P_DEFAULT,
+                         H5P_DEFAULT) < 0)
+        throw std::runtime_error("HDF5: linking the points of set " + sets_[k].name + " failed");
       std::vector<double> t;
       t.reserve(6 * s.tensor.size());
       for (const Stress& x : s.tensor) t.insert(t.end(), {x.xx, x.yy, x.zz, x.xy, x.yz, x.zx});
