@@ -1,6 +1,7 @@
-// When to fork OpenMP threads. A parallel region costs ~2 us on one core and ~18 us with two
-// threads on the 2-vCPU reference machine (verification/benchmarks/RESULTS.md), so loops over
-// fewer items than the threshold run serially; results are identical either way (every loop is
+// When to fork OpenMP threads. On the 2-vCPU reference machine the paper's 2000-particle DEM runs
+// 3.7 s serially and 5.0 s with its ~10 loops per force evaluation forced onto two threads
+// (verification/benchmarks/RESULTS.md), so loops over fewer items than the threshold run
+// serially; results are identical either way (every loop is
 // written so each item is computed by exactly one iteration, and sums are serial).
 #pragma once
 
