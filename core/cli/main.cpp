@@ -133,17 +133,10 @@ int cmd_stress_from(const std::string& run_path, const std::vector<std::string>&
   overrides.push_back("output.plane_method=" + method);
   const ds::Scene scene = ds::parse_scene(run.scene_text(), run_path + ":/scene", overrides);
   const auto eval_sets = ds::build_evaluation_sets(scene.output);
-  std::optional<ds::PatchKernelOptions> patch;
-  if (kernel == "patch") {
-    patch.emplace();
-    patch->profile = profile == "hertz" ? ds::PatchProfile::Hertz : ds::PatchProfile::Uniform;
-    patch->tolerance = 1e-6;
-  }
   ds::StressEvaluator evaluator(
       eval_sets, scene.output.volume.enabled ? std::optional<ds::BoxZone>(ds::volume_zone(scene.output.volume)) : std::nullopt,
-      scene.substrate.poisson,
-      method == "fft" ? ds::PlaneMethod::Fft : method == "direct" ? ds::PlaneMethod::Direct : ds::PlaneMethod::Auto,
-      scene.output.fft_correction_radius, patch);
+      scene.substrate.poisson, ds::plane_method_of(scene.output), scene.output.fft_correction_radius,
+      ds::patch_options_of(scene.output));
   const std::vector<int> frames = run.frames();  // read everything before creating the output
   ds::RunWriter writer(out_path, scene.resolved_toml, run_path, eval_sets, /*write_particles=*/false);
   std::vector<ds::FrameSeriesRow> rows;

@@ -14,6 +14,18 @@ void finish_set(SetStress& s) {
 }
 }  // namespace
 
+PlaneMethod plane_method_of(const OutputParams& o) {
+  return o.plane_method == "fft" ? PlaneMethod::Fft : o.plane_method == "direct" ? PlaneMethod::Direct : PlaneMethod::Auto;
+}
+
+std::optional<PatchKernelOptions> patch_options_of(const OutputParams& o) {
+  if (o.kernel != KernelKind::Patch) return std::nullopt;
+  PatchKernelOptions p;
+  p.profile = o.patch_profile == "hertz" ? PatchProfile::Hertz : PatchProfile::Uniform;
+  p.tolerance = 1e-6;  // maps: 1e-6 of the mean contact pressure is far below a map's resolution
+  return p;
+}
+
 StressEvaluator::StressEvaluator(std::vector<EvaluationSet> sets, std::optional<BoxZone> volume, double nu,
                                  PlaneMethod method, double fft_correction_radius, std::optional<PatchKernelOptions> patch)
     : sets_(std::move(sets)), volume_(volume), nu_(nu), method_(method), correction_radius_(fft_correction_radius),
@@ -103,20 +115,6 @@ double StressEvaluator::volume_metric_fft(const ContactLoads& loads) {
         sum += deviatoric_energy(s[static_cast<std::size_t>(j + volume_offset_y_) * nx + (i + volume_offset_x_)]);
   }
   return std::sqrt(sum / (static_cast<double>(b.nx) * b.ny * b.nz));  // (24), midpoint rule
-}
-
-FrameStress evaluate_frame_stress(const ContactLoads& loads, const std::vector<EvaluationSet>& sets,
-                                  const std::optional<BoxZone>& volume, double nu) {
-  FrameStress fs;
-  fs.sets.reserve(sets.size());
-  for (const EvaluationSet& set : sets) {
-    SetStress s;
-    s.tensor = superpose_point_loads(loads, set.points, nu);
-    finish_set(s);
-    fs.sets.push_back(std::move(s));
-  }
-  if (volume) fs.volume_metric = volume_metric(loads, *volume, nu);
-  return fs;
 }
 
 }  // namespace depostress

@@ -3,6 +3,7 @@
 
 #include "common/contact_load.h"
 #include "pipeline/evaluation_sets.h"
+#include "scene/scene.h"
 #include "substrate/fft_plane.h"
 #include "substrate/superposition.h"
 
@@ -28,6 +29,10 @@ enum class PlaneMethod { Auto, Direct, Fft };
 
 // Evaluates the declared sets frame after frame; planes may use the FFT path, whose plans and
 // kernel transforms are made on first use and reused for every later frame.
+// The stress-path choices of a scene's [output] section, shared by `run` and `stress --from`.
+PlaneMethod plane_method_of(const OutputParams& o);
+std::optional<PatchKernelOptions> patch_options_of(const OutputParams& o);
+
 class StressEvaluator {
  public:
   // `patch`: distributed-load kernels (contact radius of each load); null: point kernels.
@@ -54,7 +59,5 @@ class StressEvaluator {
   double volume_metric_fft(const ContactLoads& loads);
 };
 
-FrameStress evaluate_frame_stress(const ContactLoads& loads, const std::vector<EvaluationSet>& sets,
-                                  const std::optional<BoxZone>& volume, double nu);
 
 }  // namespace depostress

@@ -27,8 +27,8 @@ class RealizationObserver : public SimulationObserver {
       : scene_(scene), realization_(realization), writer_(writer), sets_(sets), stress_(stress),
         progress_(progress), sim_(sim),
         evaluator_(sets, scene.output.volume.enabled ? std::optional<BoxZone>(volume_zone(scene.output.volume)) : std::nullopt,
-                   scene.substrate.poisson, plane_method(scene.output.plane_method), scene.output.fft_correction_radius,
-                   patch_options(scene.output)) {}
+                   scene.substrate.poisson, plane_method_of(scene.output), scene.output.fft_correction_radius,
+                   patch_options_of(scene.output)) {}
 
   void on_step(const StepRecord& r) override {
     steps.push_back({r.time, r.dt, r.iterations, r.restarts, r.kinetic_energy, r.substrate_force, r.n_wall_contacts,
@@ -68,17 +68,6 @@ class RealizationObserver : public SimulationObserver {
   Progress& progress_;
   const Simulation*& sim_;
   StressEvaluator evaluator_;
-
-  static std::optional<PatchKernelOptions> patch_options(const OutputParams& o) {
-    if (o.kernel != KernelKind::Patch) return std::nullopt;
-    PatchKernelOptions p;
-    p.profile = o.patch_profile == "hertz" ? PatchProfile::Hertz : PatchProfile::Uniform;
-    p.tolerance = 1e-6;  // maps: 1e-6 of the mean contact pressure is far below the map's resolution
-    return p;
-  }
-  static PlaneMethod plane_method(const std::string& m) {
-    return m == "fft" ? PlaneMethod::Fft : m == "direct" ? PlaneMethod::Direct : PlaneMethod::Auto;
-  }
 };
 
 }  // namespace
