@@ -1,7 +1,13 @@
 #include "block_elasticity.h"
 
+#include "common/types.h"
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/mpi_remote_point_evaluation.h>
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/base/timer.h>
+#include <deal.II/distributed/grid_refinement.h>
+#include <deal.II/distributed/tria.h>
 #include <deal.II/dofs/dof_handler.h>
 #include <deal.II/dofs/dof_tools.h>
 #include <deal.II/fe/fe_q.h>
@@ -9,20 +15,27 @@
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/fe/mapping_q1.h>
 #include <deal.II/grid/grid_generator.h>
-#include <deal.II/grid/tria.h>
+#include <deal.II/grid/grid_in.h>
+#include <deal.II/grid/grid_tools.h>
 #include <deal.II/lac/affine_constraints.h>
-#include <deal.II/lac/dynamic_sparsity_pattern.h>
 #include <deal.II/lac/solver_cg.h>
 #include <deal.II/lac/solver_control.h>
 #include <deal.II/lac/trilinos_precondition.h>
 #include <deal.II/lac/trilinos_sparse_matrix.h>
+#include <deal.II/lac/trilinos_sparsity_pattern.h>
 #include <deal.II/lac/trilinos_vector.h>
 #include <deal.II/lac/vector.h>
+#include <deal.II/numerics/data_out.h>
+#include <deal.II/numerics/data_postprocessor.h>
+#include <deal.II/numerics/error_estimator.h>
 #include <deal.II/numerics/vector_tools.h>
+#include <deal.II/numerics/vector_tools_evaluate.h>
 
 #include <Epetra_MultiVector.h>
 
 #include <cmath>
+#include <fstream>
+#include <map>
 #include <stdexcept>
 
 namespace depostress::fem {
@@ -31,22 +44,80 @@ using namespace dealii;
 
 namespace {
 constexpr types::boundary_id kSideXMin = 0, kSideXMax = 1, kSideYMin = 2, kSideYMax = 3, kBottom = 4, kTop = 5;
+
+// eps = sym(grad u), sigma = lambda tr(eps) 1 + 2 mu eps in the world frame (z up), returned in the
+// substrate frame: depth = -z flips the sign of the shear components with one z index.
+Stress stress_from_gradient(const Tensor<2, 3>& grad, double lambda, double mu) {
+  double e[3][3];
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) e[i][j] = 0.5 * (grad[i][j] + grad[j][i]);
+  const double tr = e[0][0] + e[1][1] + e[2][2];
+  Stress s;
+  s.xx = lambda * tr + 2 * mu * e[0][0];
+  s.yy = lambda * tr + 2 * mu * e[1][1];
+  s.zz = lambda * tr + 2 * mu * e[2][2];
+  s.xy = 2 * mu * e[0][1];
+  s.yz = -2 * mu * e[1][2];
+  s.zx = -2 * mu * e[2][0];
+  return s;
 }
+
+// ParaView fields derived from the displacement gradient at every output point.
+class StressPostprocessor : public DataPostprocessor<3> {
+ public:
+  StressPostprocessor(double lambda, double mu) : lambda_(lambda), mu_(mu) {}
+  void evaluate_vector_field(const DataPostprocessorInputs::Vector<3>& in,
+                             std::vector<Vector<double>>& out) const override {
+    for (unsigned int q = 0; q < in.solution_gradients.size(); ++q) {
+      Tensor<2, 3> grad;
+      for (int i = 0; i < 3; ++i) grad[i] = in.solution_gradients[q][i];
+      const Stress s = stress_from_gradient(grad, lambda_, mu_);
+      const double v[8] = {s.xx, s.yy, s.zz, s.xy, s.yz, s.zx, deviatoric_norm(s), von_mises(s)};
+      for (int k = 0; k < 8; ++k) out[q](k) = v[k];
+    }
+  }
+  std::vector<std::string> get_names() const override {
+    return {"sxx", "syy", "szz", "sxy", "syz", "szx", "dev_norm", "von_mises"};
+  }
+  UpdateFlags get_needed_update_flags() const override { return update_gradients; }
+
+ private:
+  double lambda_, mu_;
+};
+}  // namespace
 
 class BlockElasticity::Impl {
  public:
   Impl(const BlockParameters& p, const ContactLoads& mesh_loads)
-      : params_(p), fe_(FE_Q<3>(p.degree), 3), dof_handler_(triangulation_) {
+      : params_(p),
+        comm_(MPI_COMM_WORLD),
+        triangulation_(comm_),
+        fe_(FE_Q<3>(p.degree), 3),
+        dof_handler_(triangulation_) {
     if (p.bottom == BottomSupport::Rollers && p.sides == SideSupport::Free)
       throw std::invalid_argument("bottom rollers need side rollers (else the block can slide and spin)");
     lambda_ = p.youngs * p.poisson / ((1.0 + p.poisson) * (1.0 - 2.0 * p.poisson));
     mu_ = p.youngs / (2.0 * (1.0 + p.poisson));
+    info_.n_ranks = Utilities::MPI::n_mpi_processes(comm_);
     Timer timer;
     make_grid(mesh_loads);
-    setup_system();
-    assemble_matrix();
-    info_.matrix_seconds = timer.wall_time();
-    build_preconditioner();
+    for (unsigned int cycle = 0;; ++cycle) {
+      setup_system();
+      assemble_matrix();
+      info_.matrix_seconds = timer.wall_time();
+      build_preconditioner();
+      if (cycle == p.kelly_cycles) break;
+      // Kelly: the jump of the stress across faces of the solution under every mesh load.
+      solve(mesh_loads);
+      Vector<float> indicator(triangulation_.n_active_cells());
+      const std::map<types::boundary_id, const Function<3>*> no_neumann_data;
+      KellyErrorEstimator<3>::estimate(mapping_, dof_handler_, QGauss<2>(p.degree + 1), no_neumann_data,
+                                       relevant_solution_, indicator);
+      parallel::distributed::GridRefinement::refine_and_coarsen_fixed_number(triangulation_, indicator,
+                                                                              p.kelly_fraction, 0.0);
+      triangulation_.execute_coarsening_and_refinement();
+    }
+    info_.n_cells = triangulation_.n_global_active_cells();
     info_.setup_seconds = timer.wall_time();
   }
 
@@ -56,60 +127,119 @@ class BlockElasticity::Impl {
     info_.assemble_seconds = timer.wall_time();
     timer.restart();
     // CG to a relative residual; the preconditioner is reused from the constructor.
-    SolverControl control(20000, params_.solver_tolerance * rhs_.l2_norm());
+    const double rhs_norm = rhs_.l2_norm();
+    SolverControl control(20000, params_.solver_tolerance * rhs_norm);
     SolverCG<TrilinosWrappers::MPI::Vector> cg(control);
     solution_ = 0.0;
-    if (rhs_.l2_norm() > 0.0) cg.solve(matrix_, solution_, rhs_, amg_);
+    if (rhs_norm > 0.0) cg.solve(matrix_, solution_, rhs_, amg_);
     constraints_.distribute(solution_);
+    relevant_solution_ = solution_;
     info_.cg_iterations = control.last_step();
     info_.solve_seconds = timer.wall_time();
-    local_solution_.reinit(dof_handler_.n_dofs());
-    for (types::global_dof_index i = 0; i < dof_handler_.n_dofs(); ++i) local_solution_[i] = solution_[i];
     return info_;
   }
 
   std::vector<Stress> stress_at(const std::vector<Vec3>& points) const {
+    std::vector<Point<3>> world;
+    world.reserve(points.size());
+    for (const Vec3& q : points) world.emplace_back(q.x(), q.y(), -q.z());
+    // Collective: every rank evaluates its own cells and sends the values to the asking rank; a
+    // point on a face shared by several cells gets the average (the gradient jumps there).
+    Utilities::MPI::RemotePointEvaluation<3> evaluator(1e-8);
+    evaluator.reinit(world, triangulation_, mapping_);
+    if (!evaluator.all_points_found()) {
+      for (std::size_t k = 0; k < points.size(); ++k) {
+        const auto& ptr = evaluator.get_point_ptrs();
+        if (ptr.size() == points.size() + 1 && ptr[k + 1] == ptr[k])
+          throw InputError("error: (fem): point (" + std::to_string(points[k].x()) + ", " + std::to_string(points[k].y()) +
+                           ", depth " + std::to_string(points[k].z()) + ") is outside the FEM block");
+      }
+      throw InputError("error: (fem): some evaluation points are outside the FEM block");
+    }
+    const auto grads = VectorTools::point_gradients<3>(evaluator, dof_handler_, relevant_solution_);
     std::vector<Stress> out;
     out.reserve(points.size());
-    std::vector<Tensor<1, 3>> grad(3);
-    for (const Vec3& q : points) {
-      const Point<3> x(q.x(), q.y(), -q.z());
-      VectorTools::point_gradient(dof_handler_, local_solution_, x, grad);
-      // eps = sym(grad u); sigma = lambda tr(eps) 1 + 2 mu eps (world frame, z up).
-      double e[3][3];
-      for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) e[i][j] = 0.5 * (grad[i][j] + grad[j][i]);
-      const double tr = e[0][0] + e[1][1] + e[2][2];
-      Stress s;
-      s.xx = lambda_ * tr + 2 * mu_ * e[0][0];
-      s.yy = lambda_ * tr + 2 * mu_ * e[1][1];
-      s.zz = lambda_ * tr + 2 * mu_ * e[2][2];
-      s.xy = 2 * mu_ * e[0][1];
-      // Substrate frame: depth = -z flips the sign of the shear components with one z index.
-      s.yz = -2 * mu_ * e[1][2];
-      s.zx = -2 * mu_ * e[2][0];
-      out.push_back(s);
-    }
+    for (const auto& g : grads) out.push_back(stress_from_gradient(g, lambda_, mu_));
     return out;
   }
 
+  void write_vtu(const std::string& directory, const std::string& basename, unsigned int counter) const {
+    const StressPostprocessor stress(lambda_, mu_);
+    DataOut<3> out;
+    out.attach_dof_handler(dof_handler_);
+    const std::vector<DataComponentInterpretation::DataComponentInterpretation> vector(
+        3, DataComponentInterpretation::component_is_part_of_vector);
+    out.add_data_vector(relevant_solution_, std::vector<std::string>(3, "displacement"), DataOut<3>::type_dof_data,
+                        vector);
+    out.add_data_vector(relevant_solution_, stress);
+    Vector<float> rank(triangulation_.n_active_cells());
+    rank = static_cast<float>(triangulation_.locally_owned_subdomain());
+    out.add_data_vector(rank, "rank");
+    // Q2 fields drawn on 2x2x2 sub-cells: the stress varies inside a cell.
+    out.build_patches(mapping_, params_.degree);
+    out.write_vtu_with_pvtu_record(directory + "/", basename, counter, comm_, 4);
+  }
+
   const SolveInfo& info() const { return info_; }
+  Vec3 lower_corner() const { return Vec3(box_lo_[0], box_lo_[1], -box_hi_[2]); }
+  Vec3 upper_corner() const { return Vec3(box_hi_[0], box_hi_[1], -box_lo_[2]); }
 
  private:
+  void make_coarse_mesh() {
+    if (params_.mesh_file.empty()) {
+      const double l = params_.width, h = params_.depth;
+      const unsigned int n_xy = params_.base_cells;
+      const unsigned int n_z = std::max(1u, static_cast<unsigned int>(std::lround(n_xy * h / l)));
+      const Point<3> lo(params_.center_x - l / 2, params_.center_y - l / 2, -h);
+      const Point<3> hi(params_.center_x + l / 2, params_.center_y + l / 2, 0.0);
+      GridGenerator::subdivided_hyper_rectangle(triangulation_, {n_xy, n_xy, n_z}, lo, hi, /*colorize=*/true);
+    } else {
+      std::ifstream in(params_.mesh_file);
+      if (!in) throw InputError("error: " + params_.mesh_file + ":0: (mesh): cannot open the mesh file");
+      GridIn<3> grid_in;
+      grid_in.attach_triangulation(triangulation_);
+      try {
+        grid_in.read_msh(in);
+      } catch (const std::exception& e) {
+        throw InputError("error: " + params_.mesh_file + ":0: (mesh): not a readable gmsh hexahedral mesh: " +
+                         std::string(e.what()).substr(0, 300));
+      }
+      check_mesh_tags();
+    }
+    const BoundingBox<3> box = GridTools::compute_bounding_box(triangulation_);
+    box_lo_ = box.get_boundary_points().first, box_hi_ = box.get_boundary_points().second;
+    if (!params_.mesh_file.empty() && std::abs(box_hi_[2]) > 1e-9 * (box_hi_[2] - box_lo_[2]))
+      throw InputError("error: " + params_.mesh_file + ":0: (mesh): the top face must be z = 0 (found z_max = " +
+                       std::to_string(box_hi_[2]) + ")");
+  }
+
+  // A gmsh block must tag its six faces 0..5; an untagged or mis-tagged mesh would silently lose
+  // its supports or its loads.
+  void check_mesh_tags() const {
+    std::map<types::boundary_id, double> area;
+    for (const auto& cell : triangulation_.active_cell_iterators())
+      for (const unsigned int f : cell->face_indices())
+        if (cell->face(f)->at_boundary()) area[cell->face(f)->boundary_id()] += cell->face(f)->measure();
+    for (types::boundary_id id : {kSideXMin, kSideXMax, kSideYMin, kSideYMax, kBottom, kTop})
+      if (area.count(id) == 0)
+        throw InputError("error: " + params_.mesh_file + ":0: (mesh): no boundary face carries physical tag " +
+                         std::to_string(id) + " (tags 0..5 = x-, x+, y-, y+, bottom, top; see meshes/block.geo)");
+    for (const auto& [id, a] : area)
+      if (id > kTop)
+        throw InputError("error: " + params_.mesh_file + ":0: (mesh): boundary tag " + std::to_string(id) +
+                         " is not one of 0..5 (x-, x+, y-, y+, bottom, top)");
+  }
+
   // Coarse block of near-cubic cells, refined toward every patch until cells are below the target.
   void make_grid(const ContactLoads& loads) {
-    const double l = params_.width, h = params_.depth;
-    const unsigned int n_xy = params_.base_cells;
-    const unsigned int n_z = std::max(1u, static_cast<unsigned int>(std::lround(n_xy * h / l)));
-    const Point<3> lo(params_.center_x - l / 2, params_.center_y - l / 2, -h);
-    const Point<3> hi(params_.center_x + l / 2, params_.center_y + l / 2, 0.0);
-    GridGenerator::subdivided_hyper_rectangle(triangulation_, {n_xy, n_xy, n_z}, lo, hi, /*colorize=*/true);
+    make_coarse_mesh();
     double smallest_patch = 1e300;
     for (const ContactLoad& c : loads) smallest_patch = std::min(smallest_patch, c.contact_radius);
     const double target = params_.refine_target > 0 ? params_.refine_target : 0.5 * smallest_patch;
     for (unsigned int cycle = 0; cycle < params_.local_refinements; ++cycle) {
-      bool any = false;
+      int any = 0;
       for (const auto& cell : triangulation_.active_cell_iterators()) {
+        if (!cell->is_locally_owned()) continue;
         const double cell_h = cell->extent_in_direction(0);
         if (cell_h <= target) continue;
         const Point<3> c = cell->center();
@@ -119,21 +249,23 @@ class BlockElasticity::Impl {
           // The refined zone reaches 4 a deep: the axis closed forms are compared down to 3 a.
           if (dx * dx + dy * dy < reach * reach && -c[2] < 1.5 * cell_h + 4.0 * load.contact_radius) {
             cell->set_refine_flag();
-            any = true;
+            any = 1;
             break;
           }
         }
       }
-      if (!any) break;
+      if (Utilities::MPI::max(any, comm_) == 0) break;
       triangulation_.execute_coarsening_and_refinement();
     }
-    info_.n_cells = triangulation_.n_active_cells();
   }
 
   void setup_system() {
     dof_handler_.distribute_dofs(fe_);
     info_.n_dofs = dof_handler_.n_dofs();
+    owned_ = dof_handler_.locally_owned_dofs();
+    DoFTools::extract_locally_relevant_dofs(dof_handler_, relevant_);
     constraints_.clear();
+    constraints_.reinit(relevant_);
     DoFTools::make_hanging_node_constraints(dof_handler_, constraints_);
     const Functions::ZeroFunction<3> zero(3);
     if (params_.bottom == BottomSupport::Clamped) {
@@ -148,17 +280,19 @@ class BlockElasticity::Impl {
         VectorTools::interpolate_boundary_values(dof_handler_, id, zero, constraints_, ComponentMask({false, true, false}));
     }
     constraints_.close();
-    DynamicSparsityPattern dsp(dof_handler_.n_dofs());
-    DoFTools::make_sparsity_pattern(dof_handler_, dsp, constraints_, /*keep_constrained_dofs=*/false);
-    matrix_.reinit(dsp);
-    const IndexSet all = complete_index_set(dof_handler_.n_dofs());
-    solution_.reinit(all, MPI_COMM_WORLD);
-    rhs_.reinit(all, MPI_COMM_WORLD);
+    TrilinosWrappers::SparsityPattern sparsity(owned_, owned_, relevant_, comm_);
+    DoFTools::make_sparsity_pattern(dof_handler_, sparsity, constraints_, /*keep_constrained_dofs=*/false,
+                                    Utilities::MPI::this_mpi_process(comm_));
+    sparsity.compress();
+    matrix_.reinit(sparsity);
+    solution_.reinit(owned_, comm_);
+    rhs_.reinit(owned_, comm_);
+    relevant_solution_.reinit(owned_, relevant_, comm_);
   }
 
   void assemble_matrix() {
     const QGauss<3> quadrature(params_.degree + 1);
-    FEValues<3> fe_values(fe_, quadrature, update_gradients | update_JxW_values);
+    FEValues<3> fe_values(mapping_, fe_, quadrature, update_gradients | update_JxW_values);
     const FEValuesExtractors::Vector u(0);
     const unsigned int n = fe_.n_dofs_per_cell();
     FullMatrix<double> cell_matrix(n, n);
@@ -166,6 +300,7 @@ class BlockElasticity::Impl {
     std::vector<SymmetricTensor<2, 3>> eps(n);
     std::vector<double> div(n);
     for (const auto& cell : dof_handler_.active_cell_iterators()) {
+      if (!cell->is_locally_owned()) continue;
       fe_values.reinit(cell);
       cell_matrix = 0;
       for (unsigned int q = 0; q < quadrature.size(); ++q) {
@@ -194,24 +329,27 @@ class BlockElasticity::Impl {
     // ML's default threshold: 0.02 halved the CG iterations' cost but tripled the setup (measured).
     data.aggregation_threshold = 1e-4;
     DoFTools::extract_constant_modes(dof_handler_, ComponentMask(3, true), data.constant_modes);
+    ml_parameters_ = Teuchos::ParameterList();
     data.set_parameters(ml_parameters_, constant_modes_, matrix_);
     if (params_.rigid_body_modes) {
-      std::vector<Point<3>> support(dof_handler_.n_dofs());
-      DoFTools::map_dofs_to_support_points(MappingQ1<3>(), dof_handler_, support);
-      std::vector<unsigned int> component(dof_handler_.n_dofs());
+      std::map<types::global_dof_index, Point<3>> support;
+      DoFTools::map_dofs_to_support_points(mapping_, dof_handler_, support);
       std::vector<types::global_dof_index> dofs(fe_.n_dofs_per_cell());
-      for (const auto& cell : dof_handler_.active_cell_iterators()) {
-        cell->get_dof_indices(dofs);
-        for (unsigned int i = 0; i < dofs.size(); ++i) component[dofs[i]] = fe_.system_to_component_index(i).first;
-      }
       rigid_modes_ = std::make_unique<Epetra_MultiVector>(matrix_.trilinos_matrix().DomainMap(), 6);
-      for (types::global_dof_index i = 0; i < dof_handler_.n_dofs(); ++i) {
-        const unsigned int c = component[i];
-        const Point<3>& x = support[i];
-        (*rigid_modes_)[c][i] = 1.0;  // translations
-        // rotations omega x x about the x, y, z axes: (0,-z,y), (z,0,-x), (-y,x,0)
-        const double rot[3][3] = {{0.0, -x[2], x[1]}, {x[2], 0.0, -x[0]}, {-x[1], x[0], 0.0}};
-        for (int r = 0; r < 3; ++r) (*rigid_modes_)[3 + r][i] = rot[r][c];
+      // Every locally owned DoF sits on a locally owned cell: one pass over them sets each row.
+      for (const auto& cell : dof_handler_.active_cell_iterators()) {
+        if (!cell->is_locally_owned()) continue;
+        cell->get_dof_indices(dofs);
+        for (unsigned int i = 0; i < dofs.size(); ++i) {
+          if (!owned_.is_element(dofs[i])) continue;
+          const unsigned int c = fe_.system_to_component_index(i).first;
+          const int row = static_cast<int>(owned_.index_within_set(dofs[i]));
+          const Point<3>& x = support.at(dofs[i]);
+          (*rigid_modes_)[c][row] = 1.0;  // translations
+          // rotations omega x x about the x, y, z axes: (0,-z,y), (z,0,-x), (-y,x,0)
+          const double rot[3][3] = {{0.0, -x[2], x[1]}, {x[2], 0.0, -x[0]}, {-x[1], x[0], 0.0}};
+          for (int r = 0; r < 3; ++r) (*rigid_modes_)[3 + r][row] = rot[r][c];
+        }
       }
       ml_parameters_.set("null space: type", "pre-computed");
       ml_parameters_.set("null space: dimension", 6);
@@ -221,12 +359,12 @@ class BlockElasticity::Impl {
   }
 
   // Patch tractions on the top face. Each patch's profile is integrated with the same
-  // sub-face quadrature that assembles it and normalized by that integral, so the total applied
-  // force equals the DEM force to round-off whatever the mesh.
+  // sub-face quadrature that assembles it and normalized by that integral (summed over the ranks),
+  // so the total applied force equals the DEM force to round-off whatever the mesh.
   void assemble_rhs(const ContactLoads& loads) {
     rhs_ = 0.0;
     const QIterated<2> quadrature(QGauss<1>(params_.degree + 1), 8);
-    FEFaceValues<3> fv(fe_, quadrature, update_values | update_quadrature_points | update_JxW_values);
+    FEFaceValues<3> fv(mapping_, fe_, quadrature, update_values | update_quadrature_points | update_JxW_values);
     const unsigned int n = fe_.n_dofs_per_cell();
     Vector<double> cell_rhs(n);
     std::vector<types::global_dof_index> dofs(n);
@@ -242,9 +380,10 @@ class BlockElasticity::Impl {
       return dx * dx + dy * dy < reach * reach;
     };
     std::vector<double> integral(loads.size(), 0.0);
+    double applied[3] = {0, 0, 0};
     for (int pass = 0; pass < 2; ++pass) {
-      double applied[3] = {0, 0, 0};
-      for (const auto& cell : dof_handler_.active_cell_iterators())
+      for (const auto& cell : dof_handler_.active_cell_iterators()) {
+        if (!cell->is_locally_owned()) continue;
         for (const unsigned int f : cell->face_indices()) {
           if (!cell->face(f)->at_boundary() || cell->face(f)->boundary_id() != kTop) continue;
           const Point<3> fc = cell->face(f)->center();
@@ -276,23 +415,33 @@ class BlockElasticity::Impl {
           cell->get_dof_indices(dofs);
           constraints_.distribute_local_to_global(cell_rhs, dofs, rhs_);
         }
-      if (pass == 1) info_.applied_force[0] = applied[0], info_.applied_force[1] = applied[1], info_.applied_force[2] = -applied[2];
+      }
+      // A patch may straddle faces owned by different ranks: its integral is the sum over all.
+      if (pass == 0)
+        Utilities::MPI::sum(ArrayView<const double>(integral.data(), integral.size()), comm_,
+                            ArrayView<double>(integral.data(), integral.size()));
     }
+    double total[3];
+    Utilities::MPI::sum(ArrayView<const double>(applied, 3), comm_, ArrayView<double>(total, 3));
+    info_.applied_force[0] = total[0], info_.applied_force[1] = total[1], info_.applied_force[2] = -total[2];
     rhs_.compress(VectorOperation::add);
   }
 
   BlockParameters params_;
+  MPI_Comm comm_;
   double lambda_ = 0, mu_ = 0;
-  Triangulation<3> triangulation_;
+  parallel::distributed::Triangulation<3> triangulation_;
+  MappingQ1<3> mapping_;
   FESystem<3> fe_;
   DoFHandler<3> dof_handler_;
+  IndexSet owned_, relevant_;
   AffineConstraints<double> constraints_;
   TrilinosWrappers::SparseMatrix matrix_;
-  TrilinosWrappers::MPI::Vector solution_, rhs_;
-  Vector<double> local_solution_;
+  TrilinosWrappers::MPI::Vector solution_, rhs_, relevant_solution_;
   TrilinosWrappers::PreconditionAMG amg_;
   Teuchos::ParameterList ml_parameters_;
   std::unique_ptr<Epetra_MultiVector> constant_modes_, rigid_modes_;
+  Point<3> box_lo_, box_hi_;
   SolveInfo info_;
 };
 
@@ -301,6 +450,11 @@ BlockElasticity::BlockElasticity(const BlockParameters& params, const ContactLoa
 BlockElasticity::~BlockElasticity() = default;
 SolveInfo BlockElasticity::solve(const ContactLoads& loads) { return impl_->solve(loads); }
 std::vector<Stress> BlockElasticity::stress_at(const std::vector<Vec3>& points) const { return impl_->stress_at(points); }
+void BlockElasticity::write_vtu(const std::string& directory, const std::string& basename, unsigned int counter) const {
+  impl_->write_vtu(directory, basename, counter);
+}
 const SolveInfo& BlockElasticity::info() const { return impl_->info(); }
+Vec3 BlockElasticity::lower_corner() const { return impl_->lower_corner(); }
+Vec3 BlockElasticity::upper_corner() const { return impl_->upper_corner(); }
 
 }  // namespace depostress::fem

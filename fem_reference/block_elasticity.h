@@ -5,6 +5,8 @@
 // Q2 elements by default, Trilinos CG preconditioned by ML's AMG with the six rigid-body modes as
 // near-null space. The matrix and the preconditioner are built once per mesh; every frame is one
 // more right-hand side. Stresses are returned in the substrate frame (x, y, depth = -z).
+// MPI: the mesh is a p4est distributed triangulation over MPI_COMM_WORLD; every member function is
+// collective (all ranks call it with the same arguments) and returns the same answer on every rank.
 #pragma once
 
 #include "common/contact_load.h"
@@ -30,6 +32,14 @@ struct BlockParameters {
   unsigned int base_cells = 4;         // cells per side on the coarsest mesh (depth scaled to keep cubes)
   unsigned int local_refinements = 3;  // geometric refinement toward every patch
   double refine_target = 0.0;          // [m] stop refining a cell near a patch below this size (0: patch radius/2)
+  // A gmsh mesh (.msh) of the block instead of the generated one: its top face must be z = 0 and its
+  // faces carry physical tags 0..5 = x-, x+, y-, y+, bottom, top (meshes/block.geo writes them).
+  // width/depth/center are then taken from the mesh.
+  std::string mesh_file;
+  // Kelly-estimator refinement cycles after the geometric ones: solve with the mesh loads, refine
+  // the `kelly_fraction` of cells with the largest indicator, rebuild (0: geometric only).
+  unsigned int kelly_cycles = 0;
+  double kelly_fraction = 0.3;
   BottomSupport bottom = BottomSupport::Clamped;
   SideSupport sides = SideSupport::Free;
   PatchProfile profile = PatchProfile::Uniform;
@@ -39,6 +49,7 @@ struct BlockParameters {
 
 struct SolveInfo {
   std::size_t n_dofs = 0, n_cells = 0;
+  unsigned int n_ranks = 1;
   unsigned int cg_iterations = 0;
   double matrix_seconds = 0.0;  // mesh, DoFs and matrix (part of setup)
   double setup_seconds = 0.0, assemble_seconds = 0.0, solve_seconds = 0.0;
@@ -53,9 +64,16 @@ class BlockElasticity {
 
   // Solves for one frame's loads (each a patch of its contact_radius) and keeps the solution.
   SolveInfo solve(const ContactLoads& loads);
-  // Stress of the last solution at points (x, y, depth) in the substrate frame.
+  // Stress of the last solution at points (x, y, depth) in the substrate frame. Points outside the
+  // block are an InputError naming the first of them.
   std::vector<Stress> stress_at(const std::vector<Vec3>& points) const;
+  // ParaView output of the last solution: DIR/BASENAME_NNNN.pvtu (+ one .vtu per rank) with the
+  // displacement, the substrate-frame stress components, |s'| and von Mises, and the MPI rank.
+  void write_vtu(const std::string& directory, const std::string& basename, unsigned int counter) const;
   const SolveInfo& info() const;
+  // The block's bounding box in the substrate frame (x, y, depth): from the parameters or the mesh.
+  Vec3 lower_corner() const;
+  Vec3 upper_corner() const;
 
  private:
   class Impl;

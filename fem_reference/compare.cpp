@@ -4,6 +4,8 @@
 #include "io/run_reader.h"
 #include "scene/scene_parser.h"
 
+#include <deal.II/base/mpi.h>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -57,50 +59,66 @@ void compare_run(const CompareOptions& o) {
   p.sides = o.bottom == BottomSupport::Rollers ? SideSupport::Rollers : SideSupport::Free;
   p.base_cells = o.base_cells > 0 ? o.base_cells : std::min(48u, static_cast<unsigned>(std::ceil(p.width / (0.5 * p.depth))));
   p.refine_target = o.cell_size > 0 ? o.cell_size : 0.25 * p.depth;
-  p.local_refinements = o.refinements;
+ p.local_refinements = o.refinements;
+  p.mesh_file = o.mesh_file, p.kelly_cycles = o.kelly_cycles, p.kelly_fraction = o.kelly_fraction;
   for (ContactLoad& l : mesh_loads) l.contact_radius = std::max(l.contact_radius, 1e-9);
+  const bool root = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
+  std::ofstream null_stream;  // never opened: writes to it are dropped (ranks other than 0)
+  std::ostream& log = root ? std::cout : null_stream;
 
-  std::cout << "depostress-fem compare: " << o.run_path << ", " << frames.size() << " frame(s), block " << p.width << " x "
-            << p.width << " x " << p.depth << " m, bottom " << (o.bottom == BottomSupport::Clamped ? "clamped" : "rollers")
-            << "\n";
   BlockElasticity block(p, mesh_loads);
-  std::cout << "  mesh: " << block.info().n_cells << " cells, " << block.info().n_dofs << " DoFs, setup "
-            << block.info().setup_seconds << " s\n";
+  const Vec3 lo = block.lower_corner(), hi = block.upper_corner();
+  log << "depostress-fem compare: " << o.run_path << ", " << frames.size() << " frame(s), block " << p.width << " x "
+            << p.width << " x " << p.depth << " m, bottom " << (o.bottom == BottomSupport::Clamped ? "clamped" : "rollers")
+      << "\n";
+  log << "  block: x " << lo.x() << ".." << hi.x() << ", y " << lo.y() << ".." << hi.y() << ", depth " << lo.z() << ".."
+      << hi.z() << " m" << (o.mesh_file.empty() ? "" : " (" + o.mesh_file + ")") << "\n";
+  log << "  mesh: " << block.info().n_cells << " cells, " << block.info().n_dofs << " DoFs on " << block.info().n_ranks
+      << " MPI rank(s), setup " << block.info().setup_seconds << " s\n";
 
   std::filesystem::create_directories(o.output_dir);
-  h5::Handle out = h5::create_file((std::filesystem::path(o.output_dir) / "compare.h5").string());
-  h5::create_group(out.id(), "frames");
-  std::ofstream csv(std::filesystem::path(o.output_dir) / "summary.csv");
+  h5::Handle out;
+  std::ofstream csv;
+  if (root) {
+    out = h5::create_file((std::filesystem::path(o.output_dir) / "compare.h5").string());
+    h5::create_group(out.id(), "frames");
+    csv.open(std::filesystem::path(o.output_dir) / "summary.csv");
+  }
   csv << "frame,time,set,depth_min,depth_max,n_points,peak_analytic,peak_fem,max_rel_diff,mean_rel_diff,"
          "mean_rel_diff_near,mean_rel_diff_far,fem_solve_s,cg_iterations\n";
-  std::cout << std::setprecision(3) << "  frame  time[s]  set      depth[m]   peak|s'| analytic / FEM [Pa]   max / mean rel diff"
+  log << std::setprecision(3) << "  frame  time[s]  set      depth[m]   peak|s'| analytic / FEM [Pa]   max / mean rel diff"
             << "   near / far\n";
   for (std::size_t k = 0; k < frames.size(); ++k) {
     const int f = frames[k];
     const SolveInfo info = block.solve(loads[k]);
-    h5::Handle fg = h5::create_group(out.id(), frame_group(f));
-    h5::set_attribute(fg.id(), "time", run.frame_time(f));
-    h5::set_attribute(fg.id(), "cg_iterations", static_cast<double>(info.cg_iterations));
+    if (o.write_vtu) block.write_vtu(o.output_dir, "fem", static_cast<unsigned>(f));
+    h5::Handle fg;
+    if (root) {
+      fg = h5::create_group(out.id(), frame_group(f));
+      h5::set_attribute(fg.id(), "time", run.frame_time(f));
+      h5::set_attribute(fg.id(), "cg_iterations", static_cast<double>(info.cg_iterations));
+    }
     for (const StoredSet& s : sets) {
       // Only points inside the block are comparable.
       std::vector<Vec3> pts;
       std::vector<std::size_t> index;
       for (std::size_t i = 0; i < s.points.size(); ++i) {
         const Vec3& q = s.points[i];
-        if (std::abs(q.x() - p.center_x) <= 0.5 * p.width && std::abs(q.y() - p.center_y) <= 0.5 * p.width &&
-            q.z() <= p.depth * (1.0 + 1e-12))
+        const double tol = 1e-12 * (hi.z() - lo.z());
+        if (q.x() >= lo.x() - tol && q.x() <= hi.x() + tol && q.y() >= lo.y() - tol && q.y() <= hi.y() + tol &&
+            q.z() >= lo.z() - tol && q.z() <= hi.z() + tol)
           pts.push_back(q), index.push_back(i);
       }
       if (pts.empty()) continue;
-      const std::vector<Stress> fem = block.stress_at(pts);
-      std::vector<Stress> analytic;
-      if (run.has_stress(f, s.name)) {
-        const auto stored = run.stress(f, s.name);
-        for (std::size_t i : index) analytic.push_back(stored[i]);
-      } else {
+      // Every rank reads the file, so a missing map fails on all of them alike (no rank left waiting).
+      if (!run.has_stress(f, s.name))
         throw InputError("error: " + o.run_path + ":0: " + frame_group(f) + "/stress/" + s.name +
-                         ": missing (run without --no-stress)");
-      }
+                         ": missing (run without --no-stress; compute it with depostress stress --from)");
+      const std::vector<Stress> fem = block.stress_at(pts);  // collective
+      if (!root) continue;
+      std::vector<Stress> analytic;
+      const auto stored = run.stress(f, s.name);
+      for (std::size_t i : index) analytic.push_back(stored[i]);
       std::vector<double> dev_fem(pts.size()), dev_an(pts.size()), rel(pts.size());
       double peak_an = 0, peak_fem = 0;
       for (std::size_t i = 0; i < pts.size(); ++i) {
@@ -142,14 +160,14 @@ void compare_run(const CompareOptions& o) {
       csv << f << ',' << run.frame_time(f) << ',' << s.name << ',' << d_lo << ',' << d_hi << ',' << pts.size() << ','
           << peak_an << ',' << peak_fem << ',' << max_rel << ',' << sum / pts.size() << ',' << mean_near << ',' << mean_far
           << ',' << info.solve_seconds << ',' << info.cg_iterations << '\n';
-      std::cout << "  " << std::setw(5) << f << "  " << std::setw(7) << run.frame_time(f) << "  " << std::left << std::setw(8)
+      log << "  " << std::setw(5) << f << "  " << std::setw(7) << run.frame_time(f) << "  " << std::left << std::setw(8)
                 << s.name << std::right << " " << std::setw(4) << d_lo << "-" << std::setw(4) << d_hi << "   " << std::setw(9)
                 << peak_an << " / " << std::setw(9) << peak_fem << "          " << std::setw(6) << max_rel << " / "
                 << std::setw(6) << sum / pts.size() << "       " << mean_near << " / " << mean_far << "\n";
     }
-    h5::flush(out.id());
+ if (root) h5::flush(out.id());
   }
-  std::cout << "  written: " << o.output_dir << "/compare.h5, " << o.output_dir << "/summary.csv\n";
+  log << "  written: " << o.output_dir << "/compare.h5, " << o.output_dir << "/summary.csv\n";
 }
 
 }  // namespace depostress::fem

@@ -19,9 +19,14 @@ struct CompareOptions {
   BottomSupport bottom = BottomSupport::Clamped;
   PatchProfile profile = PatchProfile::Uniform;
   unsigned int degree = 2;
+  std::string mesh_file;            // gmsh block instead of the generated one
+  unsigned int kelly_cycles = 0;
+  double kelly_fraction = 0.3;
+  bool write_vtu = false;           // OUTPUT_DIR/fem_FFFF.pvtu per frame
 };
 
 // Writes OUTPUT_DIR/compare.h5 and OUTPUT_DIR/summary.csv and prints the summary table.
+// Collective under MPI: every rank builds and solves its part of the block; rank 0 writes and prints.
 void compare_run(const CompareOptions& options);
 
 }  // namespace depostress::fem

@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 #include <deal.II/base/mpi.h>
 
+#include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -17,10 +18,21 @@ namespace fem = depostress::fem;
 
 namespace {
 
+bool is_root() { return dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0; }
+
+// Options of the block shared by both subcommands.
+struct MeshOptions {
+  std::string mesh_file, vtu_dir;
+  unsigned kelly_cycles = 0;
+  double kelly_fraction = 0.3;
+};
+
 int single_patch(double radius, double force, double tangential, const std::string& profile, double depth, double width,
                  double nu, double youngs, const std::string& bottom, unsigned refinements, unsigned degree,
-                 unsigned base_cells, int n_points, double cell_size, bool rigid_modes, const std::string& out_path) {
+                 unsigned base_cells, int n_points, double cell_size, bool rigid_modes, const MeshOptions& mesh,
+                 const std::string& out_path) {
   fem::BlockParameters p;
+  p.mesh_file = mesh.mesh_file, p.kelly_cycles = mesh.kelly_cycles, p.kelly_fraction = mesh.kelly_fraction;
   p.width = width > 0 ? width : 20.0 * radius;
   p.depth = depth > 0 ? depth : 10.0 * radius;
   p.poisson = nu, p.youngs = youngs, p.degree = degree, p.base_cells = base_cells;
@@ -38,7 +50,12 @@ int single_patch(double radius, double force, double tangential, const std::stri
 
   std::vector<ds::Vec3> axis;
   for (int k = 0; k < n_points; ++k) axis.emplace_back(0.0, 0.0, radius * (0.05 + 4.0 * k / std::max(1, n_points - 1)));
-  const auto stress = block.stress_at(axis);
+  const auto stress = block.stress_at(axis);  // collective
+  if (!mesh.vtu_dir.empty()) {
+    std::filesystem::create_directories(mesh.vtu_dir);
+    block.write_vtu(mesh.vtu_dir, "single_patch", 0);
+  }
+  if (!is_root()) return 0;
   std::ofstream out(out_path);
   if (!out) throw ds::InputError("error: " + out_path + ":0: (output): cannot create the output file");
   out << std::setprecision(12) << "z,sxx,syy,szz,sxy,syz,szx,dev_norm\n";
@@ -57,7 +74,8 @@ int single_patch(double radius, double force, double tangential, const std::stri
       worst_r = std::max(worst_r, std::abs(s.xx - exact.radial) / scale);
     }
   }
-  std::cout << "depostress-fem single-patch: " << info.n_cells << " cells, " << info.n_dofs << " DoFs (Q" << degree << ")\n"
+  std::cout << "depostress-fem single-patch: " << info.n_cells << " cells, " << info.n_dofs << " DoFs (Q" << degree << "), "
+            << info.n_ranks << " MPI rank(s)\n"
             << "  applied force  : " << info.applied_force[2] << " N normal, " << info.applied_force[0]
             << " N tangential (requested " << force << ", " << tangential << ")\n"
             << "  CG iterations  : " << info.cg_iterations
@@ -100,6 +118,17 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   sp->add_flag("--no-rigid-modes", no_rigid_modes, "Give ML only the translations as near-null space");
   sp->add_option("-o,--output", out, "Output CSV (z,sxx,syy,szz,sxy,syz,szx,dev_norm)");
+  MeshOptions mesh;
+  auto add_mesh_options = [&mesh](CLI::App* cmd) {
+    cmd->add_option("--mesh", mesh.mesh_file, "gmsh .msh of the block (faces tagged 0..5, top at z = 0; meshes/block.geo)")
+        ->check(CLI::ExistingFile);
+    cmd->add_option("--kelly-cycles", mesh.kelly_cycles, "Kelly-estimator refinement cycles after the geometric ones")
+        ->check(CLI::Range(0, 6));
+    cmd->add_option("--kelly-fraction", mesh.kelly_fraction, "Fraction of cells refined per Kelly cycle")
+        ->check(CLI::Range(0.01, 1.0));
+    cmd->add_option("--vtu", mesh.vtu_dir, "Write the FEM fields for ParaView (.pvtu + .vtu per rank) into this folder");
+  };
+  add_mesh_options(sp);
   fem::CompareOptions copt;
   std::string cmp_bottom = "clamped", cmp_profile = "uniform";
   CLI::App* cmp = app.add_subcommand("compare", "FEM block vs the superposition stored in a run.h5, per evaluation set");
@@ -113,6 +142,7 @@ int main(int argc, char** argv) {
   cmp->add_option("--profile", cmp_profile, "Patch pressure profile")->check(CLI::IsMember({"uniform", "hertz"}));
   cmp->add_option("--degree", copt.degree, "Polynomial degree")->check(CLI::Range(1, 4));
   cmp->add_option("-o,--output", copt.output_dir, "Output folder")->required();
+  add_mesh_options(cmp);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -122,17 +152,20 @@ int main(int argc, char** argv) {
     if (*cmp) {
       copt.bottom = cmp_bottom == "rollers" ? fem::BottomSupport::Rollers : fem::BottomSupport::Clamped;
       copt.profile = cmp_profile == "hertz" ? fem::PatchProfile::Hertz : fem::PatchProfile::Uniform;
+      copt.mesh_file = mesh.mesh_file, copt.kelly_cycles = mesh.kelly_cycles, copt.kelly_fraction = mesh.kelly_fraction;
+      copt.write_vtu = !mesh.vtu_dir.empty();
       fem::compare_run(copt);
       return 0;
     }
     if (*sp)
       return single_patch(radius, force, tangential, profile, depth, width, nu, youngs, bottom, refinements, degree,
-                          base_cells, n_points, cell_size, !no_rigid_modes, out);
+                          base_cells, n_points, cell_size, !no_rigid_modes, mesh, out);
   } catch (const ds::InputError& e) {
-    std::cerr << e.what() << "\n";
+    // Every rank fails the same way (the input is the same): one message, from rank 0.
+    if (is_root()) std::cerr << e.what() << "\n";
     return 2;
   } catch (const std::invalid_argument& e) {
-    std::cerr << "error: (command line): " << e.what() << "\n";
+    if (is_root()) std::cerr << "error: (command line): " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";

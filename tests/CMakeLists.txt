@@ -25,9 +25,27 @@ depostress_test(test_cli integration integration/test_cli.cpp)
 add_dependencies(test_cli depostress)
 
 if(TARGET depostress_fem)
-  add_executable(test_fem_single_patch fem/test_fem_single_patch.cpp)
-  target_link_libraries(test_fem_single_patch depostress_fem GTest::gtest)  # plain: deal_ii_setup_target
-  deal_ii_setup_target(test_fem_single_patch)
-  gtest_discover_tests(test_fem_single_patch PROPERTIES LABELS fem ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive"
-                       DISCOVERY_TIMEOUT 120)
+  function(depostress_fem_test name)
+    add_executable(${name} ${ARGN})
+    target_link_libraries(${name} depostress_fem GTest::gtest)  # plain: deal_ii_setup_target
+    deal_ii_setup_target(${name})
+    target_compile_definitions(${name} PRIVATE DEPOSTRESS_FEM_EXE="$<TARGET_FILE:depostress-fem>"
+                               DEPOSTRESS_MPIEXEC="${MPIEXEC_EXECUTABLE}" DEPOSTRESS_MPIEXEC_FLAGS="${DEPOSTRESS_MPIEXEC_FLAGS}"
+                               DEPOSTRESS_TEST_MESH="${DEPOSTRESS_TEST_MESH}")
+    add_dependencies(${name} depostress-fem)
+    if(TARGET fem_meshes)
+      add_dependencies(${name} fem_meshes)
+    endif()
+    gtest_discover_tests(${name} PROPERTIES LABELS fem ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive"
+                         DISCOVERY_TIMEOUT 120)
+  endfunction()
+  depostress_fem_test(test_fem_single_patch fem/test_fem_single_patch.cpp)
+  depostress_fem_test(test_fem_mesh fem/test_fem_mesh.cpp)
+  # Launches mpirun itself, so it must not be an MPI process: no deal.II, no MPI_Init.
+  add_executable(test_fem_mpi fem/test_fem_mpi.cpp)
+  target_link_libraries(test_fem_mpi PRIVATE GTest::gtest_main)
+  target_compile_definitions(test_fem_mpi PRIVATE DEPOSTRESS_FEM_EXE="$<TARGET_FILE:depostress-fem>"
+                             DEPOSTRESS_MPIEXEC="${MPIEXEC_EXECUTABLE}" DEPOSTRESS_MPIEXEC_FLAGS="${DEPOSTRESS_MPIEXEC_FLAGS}")
+  add_dependencies(test_fem_mpi depostress-fem)
+  gtest_discover_tests(test_fem_mpi PROPERTIES LABELS fem ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")
 endif()
