@@ -23,6 +23,8 @@ add_library(depostress_core
   pipeline/frame_stress.cpp
   pipeline/progress.cpp
   pipeline/run.cpp
+  sweep/sweep_spec.cpp
+  sweep/sweep_runner.cpp
 )
 add_library(depostress::core ALIAS depostress_core)
 target_include_directories(depostress_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -30,6 +32,8 @@ target_include_directories(depostress_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(depostress_core PUBLIC
   Eigen3::Eigen tomlplusplus::tomlplusplus OpenMP::OpenMP_CXX MPI::MPI_C ${HDF5_C_LIBRARIES} PkgConfig::FFTW3)
 target_compile_definitions(depostress_core PUBLIC ${HDF5_DEFINITIONS} EIGEN_DONT_PARALLELIZE)
+set_source_files_properties(sweep/sweep_runner.cpp PROPERTIES
+  COMPILE_DEFINITIONS DEPOSTRESS_PLOT_SWEEP="${PROJECT_SOURCE_DIR}/scripts/plot_sweep.py")
 depostress_target_defaults(depostress_core)
 
 add_executable(depostress cli/main.cpp)

@@ -23,6 +23,10 @@ depostress_test(test_fields_and_sources unit unit/test_fields_and_sources.cpp)
 depostress_test(test_dem integration integration/test_dem.cpp)
 depostress_test(test_cli integration integration/test_cli.cpp)
 add_dependencies(test_cli depostress)
+depostress_test(test_sweep integration integration/test_sweep.cpp)
+add_dependencies(test_sweep depostress)
+target_compile_definitions(test_sweep PRIVATE DEPOSTRESS_MPIEXEC="${MPIEXEC_EXECUTABLE}"
+                                              DEPOSTRESS_MPIEXEC_FLAGS="${DEPOSTRESS_MPIEXEC_FLAGS}")
 
 if(TARGET depostress_fem)
   function(depostress_fem_test name)

@@ -2,6 +2,7 @@
 //   run SCENE       the deposition simulation with substrate stresses (run.h5 + run.xdmf)
 //   validate SCENE  check a scene without doing any work
 //   stress          superpose contact loads from a CSV onto points from a CSV
+//   sweep SWEEP     a parameter study x M realizations, tasks spread over MPI ranks
 // Exit codes: 0 ok, 2 bad input, 3 numerical failure, 1 internal error.
 #include "common/types.h"
 #include "io/csv.h"
@@ -13,11 +14,15 @@
 #include "scene/scene_parser.h"
 #include "substrate/patch_kernels.h"
 #include "substrate/superposition.h"
+#include "sweep/sweep_runner.h"
 
 #include <CLI/CLI.hpp>
+#include <mpi.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -154,6 +159,32 @@ int cmd_stress_from(const std::string& run_path, const std::vector<std::string>&
   return ds::kExitOk;
 }
 
+// MPI lives only as long as a sweep: the other commands never touch it.
+class MpiSession {
+ public:
+  MpiSession(int& argc, char**& argv) { MPI_Init(&argc, &argv); }
+  ~MpiSession() { MPI_Finalize(); }
+  MpiSession(const MpiSession&) = delete;
+  MpiSession& operator=(const MpiSession&) = delete;
+  static int rank() {
+    int r = 0;
+    MPI_Comm_rank(MPI_COMM_WORLD, &r);
+    return r;
+  }
+};
+
+int cmd_sweep(const std::string& sweep_path, const std::string& out_dir, bool no_plot, bool threads_given) {
+  // Ranks sharing a node share its cores: one OpenMP team per rank of (cores / local ranks).
+  if (!threads_given && std::getenv("OMP_NUM_THREADS") == nullptr)
+    if (const char* local = std::getenv("OMPI_COMM_WORLD_LOCAL_SIZE"))
+      omp_set_num_threads(std::max(1, omp_get_num_procs() / std::max(1, std::atoi(local))));
+  const ds::SweepSpec spec = ds::load_sweep(sweep_path);
+  ds::SweepOptions opt;
+  opt.output_dir = out_dir, opt.plot = !no_plot;
+  const ds::SweepResult r = ds::run_sweep(spec, opt);
+  return r.n_failed ? ds::kExitNumerical : ds::kExitOk;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -198,6 +229,17 @@ int main(int argc, char** argv) {
   stress->add_option("--profile", profile, "Patch pressure profile")->check(CLI::IsMember({"uniform", "hertz"}));
   stress->add_option("-o,--output", out_path, "Output CSV (or .h5 with --from)")->required();
 
+  std::string sweep_path;
+  bool no_plot = false;
+  CLI::App* sweep = app.add_subcommand("sweep", "Parameter study: SWEEP.toml points x M realizations, tasks over MPI ranks "
+                                                "(mpirun -np N depostress sweep ...; one process runs them all)");
+  sweep->add_option("sweep", sweep_path, "Sweep file (TOML): scene, [[parameter]] key/values, [fixed], realizations")
+      ->required();
+  sweep->add_option("-o,--output", out_dir, "Sweep folder (default: the file's `output`, else results/<sweep name>)");
+  sweep->add_option("--threads", threads, "OpenMP threads per rank (default: cores / ranks on the node)")
+      ->check(CLI::PositiveNumber);
+  sweep->add_flag("--no-plot", no_plot, "Do not draw summary.png");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -206,6 +248,20 @@ int main(int argc, char** argv) {
   }
   if (threads > 0) omp_set_num_threads(threads);
 
+  if (*sweep) {
+    MpiSession mpi(argc, argv);
+    const bool root = MpiSession::rank() == 0;  // same input, same verdict: rank 0 speaks
+    try {
+      return cmd_sweep(sweep_path, out_dir, no_plot, threads > 0);
+    } catch (const ds::InputError& e) {
+      if (root) report(e);
+      return ds::kExitBadInput;
+    } catch (const std::exception& e) {
+      std::cerr << "error: internal: " << e.what() << "\n";
+      MPI_Abort(MPI_COMM_WORLD, ds::kExitInternal);
+      return ds::kExitInternal;
+    }
+  }
   try {
     if (*validate) return cmd_validate(scene_path, sets);
     if (*run) return cmd_run(scene_path, sets, out_dir, quiet, no_stress);

@@ -1,5 +1,6 @@
 // The depostress executable: exit codes, no output on bad input, the stress CSV interface,
 // and a short end-to-end run.
+#include "command_runner.h"
 #include "io/hdf5_file.h"
 #include "substrate/superposition.h"
 
@@ -18,27 +19,10 @@ namespace fs = std::filesystem;
 namespace {
 
 int run(const std::string& args, std::string* output = nullptr) {
-  // ctest runs the cases of this suite in parallel processes: one log file per process and call.
-  static int calls = 0;
-  const fs::path log = fs::temp_directory_path() /
-                       ("depostress_cli_" + std::to_string(::getpid()) + "_" + std::to_string(calls++) + ".log");
-  const std::string cmd = std::string(DEPOSTRESS_EXE) + " " + args + " > " + log.string() + " 2>&1";
-  const int status = std::system(cmd.c_str());
-  if (output) {
-    std::ifstream in(log);
-    std::stringstream s;
-    s << in.rdbuf();
-    *output = s.str();
-  }
-  fs::remove(log);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return depostress::testing::run_command(std::string(DEPOSTRESS_EXE) + " " + args, output);
 }
 
-fs::path write(const std::string& name, const std::string& text) {
-  const fs::path p = fs::temp_directory_path() / (std::to_string(::getpid()) + "_" + name);
-  std::ofstream(p) << text;
-  return p;
-}
+fs::path write(const std::string& name, const std::string& text) { return depostress::testing::write_temp(name, text); }
 
 }  // namespace
 
