@@ -5,3 +5,11 @@ target_compile_definitions(depostress_bench_dem PRIVATE DEPOSTRESS_SOURCE_DIR="$
 depostress_target_defaults(depostress_bench_dem)
 add_test(NAME bench_dem COMMAND depostress_bench_dem --benchmark_min_time=0.5)
 set_tests_properties(bench_dem PROPERTIES LABELS bench)
+# End-to-end table (paper scene, O(N) at 100 000 particles) and, with deal.II, the FEM cost at
+# 1e5 / 1e6 DoFs: shell drivers printing markdown tables for RESULTS.md.
+add_test(NAME bench_pipeline COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_pipeline.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(bench_pipeline PROPERTIES LABELS bench TIMEOUT 1800)
+if(TARGET depostress-fem)
+  add_test(NAME bench_fem_dofs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fem_dofs.sh ${CMAKE_BINARY_DIR})
+  set_tests_properties(bench_fem_dofs PROPERTIES LABELS bench TIMEOUT 3600)
+endif()
