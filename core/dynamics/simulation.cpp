@@ -18,6 +18,10 @@ Simulation::Simulation(const Scene& scene, std::uint64_t seed)
       nozzles_.emplace_back(src, static_cast<int>(s), source_seed);
     }
   }
+  // The pre-placed stream in Morton order of the neighbour cells (placement order is random).
+  if (!particles_.radius.empty())
+    particles_.sort_spatially(2.0 * *std::max_element(particles_.radius.begin(), particles_.radius.end()) +
+                              scene.neighbors.skin);
   for (auto& nz : nozzles_) nz.emit_until(0.0, particles_);
   model_.initialize_particles(particles_, 0);
   nl_.build(particles_.position, particles_.radius, scene.neighbors.skin, model_.pair_cutoff(),

@@ -1,6 +1,9 @@
 #include "particles/particle_set.h"
 
+#include <algorithm>
+#include <cmath>
 #include <numbers>
+#include <numeric>
 
 namespace depostress {
 
@@ -37,6 +40,48 @@ double ParticleSet::kinetic_energy() const {
     e += 0.5 * angular_velocity[i].squaredNorm() / inv_inertia[i];
   }
   return e;
+}
+
+namespace {
+
+// Spreads the low 21 bits of v so that two zero bits follow each one (3-D Morton interleave).
+std::uint64_t spread_bits(std::uint64_t v) {
+  v &= 0x1fffff;
+  v = (v | v << 32) & 0x1f00000000ffffULL;
+  v = (v | v << 16) & 0x1f0000ff0000ffULL;
+  v = (v | v << 8) & 0x100f00f00f00f00fULL;
+  v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
+  v = (v | v << 2) & 0x1249249249249249ULL;
+  return v;
+}
+
+template <typename T>
+void permute(std::vector<T>& a, const std::vector<std::size_t>& order) {
+  std::vector<T> out;
+  out.reserve(a.size());
+  for (std::size_t k : order) out.push_back(a[k]);
+  a.swap(out);
+}
+
+}  // namespace
+
+void ParticleSet::sort_spatially(double cell) {
+  if (size() < 2 || !(cell > 0.0)) return;
+  Vec3 lo = position[0];
+  for (const Vec3& x : position) lo = lo.cwiseMin(x);
+  std::vector<std::uint64_t> key(size());
+  for (std::size_t i = 0; i < size(); ++i) {
+    const Vec3 c = (position[i] - lo) / cell;
+    key[i] = spread_bits(static_cast<std::uint64_t>(c.x())) | spread_bits(static_cast<std::uint64_t>(c.y())) << 1 |
+             spread_bits(static_cast<std::uint64_t>(c.z())) << 2;
+  }
+  std::vector<std::size_t> order(size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return key[a] < key[b]; });
+  permute(position, order), permute(velocity, order), permute(angular_velocity, order), permute(id, order);
+  permute(radius, order), permute(mass, order), permute(inv_mass, order), permute(inv_inertia, order);
+  permute(temperature, order), permute(charge, order), permute(magnetic_gamma, order), permute(stiffness, order);
+  permute(source, order);
 }
 
 }  // namespace depostress

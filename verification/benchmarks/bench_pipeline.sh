@@ -40,5 +40,6 @@ row "paper scene, --no-stress" 2000 --no-stress
 scale=(--no-stress --set simulation.duration=0.6 --set output.frame_interval=0.3 --set output.particles=false)
 row "O(N) reference, 0.6 s" 2000 "${scale[@]}"
 if [ "$quick" != "--quick" ]; then
-  row "O(N) 50x, 0.6 s" 100000 "${scale[@]}" --set sources[0].count=100000 --set sources[0].cylinder_radius=3.181980515
+  row "O(N) 50x, 0.6 s" 100000 "${scale[@]}" --set sources[0].count=100000 --set sources[0].cylinder_radius=3.181980515 \
+    --set sources[0].max_attempts=50000000
 fi
