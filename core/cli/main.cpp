@@ -79,7 +79,7 @@ int cmd_run(const std::string& scene_path, const std::vector<std::string>& sets,
 }
 
 int cmd_stress(const std::string& loads_path, const std::string& points_path, double nu, const std::string& kernel,
-               const std::string& profile, const std::string& out_path) {
+               const std::string& profile, double tolerance, const std::string& out_path) {
   if (!(nu > -1.0 && nu < 0.5))
     throw ds::InputError("error: --nu:0: nu: value " + std::to_string(nu) + " is out of range (expected (-1, 0.5))");
   const ds::CsvTable lt = ds::read_csv(loads_path, {"x", "y", "fx", "fy", "fz"}, {"a"});
@@ -109,6 +109,7 @@ int cmd_stress(const std::string& loads_path, const std::string& points_path, do
   }
   ds::PatchKernelOptions patch;
   patch.profile = profile == "hertz" ? ds::PatchProfile::Hertz : ds::PatchProfile::Uniform;
+  patch.tolerance = tolerance;
   const auto stress =
       kernel == "patch" ? ds::superpose_patch_loads(loads, points, nu, patch) : ds::superpose_point_loads(loads, points, nu);
   const auto derived = ds::derive_fields(stress);
@@ -227,6 +228,10 @@ int main(int argc, char** argv) {
   stress->add_option("--kernel", kernel, "Load kernel: point, or patch (each load over its contact radius a)")
       ->check(CLI::IsMember({"point", "patch"}));
   stress->add_option("--profile", profile, "Patch pressure profile")->check(CLI::IsMember({"uniform", "hertz"}));
+  double tolerance = 1e-9;
+  stress->add_option("--tolerance", tolerance,
+                     "Patch kernel: adaptive quadrature tolerance in units of the mean pressure F/(pi a^2)")
+      ->check(CLI::Range(1e-14, 1e-1));
   stress->add_option("-o,--output", out_path, "Output CSV (or .h5 with --from)")->required();
 
   std::string sweep_path;
@@ -268,7 +273,7 @@ int main(int argc, char** argv) {
     if (*stress && !from_path.empty()) return cmd_stress_from(from_path, sets, kernel, profile, method, out_path);
     if (*stress && loads_path.empty())
       throw ds::InputError("error: (command line):0: stress: give --loads and --points, or --from RUN.h5");
-    if (*stress) return cmd_stress(loads_path, points_path, nu, kernel, profile, out_path);
+    if (*stress) return cmd_stress(loads_path, points_path, nu, kernel, profile, tolerance, out_path);
   } catch (const ds::InputError& e) {
     return report(e);
   } catch (const ds::NumericalError& e) {
