@@ -181,7 +181,7 @@ class BlockElasticity::Impl {
   }
 
   const SolveInfo& info() const { return info_; }
-  Vec3 lower_corner() const { return Vec3(box_lo_[0], box_lo_[1], -box_hi_[2]); }
+  Vec3 lower_corner() const { return Vec3(box_lo_[0], box_lo_[1], 0.0 - box_hi_[2]); }  // 0.0 - : no "-0"
   Vec3 upper_corner() const { return Vec3(box_hi_[0], box_hi_[1], -box_lo_[2]); }
 
  private:
