@@ -41,6 +41,9 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 
 set(DEPOSTRESS_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
+# sqrt may set errno, which makes it a branch and stops loops from vectorizing; nothing here
+# reads errno (a numerical failure is detected from the values).
+set(DEPOSTRESS_MATH_FLAGS -fno-math-errno)
 # GCC 12 reports -Wrestrict false positives inside libstdc++'s string concatenation (GCC PR 105329).
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   list(APPEND DEPOSTRESS_WARNINGS -Wno-restrict)
@@ -51,7 +54,7 @@ endif()
 
 # Project code gets warnings-as-errors; dependencies are included as SYSTEM headers.
 function(depostress_target_defaults target)
-  target_compile_options(${target} PRIVATE ${DEPOSTRESS_WARNINGS})
+  target_compile_options(${target} PRIVATE ${DEPOSTRESS_WARNINGS} ${DEPOSTRESS_MATH_FLAGS})
   if(DEPOSTRESS_NATIVE)
     target_compile_options(${target} PRIVATE -march=native)
   endif()

@@ -22,7 +22,7 @@ std::optional<PatchKernelOptions> patch_options_of(const OutputParams& o) {
   if (o.kernel != KernelKind::Patch) return std::nullopt;
   PatchKernelOptions p;
   p.profile = o.patch_profile == "hertz" ? PatchProfile::Hertz : PatchProfile::Uniform;
-  p.tolerance = 1e-6;  // maps: 1e-6 of the mean contact pressure is far below a map's resolution
+  p.tolerance = kMapPatchTolerance;
   return p;
 }
 

@@ -1,3 +1,4 @@
+#include "common/simd_clones.h"
 #include "substrate/fft_plane.h"
 
 #include "substrate/point_kernels.h"
@@ -126,6 +127,9 @@ std::size_t FftPlane::memory_bytes() const {
   return (kPairs + kForces) * n_spec * 16 + (kForces + 1) * n_real * 8 + n_spec * 16 + m.table.size() * 8;
 }
 
+// Cloned per SIMD level: the near-field correction (16 stencil samples x 18 products per point)
+// is most of the time.
+DEPOSTRESS_SIMD_CLONES
 std::vector<Stress> FftPlane::evaluate(const ContactLoads& loads) {
   Impl& m = *impl_;
   const PlaneGrid& g = grid_;

@@ -4,9 +4,11 @@
 #include "common/parallel.h"
 #include "substrate/point_kernels.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 namespace depostress {
 
@@ -53,21 +55,60 @@ double max_abs(const Stress& s) {
   return std::max({std::abs(s.xx), std::abs(s.yy), std::abs(s.zz), std::abs(s.xy), std::abs(s.yz), std::abs(s.zx)});
 }
 
-Stress adaptive(const Integrand& g, double t0, double t1, double p0, double p1, const Stress& whole, double tol, int depth) {
+// Globally adaptive cubature: every leaf cell keeps its 4x4 Gauss value and the sum over its four
+// quarters; their difference bounds the leaf's error (pessimistically: the quarters' value is
+// returned). The leaf with the largest bound is split until the bounds add up to `tol`, so the
+// work goes where the integrand peaks (under the point, at the disc edge) and nowhere else.
+struct Leaf {
+  double t0, t1, p0, p1;
+  std::array<Stress, 4> quarter;  // 4x4 rules on (t lo/hi) x (p lo/hi)
+  Stress fine;
+  double error;
+};
+
+Leaf make_leaf(const Integrand& g, double t0, double t1, double p0, double p1, const Stress& coarse) {
+  Leaf l{t0, t1, p0, p1, {}, {}, 0.0};
   const double tm = 0.5 * (t0 + t1), pm = 0.5 * (p0 + p1);
   const Rule& r = gauss4();
-  const Stress c00 = tensor_rule(g, t0, tm, p0, pm, r, r), c01 = tensor_rule(g, t0, tm, pm, p1, r, r);
-  const Stress c10 = tensor_rule(g, tm, t1, p0, pm, r, r), c11 = tensor_rule(g, tm, t1, pm, p1, r, r);
-  Stress refined = c00;
-  refined += c01, refined += c10, refined += c11;
-  Stress diff = refined;
-  diff += whole * -1.0;
-  if (max_abs(diff) <= tol || depth >= 24) return refined;
-  Stress out = adaptive(g, t0, tm, p0, pm, c00, 0.5 * tol, depth + 1);
-  out += adaptive(g, t0, tm, pm, p1, c01, 0.5 * tol, depth + 1);
-  out += adaptive(g, tm, t1, p0, pm, c10, 0.5 * tol, depth + 1);
-  out += adaptive(g, tm, t1, pm, p1, c11, 0.5 * tol, depth + 1);
-  return out;
+  l.quarter[0] = tensor_rule(g, t0, tm, p0, pm, r, r), l.quarter[1] = tensor_rule(g, t0, tm, pm, p1, r, r);
+  l.quarter[2] = tensor_rule(g, tm, t1, p0, pm, r, r), l.quarter[3] = tensor_rule(g, tm, t1, pm, p1, r, r);
+  l.fine = l.quarter[0];
+  l.fine += l.quarter[1], l.fine += l.quarter[2], l.fine += l.quarter[3];
+  Stress diff = l.fine;
+  diff += coarse * -1.0;
+  l.error = max_abs(diff);
+  return l;
+}
+
+Stress adaptive(const Integrand& g, double t_end, double tol) {
+  thread_local std::vector<Leaf> heap;  // reused: no allocation per call once warm
+  heap.clear();
+  const auto by_error = [](const Leaf& a, const Leaf& b) { return a.error < b.error; };
+  const double two_pi = 2.0 * std::numbers::pi;
+  double total = 0.0;
+  for (int j = 0; j < 4; ++j) {
+    const double p0 = two_pi * j / 4, p1 = two_pi * (j + 1) / 4;
+    heap.push_back(make_leaf(g, 0.0, t_end, p0, p1, tensor_rule(g, 0.0, t_end, p0, p1, gauss4(), gauss4())));
+    total += heap.back().error;
+  }
+  std::make_heap(heap.begin(), heap.end(), by_error);
+  // 4000 leaves ~ 64 000 kernel evaluations: reached only for depth/a below ~1e-4.
+  while (total > tol && heap.size() < 4000) {
+    std::pop_heap(heap.begin(), heap.end(), by_error);
+    const Leaf worst = heap.back();
+    heap.pop_back();
+    total -= worst.error;
+    const double tm = 0.5 * (worst.t0 + worst.t1), pm = 0.5 * (worst.p0 + worst.p1);
+    const double t[3] = {worst.t0, tm, worst.t1}, p[3] = {worst.p0, pm, worst.p1};
+    for (int q = 0; q < 4; ++q) {
+      heap.push_back(make_leaf(g, t[q / 2], t[q / 2 + 1], p[q % 2], p[q % 2 + 1], worst.quarter[q]));
+      total += heap.back().error;
+      std::push_heap(heap.begin(), heap.end(), by_error);
+    }
+  }
+  Stress sum;
+  for (const Leaf& l : heap) sum += l.fine;
+  return sum;
 }
 
 }  // namespace
@@ -81,15 +122,9 @@ Stress patch_load(const Vec3& f, double a, double x, double y, double z, double 
   const Integrand g{f, a, x, y, z, nu, o.profile};
   const double half_pi = 0.5 * std::numbers::pi, two_pi = 2.0 * std::numbers::pi;
   if (rho_min > 2.0 * a) return tensor_rule(g, 0.0, half_pi, 0.0, two_pi, gauss8(), gauss16());
-  // Near: 2 x 8 starting cells, each refined until its 4x4 Gauss estimate settles.
-  const double tol = o.tolerance * f.norm() / (std::numbers::pi * a * a) / 16.0;
-  Stress sum;
-  for (int i = 0; i < 2; ++i)
-    for (int j = 0; j < 8; ++j) {
-      const double t0 = half_pi * i / 2, t1 = half_pi * (i + 1) / 2, p0 = two_pi * j / 8, p1 = two_pi * (j + 1) / 8;
-      sum += adaptive(g, t0, t1, p0, p1, tensor_rule(g, t0, t1, p0, p1, gauss4(), gauss4()), tol, 0);
-    }
-  return sum;
+  // Near: four quadrant cells, refined globally until the error bounds add up to the tolerance.
+  const double tol = o.tolerance * f.norm() / (std::numbers::pi * a * a);
+  return adaptive(g, half_pi, tol);
 }
 
 std::vector<Stress> superpose_patch_loads(const ContactLoads& loads, const std::vector<Vec3>& points, double nu,

@@ -24,6 +24,10 @@ struct PatchKernelOptions {
   double far_field = 30.0;  // beyond this many radii the point kernel is used
 };
 
+// The tolerance the evaluation sets of a run use (verification/kernel_accuracy: the measured error
+// stays below 1e-7 of the mean pressure everywhere, the bound being pessimistic by 10^3-10^4).
+inline constexpr double kMapPatchTolerance = 1e-6;
+
 // Stress at (x, y, z) (offsets from the disc centre, z = depth > 0) of force f spread over radius a.
 Stress patch_load(const Vec3& f, double a, double x, double y, double z, double nu, const PatchKernelOptions& o);
 

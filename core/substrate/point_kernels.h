@@ -67,40 +67,41 @@ inline Stress cerruti_y(double fy, double x, double y, double z, double nu) {
 
 // Full point load (Fx, Fy, Fz) at the origin evaluated at (x, y, z): the three solutions above
 // fused so that rho, 1/rho^k and 1/(rho + z)^k are computed once (one sqrt, two divisions).
-// tests/unit/test_point_kernels.cpp checks it against the sum of the separate kernels.
-inline Stress point_load(const Vec3& f, double x, double y, double z, double nu) {
+// Scalar in, scalar sums out (no Eigen temporaries, no branches), so a loop over loads
+// vectorizes under `omp simd` (superposition.cpp). tests/unit/test_point_kernels.cpp checks it
+// against the sum of the separate kernels.
+inline void add_point_load(double fx, double fy, double fz, double x, double y, double z, double nu, double& sxx,
+                           double& syy, double& szz, double& sxy, double& syz, double& szx) {
   const double rho2 = x * x + y * y + z * z;
   const double rho = std::sqrt(rho2);
   const double i_rho = 1.0 / rho, i_rho2 = i_rho * i_rho, i_rho3 = i_rho2 * i_rho;
   const double p5 = 3.0 * i_rho3 * i_rho2;  // 3/rho^5
   const double i_s = 1.0 / (rho + z), i_s2 = i_s * i_s;
-  const double b = i_rho * i_s2;                     // 1/(rho (rho+z)^2)
+  const double b = i_rho * i_s2;                                // 1/(rho (rho+z)^2)
   const double cd = i_rho3 * i_s2 + 2.0 * i_rho2 * i_s2 * i_s;  // 1/(rho^3 (rho+z)^2) + 2/(rho^2 (rho+z)^3)
-  const double c = 1.0 / (2.0 * std::numbers::pi);
+  constexpr double c = 1.0 / (2.0 * std::numbers::pi);
   const double a = 1.0 - 2.0 * nu;
-  Stress s;
   // Boussinesq (Fz).
-  {
-    const double fz = c * f.z();
-    const double s_tt = -fz * a * (i_rho * i_s - z * i_rho3);
-    const double d = fz * (a * (2.0 * rho + z) * i_rho3 * i_s2 - p5 * z);
-    const double shear = -fz * p5 * z * z;
-    s.xx = s_tt + d * x * x, s.yy = s_tt + d * y * y, s.xy = d * x * y;
-    s.zz = shear * z, s.zx = shear * x, s.yz = shear * y;
-  }
-  // Cerruti for a load along u, with v the other surface axis: returns (uu, vv, uv, vz, zu, zz).
-  auto cerruti = [&](double fu, double u, double v, double& uu, double& vv, double& uv, double& vz, double& zu,
-                     double& zz) {
-    const double k = c * fu;
-    uu += k * (-p5 * u * u * u + a * (u * i_rho3 - 3.0 * u * b + u * u * u * cd));
-    vv += k * (-p5 * u * v * v + a * (u * i_rho3 - u * b + u * v * v * cd));
-    uv += k * (-p5 * u * u * v + a * (-v * b + u * u * v * cd));
-    vz += -k * p5 * u * v * z;
-    zu += -k * p5 * u * u * z;
-    zz += -k * p5 * u * z * z;
-  };
-  cerruti(f.x(), x, y, s.xx, s.yy, s.xy, s.yz, s.zx, s.zz);
-  cerruti(f.y(), y, x, s.yy, s.xx, s.xy, s.zx, s.yz, s.zz);
+  const double kz = c * fz;
+  const double s_tt = -kz * a * (i_rho * i_s - z * i_rho3);
+  const double d = kz * (a * (2.0 * rho + z) * i_rho3 * i_s2 - p5 * z);
+  const double shear = -kz * p5 * z * z;
+  // Cerruti along x (u = x, v = y) and along y (u = y, v = x).
+  const double kx = c * fx, ky = c * fy;
+  const double x2 = x * x, y2 = y * y;
+  sxx += s_tt + d * x2 + kx * (-p5 * x2 * x + a * (x * i_rho3 - 3.0 * x * b + x2 * x * cd)) +
+         ky * (-p5 * y * x2 + a * (y * i_rho3 - y * b + y * x2 * cd));
+  syy += s_tt + d * y2 + kx * (-p5 * x * y2 + a * (x * i_rho3 - x * b + x * y2 * cd)) +
+         ky * (-p5 * y2 * y + a * (y * i_rho3 - 3.0 * y * b + y2 * y * cd));
+  sxy += d * x * y + kx * (-p5 * x2 * y + a * (-y * b + x2 * y * cd)) + ky * (-p5 * y2 * x + a * (-x * b + y2 * x * cd));
+  szz += shear * z - (kx * x + ky * y) * p5 * z * z;
+  szx += shear * x - (kx * x2 + ky * x * y) * p5 * z;
+  syz += shear * y - (kx * x * y + ky * y2) * p5 * z;
+}
+
+inline Stress point_load(const Vec3& f, double x, double y, double z, double nu) {
+  Stress s;
+  add_point_load(f.x(), f.y(), f.z(), x, y, z, nu, s.xx, s.yy, s.zz, s.xy, s.yz, s.zx);
   return s;
 }
 

@@ -7,13 +7,17 @@
 
 #include <chrono>
 #include <cmath>
+#include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 
 namespace ds = depostress;
 
-int main() {
+int main(int argc, char** argv) {
+  // The maps' tolerance by default; another one as the first argument.
+  const double maps_tolerance = argc > 1 ? std::atof(argv[1]) : ds::kMapPatchTolerance;
   const double a = 0.01, f = 10.0, nu = 0.3, p_mean = f / (M_PI * a * a);
-  std::printf("%-8s %-8s %14s %14s %14s %12s\n", "profile", "z/a", "point err", "patch err", "patch 1e-6 err",
+  std::printf("%-8s %-8s %14s %14s %14s %12s\n", "profile", "z/a", "point err", "patch err", "patch maps err",
               "patch us/eval");
   for (const auto profile : {ds::PatchProfile::Uniform, ds::PatchProfile::Hertz}) {
     for (double zeta : {0.01, 0.1, 0.5, 1.0, 2.0, 5.0, 10.0}) {
@@ -23,7 +27,7 @@ int main() {
       const ds::Stress point = ds::point_load(ds::Vec3(0, 0, f), 0, 0, z, nu);
       ds::PatchKernelOptions tight, maps;
       tight.profile = maps.profile = profile;
-      maps.tolerance = 1e-6;
+      maps.tolerance = maps_tolerance;
       const ds::Stress patch = ds::patch_load(ds::Vec3(0, 0, f), a, 0, 0, z, nu, tight);
       const auto t0 = std::chrono::steady_clock::now();
       ds::Stress fast;
@@ -33,6 +37,31 @@ int main() {
       auto err = [&](const ds::Stress& s) { return std::abs(s.zz - e.vertical) / std::abs(e.vertical); };
       std::printf("%-8s %-8g %14.3e %14.3e %14.3e %12.1f\n", profile == ds::PatchProfile::Hertz ? "hertz" : "uniform", zeta,
                   err(point), err(patch), err(fast), us);
+    }
+  }
+  // Off the axis, where the evaluation point's projection is near the disc edge (the hard case for
+  // any quadrature): error against a 1e-12 reference, and the cost at the maps' tolerance.
+  std::printf("\n%-8s %-8s %-8s %14s %12s\n", "profile", "x/a", "z/a", "patch maps err", "patch us/eval");
+  for (const auto profile : {ds::PatchProfile::Uniform, ds::PatchProfile::Hertz}) {
+    for (double xi : {0.5, 0.95, 1.05, 2.0}) {
+      for (double zeta : {0.01, 0.1, 1.0}) {
+        ds::PatchKernelOptions ref, maps;
+        ref.profile = maps.profile = profile;
+        ref.tolerance = 1e-12, maps.tolerance = maps_tolerance;
+        const ds::Vec3 force(2.0, 1.0, f);
+        const ds::Stress exact = ds::patch_load(force, a, xi * a, 0.3 * a, zeta * a, nu, ref);
+        const auto t0 = std::chrono::steady_clock::now();
+        ds::Stress fast;
+        const int reps = 20;
+        for (int k = 0; k < reps; ++k) fast = ds::patch_load(force, a, xi * a + 1e-12 * k, 0.3 * a, zeta * a, nu, maps);
+        const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() / reps;
+        ds::Stress d = fast;
+        d += exact * -1.0;
+        const double e = std::max({std::abs(d.xx), std::abs(d.yy), std::abs(d.zz), std::abs(d.xy), std::abs(d.yz),
+                                   std::abs(d.zx)}) / p_mean;
+        std::printf("%-8s %-8g %-8g %14.3e %12.1f\n", profile == ds::PatchProfile::Hertz ? "hertz" : "uniform", xi,
+                    zeta, e, us);
+      }
     }
   }
   return 0;
