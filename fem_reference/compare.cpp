@@ -156,6 +156,19 @@ void compare_run(const CompareOptions& o) {
       for (std::size_t i = 0; i < pts.size(); ++i) diff[i] = dev_fem[i] - dev_an[i];
       h5::write_doubles(sg.id(), "diff_dev_norm", diff, pts.size(), 1, "Pa");
       h5::write_doubles(sg.id(), "rel_diff_dev_norm", rel, pts.size(), 1, "1");
+      // Per component: fem - analytic, and |fem - analytic| relative to the analytic value floored
+      // at 1 % of that component's largest magnitude on the set (as for |s'|).
+      const std::vector<double> fem_flat = flatten(fem), an_flat = flatten(analytic);
+      std::vector<double> diff_t(fem_flat.size()), rel_t(fem_flat.size());
+      double comp_peak[6] = {0, 0, 0, 0, 0, 0};
+      for (std::size_t q = 0; q < an_flat.size(); ++q) comp_peak[q % 6] = std::max(comp_peak[q % 6], std::abs(an_flat[q]));
+      for (std::size_t q = 0; q < an_flat.size(); ++q) {
+        diff_t[q] = fem_flat[q] - an_flat[q];
+        const double floor = std::max(0.01 * comp_peak[q % 6], 1e-300);
+        rel_t[q] = std::abs(diff_t[q]) / std::max(std::abs(an_flat[q]), floor);
+      }
+      h5::write_doubles(sg.id(), "diff_tensor", diff_t, pts.size(), 6, "Pa");
+      h5::write_doubles(sg.id(), "rel_diff_tensor", rel_t, pts.size(), 6, "1");
       const double mean_near = n_near ? sum_near / n_near : 0.0, mean_far = n_far ? sum_far / n_far : 0.0;
       csv << f << ',' << run.frame_time(f) << ',' << s.name << ',' << d_lo << ',' << d_hi << ',' << pts.size() << ','
           << peak_an << ',' << peak_fem << ',' << max_rel << ',' << sum / pts.size() << ',' << mean_near << ',' << mean_far

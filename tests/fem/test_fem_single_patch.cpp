@@ -151,6 +151,13 @@ TEST(FemCompare, DeepBlockAgreesWithTheStoredSuperpositionAwayFromTheSurface) {
   const double disc_dev = std::sqrt(2.0 / 3.0) * std::abs(disc.vertical - disc.radial);
   EXPECT_NEAR(fem_dev[12], disc_dev, 0.02 * disc_dev);
   EXPECT_NEAR(rel[12], std::abs(disc_dev - an_dev[12]) / an_dev[12], 0.015);
+  // Per-component differences are stored too, and are fem - analytic.
+  const auto fem_t = ds::h5::read_doubles(f.id(), "frames/000000/mid/fem_tensor");
+  const auto an_t = ds::h5::read_doubles(f.id(), "frames/000000/mid/analytic_tensor");
+  const auto diff_t = ds::h5::read_doubles(f.id(), "frames/000000/mid/diff_tensor");
+  ASSERT_EQ(diff_t.size(), 150u);
+  for (std::size_t q = 0; q < diff_t.size(); ++q) EXPECT_DOUBLE_EQ(diff_t[q], fem_t[q] - an_t[q]);
+  EXPECT_EQ(ds::h5::read_doubles(f.id(), "frames/000000/mid/rel_diff_tensor").size(), 150u);
   EXPECT_TRUE(fs::exists(dir / "out" / "summary.csv"));
   fs::remove_all(dir);
 }

@@ -13,3 +13,7 @@ if(TARGET depostress-fem)
   add_test(NAME bench_fem_dofs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fem_dofs.sh ${CMAKE_BINARY_DIR})
   set_tests_properties(bench_fem_dofs PROPERTIES LABELS bench TIMEOUT 3600)
 endif()
+# The peer (LAMMPS) on the same stream, in the same `make bench` run; skipped without lmp.
+add_test(NAME bench_peer_lammps COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/peers/run_peer.sh
+         ${CMAKE_BINARY_DIR}/peer_work ${CMAKE_BINARY_DIR})
+set_tests_properties(bench_peer_lammps PROPERTIES LABELS bench SKIP_RETURN_CODE 77 TIMEOUT 600)

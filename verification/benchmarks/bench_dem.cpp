@@ -70,6 +70,22 @@ void BM_ForceEvaluation(benchmark::State& state, const std::string& variant) {
   state.SetLabel(model.describe());
 }
 
+// One accepted phi-scheme step of the landing state (a copy of the snapshot per batch): the
+// counters give the fixed-point iterations per step and the time of one iteration (predictor
+// update + one force evaluation + the convergence check).
+void BM_PhiStep(benchmark::State& state) {
+  const Snapshot& snap = landing_state();
+  ds::Simulation sim = *snap.sim;
+  long long iterations = 0, steps = 0;
+  for (auto _ : state) {
+    const ds::StepResult r = sim.advance(1e9);
+    iterations += r.iterations, ++steps;
+  }
+  state.counters["iterations/step"] = static_cast<double>(iterations) / static_cast<double>(std::max(1LL, steps));
+  state.counters["us/iteration"] = benchmark::Counter(static_cast<double>(iterations), benchmark::Counter::kIsRate |
+                                                                                           benchmark::Counter::kInvert);
+}
+
 void BM_NeighborRebuild(benchmark::State& state) {
   const Snapshot& snap = landing_state();
   const auto& p = snap.sim->particles();
@@ -129,6 +145,7 @@ const bool registered = [] {
   for (const auto& [name, sets] : variants())
     benchmark::RegisterBenchmark(("ForceEvaluation/" + name).c_str(), BM_ForceEvaluation, name)->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark("NeighborRebuild", BM_NeighborRebuild)->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("PhiStep/landing", BM_PhiStep)->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark("DirectKernel/1000loads_64x64", BM_DirectKernel)->Unit(benchmark::kMillisecond);
   // Args: nodes per side, depth in mm (50 = one particle radius, the paper's top map; 500 = bottom).
   benchmark::RegisterBenchmark("FftPlane/2000loads", BM_FftPlane)
