@@ -1,5 +1,13 @@
 # GoogleTest suites. Labels: unit, integration (default run); study, bench on demand.
 include(GoogleTest)
+# ctest environment of every discovered case of a gtest target. gtest_discover_tests' own
+# PROPERTIES forward a list value word by word (only its first entry arrived), so a small script
+# run after the discovery sets ENVIRONMENT on each case instead.
+function(depostress_test_environment target env)
+  set(script ${CMAKE_CURRENT_BINARY_DIR}/${target}_environment.cmake)
+  file(WRITE ${script} "foreach(t IN LISTS ${target}_TESTS)\n  set_tests_properties(\"\${t}\" PROPERTIES ENVIRONMENT \"${env}\")\nendforeach()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${script})
+endfunction()
 function(depostress_test name label)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE depostress_core GTest::gtest_main)
@@ -8,8 +16,12 @@ function(depostress_test name label)
                                              DEPOSTRESS_EXE="$<TARGET_FILE:depostress>")
   depostress_target_defaults(${name})
   # ctest runs suites side by side on 2 cores: one OpenMP thread each, and no spinning.
-  gtest_discover_tests(${name} PROPERTIES LABELS ${label} ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive"
-                       DISCOVERY_TIMEOUT 60)
+  set(env "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")
+  if(DEPOSTRESS_TEST_EXTRA_ENV)
+    list(APPEND env ${DEPOSTRESS_TEST_EXTRA_ENV})
+  endif()
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+  depostress_test_environment(${name} "${env}")
 endfunction()
 
 depostress_test(test_point_kernels unit unit/test_point_kernels.cpp)
@@ -24,10 +36,18 @@ depostress_test(test_sweep_spec unit unit/test_sweep_spec.cpp)
 depostress_test(test_dem integration integration/test_dem.cpp)
 depostress_test(test_cli integration integration/test_cli.cpp)
 add_dependencies(test_cli depostress)
+# The sweep initializes MPI, whose dlopen'ed components keep allocations to the end, with stacks
+# LeakSanitizer cannot attribute (so suppressions by module do not match): under the sanitizers
+# these tests keep ASan's memory-error checks and drop the leak check.
+if(CMAKE_CXX_FLAGS MATCHES "sanitize=address")
+  set(DEPOSTRESS_TEST_EXTRA_ENV "ASAN_OPTIONS=detect_leaks=0")
+endif()
 depostress_test(test_sweep integration integration/test_sweep.cpp)
+unset(DEPOSTRESS_TEST_EXTRA_ENV)
 add_dependencies(test_sweep depostress)
 target_compile_definitions(test_sweep PRIVATE DEPOSTRESS_MPIEXEC="${MPIEXEC_EXECUTABLE}"
                                               DEPOSTRESS_MPIEXEC_FLAGS="${DEPOSTRESS_MPIEXEC_FLAGS}")
+
 
 if(TARGET depostress_fem)
   function(depostress_fem_test name)
@@ -41,8 +61,8 @@ if(TARGET depostress_fem)
     if(TARGET fem_meshes)
       add_dependencies(${name} fem_meshes)
     endif()
-    gtest_discover_tests(${name} PROPERTIES LABELS fem ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive"
-                         DISCOVERY_TIMEOUT 120)
+    gtest_discover_tests(${name} PROPERTIES LABELS fem DISCOVERY_TIMEOUT 120)
+    depostress_test_environment(${name} "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")
   endfunction()
   depostress_fem_test(test_fem_single_patch fem/test_fem_single_patch.cpp)
   depostress_fem_test(test_fem_mesh fem/test_fem_mesh.cpp)
@@ -52,5 +72,6 @@ if(TARGET depostress_fem)
   target_compile_definitions(test_fem_mpi PRIVATE DEPOSTRESS_FEM_EXE="$<TARGET_FILE:depostress-fem>"
                              DEPOSTRESS_MPIEXEC="${MPIEXEC_EXECUTABLE}" DEPOSTRESS_MPIEXEC_FLAGS="${DEPOSTRESS_MPIEXEC_FLAGS}")
   add_dependencies(test_fem_mpi depostress-fem)
-  gtest_discover_tests(test_fem_mpi PROPERTIES LABELS fem ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")
+  gtest_discover_tests(test_fem_mpi PROPERTIES LABELS fem)
+  depostress_test_environment(test_fem_mpi "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")
 endif()

@@ -130,15 +130,28 @@ int cmd_stress(const std::string& loads_path, const std::string& points_path, do
 }
 
 // Re-evaluates the stress sets of a finished run from its stored contact loads (no DEM).
-int cmd_stress_from(const std::string& run_path, const std::vector<std::string>& sets, const std::string& kernel,
-                    const std::string& profile, const std::string& method, const std::string& out_path) {
+int cmd_stress_from(const std::string& run_path, const std::vector<std::string>& sets, const std::vector<std::string>& only,
+                    const std::string& kernel, const std::string& profile, const std::string& method,
+                    const std::string& out_path) {
   const ds::RunReader run(run_path);
   std::vector<std::string> overrides = sets;
   overrides.push_back("output.kernel=" + kernel);
   overrides.push_back("output.patch_profile=" + profile);
   overrides.push_back("output.plane_method=" + method);
   const ds::Scene scene = ds::parse_scene(run.scene_text(), run_path + ":/scene", overrides);
-  const auto eval_sets = ds::build_evaluation_sets(scene.output);
+  auto eval_sets = ds::build_evaluation_sets(scene.output);
+  if (!only.empty()) {  // --sets: keep the named sets only, in the order of the run
+    std::vector<ds::EvaluationSet> kept;
+    std::string names;
+    for (const auto& e : eval_sets) names += (names.empty() ? "" : ", ") + e.name;
+    for (const std::string& n : only)
+      if (std::none_of(eval_sets.begin(), eval_sets.end(), [&](const ds::EvaluationSet& e) { return e.name == n; }))
+        throw ds::InputError("error: --sets:0: " + n + ": no such evaluation set in " + run_path + " (expected one of: " +
+                             names + ")");
+    for (auto& e : eval_sets)
+      if (std::find(only.begin(), only.end(), e.name) != only.end()) kept.push_back(std::move(e));
+    eval_sets = std::move(kept);
+  }
   ds::StressEvaluator evaluator(
       eval_sets, scene.output.volume.enabled ? std::optional<ds::BoxZone>(ds::volume_zone(scene.output.volume)) : std::nullopt,
       scene.substrate.poisson, ds::plane_method_of(scene.output), scene.output.fft_correction_radius,
@@ -224,6 +237,8 @@ int main(int argc, char** argv) {
   points_opt->needs(loads_opt);
   stress->add_option("--method", method, "Planes with --from: auto, direct or fft")->check(CLI::IsMember({"auto", "direct", "fft"}));
   stress->add_option("--set", sets, "With --from: override a key of the stored scene (e.g. output.planes[0].depth=0.1)");
+  std::vector<std::string> only_sets;
+  stress->add_option("--sets", only_sets, "With --from: evaluate only these sets (names, comma-separated)")->delimiter(',');
   stress->add_option("--nu", nu, "Poisson ratio of the substrate");
   stress->add_option("--kernel", kernel, "Load kernel: point, or patch (each load over its contact radius a)")
       ->check(CLI::IsMember({"point", "patch"}));
@@ -270,7 +285,8 @@ int main(int argc, char** argv) {
   try {
     if (*validate) return cmd_validate(scene_path, sets);
     if (*run) return cmd_run(scene_path, sets, out_dir, quiet, no_stress);
-    if (*stress && !from_path.empty()) return cmd_stress_from(from_path, sets, kernel, profile, method, out_path);
+    if (*stress && !from_path.empty())
+      return cmd_stress_from(from_path, sets, only_sets, kernel, profile, method, out_path);
     if (*stress && loads_path.empty())
       throw ds::InputError("error: (command line):0: stress: give --loads and --points, or --from RUN.h5");
     if (*stress) return cmd_stress(loads_path, points_path, nu, kernel, profile, tolerance, out_path);

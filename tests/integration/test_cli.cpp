@@ -233,4 +233,12 @@ TEST(Cli, StressFromARunReproducesItsMapsAndSwitchesKernel) {
   EXPECT_GT(diff_patch, 1e-6 * peak);  // the patch kernel changes the map...
   EXPECT_LT(diff_patch, 0.2 * peak);   // ...but not beyond what a=mm contacts at 5 cm depth can
   EXPECT_EQ(run("stress --from " + h5 + " --loads x.csv --points y.csv -o z.h5"), 2);  // exclusive options
+  // --sets keeps the named sets only; an unknown name is bad input and creates nothing.
+  const std::string only = (out / "only.h5").string(), bad = (out / "bad.h5").string();
+  ASSERT_EQ(run("stress --from " + h5 + " --sets top -o " + only, &msg), 0) << msg;
+  ds::h5::Handle o = ds::h5::open_file(only);
+  EXPECT_TRUE(ds::h5::exists(o.id(), "frames/000002/stress/top/dev_norm"));
+  EXPECT_EQ(run("stress --from " + h5 + " --sets top,nope -o " + bad, &msg), 2);
+  EXPECT_NE(msg.find("nope: no such evaluation set"), std::string::npos) << msg;
+  EXPECT_FALSE(fs::exists(bad));
 }
