@@ -111,6 +111,50 @@ Stress adaptive(const Integrand& g, double t_end, double tol) {
   return sum;
 }
 
+// Polar coordinates centred on the evaluation point's projection P (inside the disc): source
+// s = P + rho (cos psi, sin psi). Along each ray the point kernel peaks at rho ~ z and the pressure
+// ends at the exit distance rho_e(psi), with Hertz's square root there. Two radial pieces make
+// both smooth: [0, rho_e/2] with rho = z sinh(u) (the peak becomes flat in u) and [rho_e/2, rho_e]
+// with rho = rho_e - (rho_e/2) t^2 (the square root becomes t). The angular integrand is smooth and
+// periodic: the trapezoidal rule converges geometrically, like (|P|/a)^n_psi.
+Stress point_centred(const Vec3& f, double a, double x, double y, double z, double nu, PatchProfile profile,
+                     int n_psi) {
+  const Rule& ru = gauss16();
+  const Rule& rt = gauss8();
+  const double p2 = x * x + y * y;
+  const double inv_area = 1.0 / (std::numbers::pi * a * a);
+  const double d_psi = 2.0 * std::numbers::pi / n_psi;
+  Stress sum;
+  for (int i = 0; i < n_psi; ++i) {
+    const double psi = (i + 0.5) * d_psi;
+    const double ex = std::cos(psi), ey = std::sin(psi);
+    const double pe = x * ex + y * ey;
+    const double root = std::sqrt(pe * pe + a * a - p2);
+    const double rho_e = root - pe, rho_2 = -root - pe;  // exit distance, and the root behind P
+    const double rho_m = 0.5 * rho_e;
+    // Pressure per unit area at distance rho along the ray: (1 - |s|^2/a^2) = (rho_e - rho)(rho - rho_2)/a^2.
+    auto weight = [&](double rho, double sqrt_rho_e_minus_rho) {
+      if (profile == PatchProfile::Uniform) return inv_area;
+      return 1.5 * inv_area * sqrt_rho_e_minus_rho * std::sqrt(rho - rho_2) / a;
+    };
+    Stress ray;
+    const double u1 = std::asinh(rho_m / z);
+    for (std::size_t k = 0; k < ru.x.size(); ++k) {
+      const double u = 0.5 * u1 * (ru.x[k] + 1.0);
+      const double rho = z * std::sinh(u), jac = z * std::cosh(u) * 0.5 * u1;
+      ray += point_load(f, -rho * ex, -rho * ey, z, nu) * (ru.w[k] * jac * rho * weight(rho, std::sqrt(rho_e - rho)));
+    }
+    const double h = rho_e - rho_m;
+    for (std::size_t k = 0; k < rt.x.size(); ++k) {
+      const double t = 0.5 * (rt.x[k] + 1.0);
+      const double rho = rho_e - h * t * t, jac = 2.0 * h * t * 0.5;
+      ray += point_load(f, -rho * ex, -rho * ey, z, nu) * (rt.w[k] * jac * rho * weight(rho, t * std::sqrt(h)));
+    }
+    sum += ray * d_psi;
+  }
+  return sum;
+}
+
 }  // namespace
 
 Stress patch_load(const Vec3& f, double a, double x, double y, double z, double nu, const PatchKernelOptions& o) {
@@ -122,7 +166,14 @@ Stress patch_load(const Vec3& f, double a, double x, double y, double z, double 
   const Integrand g{f, a, x, y, z, nu, o.profile};
   const double half_pi = 0.5 * std::numbers::pi, two_pi = 2.0 * std::numbers::pi;
   if (rho_min > 2.0 * a) return tensor_rule(g, 0.0, half_pi, 0.0, two_pi, gauss8(), gauss16());
-  // Near: four quadrant cells, refined globally until the error bounds add up to the tolerance.
+  // Projection well inside the disc: the point-centred rule. Its angular error falls like
+  // (|P|/a)^n_psi: n_psi is chosen for 1e-10 (24 on the axis, 128 at 0.85 a).
+  if (o.point_centred && s <= 0.85 * a) {
+    const double ratio = std::max(s / a, 0.3);
+    const int n_psi = std::clamp(8 * static_cast<int>(std::ceil(std::log(1e-10) / std::log(ratio) / 8.0)), 24, 128);
+    return point_centred(f, a, x, y, z, nu, o.profile, n_psi);
+  }
+  // Elsewhere near: four quadrant cells, refined globally until the error bounds add up to the tolerance.
   const double tol = o.tolerance * f.norm() / (std::numbers::pi * a * a);
   return adaptive(g, half_pi, tol);
 }

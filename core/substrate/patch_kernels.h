@@ -5,7 +5,10 @@
 // Quadrature in polar coordinates about the disc centre with r' = a sin(theta) (smooth for both
 // profiles, including Hertz's square-root edge), adaptive subdivision where the evaluation point
 // is close (the integrand peaks on a scale of the depth under the point), a fixed rule at
-// moderate distance, and the point kernel in the far field (rho > far_field * a).
+// moderate distance, and the point kernel in the far field (rho > far_field * a). Where the
+// evaluation point's projection lies well inside the disc, polar coordinates centred on that
+// projection instead (the kernel's peak under the point and Hertz's edge root both smoothed by
+// substitutions): a fixed rule, whatever the depth.
 // Finite for any depth > 0; at depth -> 0 the cost grows like log(a / depth).
 #pragma once
 
@@ -22,6 +25,9 @@ struct PatchKernelOptions {
   PatchProfile profile = PatchProfile::Uniform;
   double tolerance = 1e-9;  // adaptive rule: absolute, in units of the mean pressure F/(pi a^2)
   double far_field = 30.0;  // beyond this many radii the point kernel is used
+  // Projections inside r <= 0.85 a use the point-centred polar rule (fixed cost ~30-130 us, error
+  // ~1e-10 of the mean pressure); false forces the adaptive cubature (the studies' reference).
+  bool point_centred = true;
 };
 
 // The tolerance the evaluation sets of a run use (verification/kernel_accuracy: the measured error

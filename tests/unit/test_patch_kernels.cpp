@@ -71,3 +71,26 @@ TEST(PatchKernel, PointLoadWhenTheRadiusIsZeroAndFarAway) {
   const ds::Stress c = ds::patch_load(f, kA, 1.0, 0.0, 0.1, kNu, o), d = ds::point_load(f, 1.0, 0.0, 0.1, kNu);
   EXPECT_EQ(c.xx, d.xx);  // beyond far_field radii: the point kernel itself
 }
+
+TEST(PatchKernel, PointCentredRuleAgreesWithTheAdaptiveCubatureInsideTheDisc) {
+  // Two independent quadratures of the same integral: polar about the point's projection (fixed
+  // rule) and polar about the disc centre (adaptive, tight). Tangential parts included.
+  const ds::Vec3 f(2.0, -1.5, kF);
+  for (const auto profile : {ds::PatchProfile::Uniform, ds::PatchProfile::Hertz}) {
+    ds::PatchKernelOptions fast, reference;
+    fast.profile = reference.profile = profile;
+    reference.point_centred = false, reference.tolerance = 1e-11;
+    for (const auto& [x, y] : {std::pair{0.0, 0.0}, {0.3, -0.2}, {-0.55, 0.4}, {0.1, 0.84}})
+      for (double zeta : {0.02, 0.3, 1.5}) {
+        const ds::Stress a = ds::patch_load(f, kA, x * kA, y * kA, zeta * kA, kNu, fast);
+        const ds::Stress b = ds::patch_load(f, kA, x * kA, y * kA, zeta * kA, kNu, reference);
+        const double scale = 1e-7 * p_mean();
+        EXPECT_NEAR(a.xx, b.xx, scale) << x << "," << y << " z/a " << zeta;
+        EXPECT_NEAR(a.yy, b.yy, scale);
+        EXPECT_NEAR(a.zz, b.zz, scale);
+        EXPECT_NEAR(a.xy, b.xy, scale);
+        EXPECT_NEAR(a.yz, b.yz, scale);
+        EXPECT_NEAR(a.zx, b.zx, scale) << x << "," << y << " z/a " << zeta;
+      }
+  }
+}

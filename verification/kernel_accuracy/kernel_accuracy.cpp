@@ -43,11 +43,12 @@ int main(int argc, char** argv) {
   // any quadrature): error against a 1e-12 reference, and the cost at the maps' tolerance.
   std::printf("\n%-8s %-8s %-8s %14s %12s\n", "profile", "x/a", "z/a", "patch maps err", "patch us/eval");
   for (const auto profile : {ds::PatchProfile::Uniform, ds::PatchProfile::Hertz}) {
-    for (double xi : {0.5, 0.95, 1.05, 2.0}) {
+    for (double xi : {0.0, 0.5, 0.75, 0.95, 1.05, 2.0}) {
       for (double zeta : {0.01, 0.1, 1.0}) {
         ds::PatchKernelOptions ref, maps;
         ref.profile = maps.profile = profile;
         ref.tolerance = 1e-12, maps.tolerance = maps_tolerance;
+        ref.point_centred = false;  // the adaptive cubature as the reference
         const ds::Vec3 force(2.0, 1.0, f);
         const ds::Stress exact = ds::patch_load(force, a, xi * a, 0.3 * a, zeta * a, nu, ref);
         const auto t0 = std::chrono::steady_clock::now();
