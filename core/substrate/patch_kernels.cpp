@@ -165,6 +165,11 @@ Stress patch_load(const Vec3& f, double a, double x, double y, double z, double 
   if (rho_min > o.far_field * a) return point_load(f, x, y, z, nu);
   const Integrand g{f, a, x, y, z, nu, o.profile};
   const double half_pi = 0.5 * std::numbers::pi, two_pi = 2.0 * std::numbers::pi;
+  // Moderate distance: the integrand varies on the scale rho >> a, a fixed tensor rule suffices;
+  // beyond 8 a, 8 x 8 points already resolve it to 1e-6 of the local stress (half the cost;
+  // 4 x 8 and 4 x 16 left 8e-6: the radial direction needs the points; tested against a brute-
+  // force rule in tests/unit/test_patch_kernels.cpp).
+  if (rho_min > 8.0 * a) return tensor_rule(g, 0.0, half_pi, 0.0, two_pi, gauss8(), gauss8());
   if (rho_min > 2.0 * a) return tensor_rule(g, 0.0, half_pi, 0.0, two_pi, gauss8(), gauss16());
   // Projection well inside the disc: the point-centred rule. Its angular error falls like
   // (|P|/a)^n_psi: n_psi is chosen for 1e-10 (24 on the axis, 128 at 0.85 a).

@@ -6,6 +6,11 @@
 
 #include <gtest/gtest.h>
 
+#include "test_util.h"
+
+#include <algorithm>
+#include <vector>
+
 namespace ds = depostress;
 
 namespace {
@@ -93,4 +98,39 @@ TEST(PatchKernel, PointCentredRuleAgreesWithTheAdaptiveCubatureInsideTheDisc) {
         EXPECT_NEAR(a.zx, b.zx, scale) << x << "," << y << " z/a " << zeta;
       }
   }
+}
+
+// Brute-force reference for points away from the disc: a 48 x 96 Gauss product rule in polar
+// coordinates about the disc centre (r = a sin(theta)), written here independently of the library.
+ds::Stress brute_force_patch(const ds::Vec3& f, double a, double x, double y, double z, ds::PatchProfile profile) {
+  std::vector<double> tx, tw, px, pw;
+  depostress::testing::gauss_legendre(48, 0.0, 0.5 * M_PI, tx, tw);
+  depostress::testing::gauss_legendre(96, 0.0, 2.0 * M_PI, px, pw);
+  ds::Stress sum;
+  for (std::size_t i = 0; i < tx.size(); ++i)
+    for (std::size_t j = 0; j < px.size(); ++j) {
+      const double s = std::sin(tx[i]), c = std::cos(tx[i]), r = a * s;
+      // w dA / (dtheta dphi): uniform (1/pi) s c, Hertz (3/(2 pi)) s c^2 (both integrate to 1).
+      const double w = profile == ds::PatchProfile::Hertz ? 1.5 / M_PI * s * c * c : s * c / M_PI;
+      sum += ds::point_load(f, x - r * std::cos(px[j]), y - r * std::sin(px[j]), z, kNu) * (w * tw[i] * pw[j]);
+    }
+  return sum;
+}
+
+TEST(PatchKernel, ModerateDistanceRulesMatchABruteForceReference) {
+  // The fixed rules between 2a and the far field (8 x 16 Gauss, and 8 x 8 beyond 8a), relative to
+  // the local stress magnitude.
+  const ds::Vec3 f(1.0, 2.0, kF);
+  for (const auto profile : {ds::PatchProfile::Uniform, ds::PatchProfile::Hertz})
+    for (double rho : {2.5, 6.0, 8.5, 12.0, 25.0}) {
+      ds::PatchKernelOptions o;
+      o.profile = profile;
+      const double x = 0.6 * rho * kA, y = 0.8 * rho * kA, z = 0.5 * kA;
+      const ds::Stress a = ds::patch_load(f, kA, x, y, z, kNu, o);
+      const ds::Stress b = brute_force_patch(f, kA, x, y, z, profile);
+      const double scale = std::max({std::abs(b.xx), std::abs(b.yy), std::abs(b.zz), std::abs(b.xy), std::abs(b.yz),
+                                     std::abs(b.zx)});
+      for (const auto& [u, v] : {std::pair{a.xx, b.xx}, {a.yy, b.yy}, {a.zz, b.zz}, {a.xy, b.xy}, {a.yz, b.yz}, {a.zx, b.zx}})
+        EXPECT_NEAR(u, v, 1e-6 * scale) << "rho/a " << rho;
+    }
 }

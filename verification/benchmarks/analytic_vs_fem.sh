@@ -50,7 +50,6 @@ fem_row() {  # cell size -> "dofs setup per_frame"
 read -r d1 s1 f1 <<<"$(fem_row 0.01)"
 read -r d2 s2 f2 <<<"$(fem_row 0.005)"
 near_patch=$(analytic_ms patch 0.0025 0.03)
-near_patch_loose=$(analytic_ms patch 0.0025 0.03 1e-3)
 deep_patch=$(analytic_ms patch 0.05 0.1)
 near_point=$(analytic_ms point 0.0025 0.03)
 deep_point=$(analytic_ms point 0.05 0.1)
@@ -58,7 +57,6 @@ printf '| path | accuracy on the axis | per frame | setup once | FEM / analytic 
 printf '| FEM Q2, cells a (%s DoFs) | 3e-2 | %.2f s | %.1f s | 1 |\n' "$d1" "$f1" "$s1"
 printf '| FEM Q2, cells a/2 (%s DoFs) | 9e-3 | %.2f s | %.1f s | 1 |\n' "$d2" "$f2" "$s2"
 printf '| patch kernel, 40 points at 0.25a-3a | 1e-9 | %.3f ms | - | %.0f (vs cells a/2) |\n' "$near_patch" "$(calc "$f2 * 1000 / $near_patch")"
-printf '| patch kernel (tolerance 1e-3), 40 points at 0.25a-3a | see RESULTS.md | %.3f ms | - | %.0f (vs cells a/2) |\n' "$near_patch_loose" "$(calc "$f2 * 1000 / $near_patch_loose")"
 printf '| patch kernel, 40 points at 5a-10a | 1e-9 | %.3f ms | - | %.0f |\n' "$deep_patch" "$(calc "$f2 * 1000 / $deep_patch")"
 printf '| point kernel, 40 points at 0.25a-3a | 1e2 to 0.3 (singular idealization) | %.4f ms | - | - |\n' "$near_point"
 printf '| point kernel, 40 points at 5a-10a | 5e-2 to 1.3e-2 | %.4f ms | - | %.0f (at its own accuracy) |\n' "$deep_point" "$(calc "$f2 * 1000 / $deep_point")"
