@@ -57,7 +57,11 @@ struct FftPlane::Impl {
   double* real = nullptr;
   fftw_complex* spec = nullptr;
   fftw_plan forward = nullptr, inverse = nullptr;
-  std::vector<std::complex<double>> kernel_hat[kPairs];
+  // Each kernel is even or odd in x and in y (about the zero offset), so its transform is purely
+  // real (even-even, odd-odd) or purely imaginary (odd-even): one double per entry is stored,
+  // with `kernel_imaginary` saying which (half the memory of complex spectra).
+  std::vector<double> kernel_hat[kPairs];
+  bool kernel_imaginary[kPairs] = {};
   std::vector<std::complex<double>> load_hat[kForces];
   std::vector<double> load_grid[kForces];
   // Near-field table of kernel samples at node offsets |di|, |dj| <= r_table.
@@ -87,18 +91,32 @@ FftPlane::FftPlane(const PlaneGrid& g, double nu, double correction_radius, cons
   m.forward = fftw_plan_dft_r2c_2d(m.py, m.px, m.real, m.spec, FFTW_ESTIMATE);
   m.inverse = fftw_plan_dft_c2r_2d(m.py, m.px, m.spec, m.real, FFTW_ESTIMATE);
 
-  // Kernel transforms: samples at every node offset of the linear convolution.
-  std::vector<std::array<double, kPairs>> samples(n_real);
-  for (int dj = -(g.ny - 1); dj <= g.ny - 1; ++dj)
-    for (int di = -(g.nx - 1); di <= g.nx - 1; ++di) {
-      const int i = (di + m.px) % m.px, j = (dj + m.py) % m.py;
-      samples[static_cast<std::size_t>(j) * m.px + i] = kernel_samples(di * g.hx, dj * g.hy, g.depth, nu);
+  // Kernel transforms: samples at every node offset of the linear convolution, one unit force at
+  // a time (six components kept, not all eighteen: the transient is 6 doubles per node).
+  std::vector<double> component[kComponents];
+  for (auto& c : component) c.assign(n_real, 0.0);
+  const auto* spec = reinterpret_cast<const std::complex<double>*>(m.spec);
+  for (int f = 0; f < kForces; ++f) {
+    Vec3 unit = Vec3::Zero();
+    unit[f] = 1.0;
+    for (int dj = -(g.ny - 1); dj <= g.ny - 1; ++dj)
+      for (int di = -(g.nx - 1); di <= g.nx - 1; ++di) {
+        const std::size_t q = static_cast<std::size_t>((dj + m.py) % m.py) * m.px + (di + m.px) % m.px;
+        const Stress st = point_load(unit, di * g.hx, dj * g.hy, g.depth, nu);
+        const double c[kComponents] = {st.xx, st.yy, st.zz, st.xy, st.yz, st.zx};
+        for (int k = 0; k < kComponents; ++k) component[k][q] = c[k];
+      }
+    for (int k = 0; k < kComponents; ++k) {
+      const int pair = k * kForces + f;
+      std::copy(component[k].begin(), component[k].end(), m.real);
+      fftw_execute(m.forward);
+      double re = 0.0, im = 0.0;
+      for (std::size_t q = 0; q < n_spec; ++q) re = std::max(re, std::abs(spec[q].real())), im = std::max(im, std::abs(spec[q].imag()));
+      m.kernel_imaginary[pair] = im > re;
+      // The other part is round-off only (tests/unit/test_fft_plane.cpp: FFT = direct to 1e-8).
+      m.kernel_hat[pair].resize(n_spec);
+      for (std::size_t q = 0; q < n_spec; ++q) m.kernel_hat[pair][q] = im > re ? spec[q].imag() : spec[q].real();
     }
-  for (int k = 0; k < kPairs; ++k) {
-    for (std::size_t q = 0; q < n_real; ++q) m.real[q] = samples[q][k];
-    fftw_execute(m.forward);
-    m.kernel_hat[k].assign(reinterpret_cast<std::complex<double>*>(m.spec),
-                           reinterpret_cast<std::complex<double>*>(m.spec) + n_spec);
   }
   for (int f = 0; f < kForces; ++f) m.load_grid[f].assign(n_real, 0.0), m.load_hat[f].resize(n_spec);
 
@@ -124,7 +142,7 @@ FftPlane::~FftPlane() {
 std::size_t FftPlane::memory_bytes() const {
   const Impl& m = *impl_;
   const std::size_t n_spec = static_cast<std::size_t>(m.pxc) * m.py, n_real = static_cast<std::size_t>(m.px) * m.py;
-  return (kPairs + kForces) * n_spec * 16 + (kForces + 1) * n_real * 8 + n_spec * 16 + m.table.size() * 8;
+  return kPairs * n_spec * 8 + kForces * n_spec * 16 + (kForces + 1) * n_real * 8 + n_spec * 16 + m.table.size() * 8;
 }
 
 // Cloned per SIMD level: the near-field correction (16 stencil samples x 18 products per point)
@@ -175,11 +193,17 @@ std::vector<Stress> FftPlane::evaluate(const ContactLoads& loads) {
     const double scale = 1.0 / static_cast<double>(n_real);
     auto* spec = reinterpret_cast<std::complex<double>*>(m.spec);
     for (int c = 0; c < kComponents; ++c) {
-      const auto& k0 = m.kernel_hat[c * kForces + 0];
-      const auto& k1 = m.kernel_hat[c * kForces + 1];
-      const auto& k2 = m.kernel_hat[c * kForces + 2];
-      for (std::size_t q = 0; q < n_spec; ++q)
-        spec[q] = k0[q] * m.load_hat[0][q] + k1[q] * m.load_hat[1][q] + k2[q] * m.load_hat[2][q];
+      std::fill(spec, spec + n_spec, std::complex<double>(0.0, 0.0));
+      for (int f = 0; f < kForces; ++f) {
+        const double* kh = m.kernel_hat[c * kForces + f].data();
+        const std::complex<double>* lh = m.load_hat[f].data();
+        if (m.kernel_imaginary[c * kForces + f]) {
+          // (i k) (a + i b) = -k b + i k a
+          for (std::size_t q = 0; q < n_spec; ++q) spec[q] += std::complex<double>(-kh[q] * lh[q].imag(), kh[q] * lh[q].real());
+        } else {
+          for (std::size_t q = 0; q < n_spec; ++q) spec[q] += kh[q] * lh[q];
+        }
+      }
       fftw_execute(m.inverse);
       for (int j = 0; j < g.ny; ++j)
         for (int i = 0; i < g.nx; ++i) {
