@@ -4,6 +4,7 @@
 //   stress          superpose contact loads from a CSV onto points from a CSV
 //   sweep SWEEP     a parameter study x M realizations, tasks spread over MPI ranks
 // Exit codes: 0 ok, 2 bad input, 3 numerical failure, 1 internal error.
+#include "common/interrupt.h"
 #include "common/types.h"
 #include "io/csv.h"
 #include "io/run_reader.h"
@@ -284,6 +285,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (*validate) return cmd_validate(scene_path, sets);
+    if (*run) ds::install_stop_handlers();
     if (*run) return cmd_run(scene_path, sets, out_dir, quiet, no_stress);
     if (*stress && !from_path.empty())
       return cmd_stress_from(from_path, sets, only_sets, kernel, profile, method, out_path);
@@ -295,6 +297,9 @@ int main(int argc, char** argv) {
   } catch (const ds::NumericalError& e) {
     std::cerr << "error: numerical failure: " << e.what() << "\n";
     return ds::kExitNumerical;
+  } catch (const ds::Interrupted& e) {
+    std::cerr << "depostress: " << e.what() << "\n";
+    return 128 + e.signal();
   } catch (const std::exception& e) {
     std::cerr << "error: internal: " << e.what() << "\n";
     return ds::kExitInternal;

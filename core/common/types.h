@@ -29,6 +29,17 @@ class InputError : public std::runtime_error {
   std::vector<std::string> lines_;
 };
 
+// The user asked the run to stop (SIGINT / SIGTERM, common/interrupt.h): what is on disk stays
+// readable, the time series included; the exit code is 128 + signal, as shells report it.
+class Interrupted : public std::runtime_error {
+ public:
+  Interrupted(int signal, const std::string& message) : std::runtime_error(message), signal_(signal) {}
+  int signal() const { return signal_; }
+
+ private:
+  int signal_;
+};
+
 // A numerical failure (non-convergence, NaN/inf). `what()` is the diagnosis.
 class NumericalError : public std::runtime_error {
  public:

@@ -1,7 +1,10 @@
 #include "dynamics/simulation.h"
 
+#include "common/interrupt.h"
+
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 namespace depostress {
 
@@ -117,6 +120,9 @@ void Simulation::run(SimulationObserver& observer) {
   observer.on_frame(0, t_, particles_, contact_loads());
   for (std::size_t f = 1; f < frame_times.size(); ++f) {
     while (t_ < frame_times[f]) {
+      if (const int sig = stop_signal().load())
+        throw Interrupted(sig, "interrupted by signal " + std::to_string(sig) + " at t = " + std::to_string(t_) +
+                                   " s (frames up to t = " + std::to_string(frame_times[f - 1]) + " s are kept)");
       const StepResult r = advance(frame_times[f]);
       observer.on_step(record(&r));
     }

@@ -69,6 +69,36 @@ void write_doubles(hid_t parent, const std::string& name, const std::vector<doub
   write_units(dset.id(), units);
 }
 
+void append_doubles(hid_t parent, const std::string& name, const std::vector<double>& data, std::size_t cols,
+                    const std::string& units) {
+  if (cols == 0 || data.size() % cols != 0) throw std::logic_error("append_doubles: shape mismatch for " + name);
+  const int rank = cols == 1 ? 1 : 2;
+  if (H5Lexists(parent, name.c_str(), H5P_DEFAULT) <= 0) {
+    hsize_t dims[2] = {0, cols}, max_dims[2] = {H5S_UNLIMITED, cols}, chunk[2] = {1024, cols};
+    Handle space(checked(H5Screate_simple(rank, dims, max_dims), "dataspace"), H5Sclose);
+    Handle props(checked(H5Pcreate(H5P_DATASET_CREATE), "dataset properties"), H5Pclose);
+    check(H5Pset_chunk(props.id(), rank, chunk), "chunk " + name);
+    Handle dset(checked(H5Dcreate2(parent, name.c_str(), H5T_IEEE_F64LE, space.id(), H5P_DEFAULT, props.id(), H5P_DEFAULT),
+                        "create dataset " + name),
+                H5Dclose);
+    write_units(dset.id(), units);
+  }
+  const hsize_t add = data.size() / cols;
+  if (add == 0) return;
+  Handle dset(checked(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), "open dataset " + name), H5Dclose);
+  hsize_t dims[2] = {0, cols};
+  {
+    Handle old(checked(H5Dget_space(dset.id()), "dataspace of " + name), H5Sclose);
+    H5Sget_simple_extent_dims(old.id(), dims, nullptr);
+  }
+  const hsize_t start[2] = {dims[0], 0}, count[2] = {add, cols}, grown[2] = {dims[0] + add, cols};
+  check(H5Dset_extent(dset.id(), grown), "extend " + name);
+  Handle file_space(checked(H5Dget_space(dset.id()), "dataspace of " + name), H5Sclose);
+  check(H5Sselect_hyperslab(file_space.id(), H5S_SELECT_SET, start, nullptr, count, nullptr), "select rows of " + name);
+  Handle mem_space(checked(H5Screate_simple(rank, count, nullptr), "dataspace"), H5Sclose);
+  check(H5Dwrite(dset.id(), H5T_NATIVE_DOUBLE, mem_space.id(), file_space.id(), H5P_DEFAULT, data.data()), "append " + name);
+}
+
 void write_int64(hid_t parent, const std::string& name, const std::vector<std::int64_t>& data, const std::string& units) {
   Handle space = simple_space(data.size(), 1);
   Handle dset(checked(H5Dcreate2(parent, name.c_str(), H5T_STD_I64LE, space.id(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),

@@ -43,6 +43,11 @@ bool exists(hid_t parent, const std::string& path);
 // rows x cols doubles (cols = 1 for a vector).
 void write_doubles(hid_t parent, const std::string& name, const std::vector<double>& data, std::size_t rows,
                    std::size_t cols, const std::string& units);
+// A dataset that grows along its rows (chunked, unlimited): the first call creates it (1-D for
+// cols = 1, as write_doubles), every call appends data.size() / cols rows at the end. For series
+// written while a run goes, so a run that is killed keeps what it had appended.
+void append_doubles(hid_t parent, const std::string& name, const std::vector<double>& data, std::size_t cols,
+                    const std::string& units);
 void write_int64(hid_t parent, const std::string& name, const std::vector<std::int64_t>& data,
                  const std::string& units = "1");
 void write_string(hid_t parent, const std::string& name, const std::string& text);

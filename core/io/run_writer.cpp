@@ -124,35 +124,41 @@ void RunWriter::write_frame(int realization, int frame, double time, const Parti
 
 void RunWriter::write_timeseries(int realization, const std::vector<TimeseriesRow>& steps,
                                  const std::vector<FrameSeriesRow>& frames) {
-  h5::Handle g = ensure_group(file_.id(), base(realization) + "/timeseries");
-  h5::set_attribute(g.id(), "rows", std::string("one row per accepted step (row 0: initial state); frame_* per output frame"));
+  const std::string path = base(realization) + "/timeseries";
+  auto& [steps_done, frames_done] = series_written_[realization];
+  h5::Handle g = ensure_group(file_.id(), path);
+  if (steps_done == 0 && frames_done == 0 && !h5::exists(g.id(), "time"))
+    h5::set_attribute(g.id(), "rows", std::string("one row per accepted step (row 0: initial state); frame_* per output frame"));
   std::vector<double> time, dt, it, rs, ke, sf, nw, np, npart;
-  for (const TimeseriesRow& r : steps) {
+  for (std::size_t k = steps_done; k < steps.size(); ++k) {
+    const TimeseriesRow& r = steps[k];
     time.push_back(r.time), dt.push_back(r.dt), it.push_back(r.iterations), rs.push_back(r.restarts);
     ke.push_back(r.kinetic_energy);
     sf.insert(sf.end(), {r.substrate_force.x(), r.substrate_force.y(), r.substrate_force.z()});
     nw.push_back(r.n_wall_contacts), np.push_back(r.n_pair_contacts), npart.push_back(r.n_particles);
   }
-  const std::size_t n = steps.size();
-  h5::write_doubles(g.id(), "time", time, n, 1, "s");
-  h5::write_doubles(g.id(), "dt", dt, n, 1, "s");
-  h5::write_doubles(g.id(), "iterations", it, n, 1, "1");
-  h5::write_doubles(g.id(), "restarts", rs, n, 1, "1");
-  h5::write_doubles(g.id(), "kinetic_energy", ke, n, 1, "J");
-  h5::write_doubles(g.id(), "substrate_force", sf, n, 3, "N");
-  h5::write_doubles(g.id(), "n_wall_contacts", nw, n, 1, "1");
-  h5::write_doubles(g.id(), "n_pair_contacts", np, n, 1, "1");
-  h5::write_doubles(g.id(), "n_particles", npart, n, 1, "1");
+  h5::append_doubles(g.id(), "time", time, 1, "s");
+  h5::append_doubles(g.id(), "dt", dt, 1, "s");
+  h5::append_doubles(g.id(), "iterations", it, 1, "1");
+  h5::append_doubles(g.id(), "restarts", rs, 1, "1");
+  h5::append_doubles(g.id(), "kinetic_energy", ke, 1, "J");
+  h5::append_doubles(g.id(), "substrate_force", sf, 3, "N");
+  h5::append_doubles(g.id(), "n_wall_contacts", nw, 1, "1");
+  h5::append_doubles(g.id(), "n_pair_contacts", np, 1, "1");
+  h5::append_doubles(g.id(), "n_particles", npart, 1, "1");
   std::vector<double> ft, vm, nl;
-  for (const FrameSeriesRow& f : frames) ft.push_back(f.time), vm.push_back(f.volume_metric), nl.push_back(f.n_loads);
-  h5::write_doubles(g.id(), "frame_time", ft, frames.size(), 1, "s");
-  h5::write_doubles(g.id(), "volume_metric", vm, frames.size(), 1, "Pa");
-  h5::write_doubles(g.id(), "frame_n_loads", nl, frames.size(), 1, "1");
-  for (std::size_t k = 0; k < sets_.size(); ++k) {
+  for (std::size_t k = frames_done; k < frames.size(); ++k)
+    ft.push_back(frames[k].time), vm.push_back(frames[k].volume_metric), nl.push_back(frames[k].n_loads);
+  h5::append_doubles(g.id(), "frame_time", ft, 1, "s");
+  h5::append_doubles(g.id(), "volume_metric", vm, 1, "Pa");
+  h5::append_doubles(g.id(), "frame_n_loads", nl, 1, "1");
+  for (std::size_t s = 0; s < sets_.size(); ++s) {
     std::vector<double> peak;
-    for (const FrameSeriesRow& f : frames) peak.push_back(k < f.peak_dev_norm.size() ? f.peak_dev_norm[k] : 0.0);
-    h5::write_doubles(g.id(), "peak_dev_norm_" + sets_[k].name, peak, frames.size(), 1, "Pa");
+    for (std::size_t k = frames_done; k < frames.size(); ++k)
+      peak.push_back(s < frames[k].peak_dev_norm.size() ? frames[k].peak_dev_norm[s] : 0.0);
+    h5::append_doubles(g.id(), "peak_dev_norm_" + sets_[s].name, peak, 1, "Pa");
   }
+  steps_done = steps.size(), frames_done = frames.size();
   flush();
 }
 

@@ -8,6 +8,7 @@
 #include "pipeline/evaluation_sets.h"
 #include "pipeline/frame_stress.h"
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,9 @@ class RunWriter {
   // `realization` 0 writes under /, others under /realizations/NNNN.
   void write_frame(int realization, int frame, double time, const ParticleSet& particles, const ContactLoads& loads,
                    const FrameStress* stress);
+  // Appends the rows of `steps` and `frames` not written yet for this realization (the series
+  // so far may be passed at every frame: a run that is killed keeps its series up to the last
+  // frame written). The datasets grow along their rows.
   void write_timeseries(int realization, const std::vector<TimeseriesRow>& steps,
                         const std::vector<FrameSeriesRow>& frames);
   // Across-realization statistics of ||s'|| per set and of the frame series.
@@ -62,6 +66,7 @@ class RunWriter {
     std::size_t n_particles;
   };
   std::vector<FrameInfo> frames0_;
+  std::map<int, std::pair<std::size_t, std::size_t>> series_written_;  // realization -> (steps, frames)
 };
 
 }  // namespace depostress

@@ -50,8 +50,10 @@ class RealizationObserver : public SimulationObserver {
     }
     const auto t1 = Clock::now();
     writer_.write_frame(realization_, frame, time, particles, loads, fs ? &*fs : nullptr);
-    output_seconds += seconds_since(t1);
     frames.push_back(row);
+    // The series so far goes to disk with every frame: a killed run keeps it up to this frame.
+    writer_.write_timeseries(realization_, steps, frames);
+    output_seconds += seconds_since(t1);
   }
 
   std::vector<TimeseriesRow> steps;
@@ -106,6 +108,10 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
       progress.finish();
       writer.write_timeseries(r, obs.steps, obs.frames);
       writer.write_xdmf(summary.xdmf_path);
+      throw;
+    } catch (const Interrupted&) {
+      progress.finish();
+      writer.write_xdmf(summary.xdmf_path);  // the series is on disk up to the last frame
       throw;
     }
     progress.finish();

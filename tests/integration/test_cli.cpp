@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <csignal>
+#include <cstdio>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -241,4 +243,47 @@ TEST(Cli, StressFromARunReproducesItsMapsAndSwitchesKernel) {
   EXPECT_EQ(run("stress --from " + h5 + " --sets top,nope -o " + bad, &msg), 2);
   EXPECT_NE(msg.find("nope: no such evaluation set"), std::string::npos) << msg;
   EXPECT_FALSE(fs::exists(bad));
+}
+
+TEST(Cli, AnInterruptedRunKeepsItsFramesAndTheTimeSeriesUpToTheLastFrame) {
+  // A run far too long to finish, stopped by SIGTERM (as `kill` or a batch system would) once a
+  // few frames are on disk: exit 128 + 15, the file closed cleanly.
+  const fs::path scene = write("depostress_killed.toml",
+                               "[[sources]]\ncount = 200\ncylinder_radius = 0.3\nz_min = 0.06\nz_max = 1.5\n"
+                               "[simulation]\nduration = 1000.0\n[output]\nframe_interval = 0.02\n"
+                               "[[output.probes]]\nname = \"p\"\npoints = [[0.0, 0.0, 0.1]]\n");
+  const fs::path out = fs::temp_directory_path() / ("depostress_killed_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    ::execl(DEPOSTRESS_EXE, DEPOSTRESS_EXE, "run", scene.c_str(), "-q", "-o", out.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  // Wait until a few frames are on disk (~45 kB each with 200 particles), at most 60 s.
+  bool enough = false;
+  for (int k = 0; k < 600 && !enough; ++k) {
+    ::usleep(100000);
+    std::error_code ec;
+    enough = fs::file_size(out / "run.h5", ec) > 200000 && !ec;
+  }
+  ::kill(child, SIGTERM);
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  ASSERT_TRUE(enough) << "the run did not write enough in 60 s";
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 128 + SIGTERM);
+  EXPECT_TRUE(fs::exists(out / "run.xdmf"));
+  ds::h5::Handle f = ds::h5::open_file((out / "run.h5").string());
+  const auto frame_time = ds::h5::read_doubles(f.id(), "timeseries/frame_time");
+  const auto time = ds::h5::read_doubles(f.id(), "timeseries/time");
+  ASSERT_GE(frame_time.size(), 2u);
+  // Every frame of the series is a frame group on disk, and the step series reaches that frame.
+  char last[32];
+  std::snprintf(last, sizeof last, "frames/%06zu", frame_time.size() - 1);
+  EXPECT_TRUE(ds::h5::exists(f.id(), last)) << last;
+  ASSERT_FALSE(time.empty());
+  EXPECT_NEAR(time.back(), frame_time.back(), 1e-12);
+  EXPECT_EQ(ds::h5::read_doubles(f.id(), "timeseries/peak_dev_norm_p").size(), frame_time.size());
+  fs::remove_all(out);
 }
