@@ -1,7 +1,7 @@
 // FEM reference (label fem): the gmsh block of meshes/block.geo and Kelly refinement.
+#include "axis_error.h"
 #include "block_elasticity.h"
 #include "common/types.h"
-#include "substrate/patch_closed_forms.h"
 
 #include <deal.II/base/mpi.h>
 #include <gtest/gtest.h>
@@ -25,18 +25,8 @@ fs::path scratch(const std::string& tag) {
   return dir;
 }
 
-// Largest |sigma_FEM - sigma_exact| / p_mean for szz and srr on 0.25a <= z <= 3a.
 double axis_error(const fem::BlockElasticity& block) {
-  std::vector<ds::Vec3> axis;
-  for (double z = 0.25 * kRadius; z <= 3.0 * kRadius; z += 0.25 * kRadius) axis.emplace_back(0, 0, z);
-  const auto s = block.stress_at(axis);
-  const double p_mean = kForce / (M_PI * kRadius * kRadius);
-  double worst = 0.0;
-  for (std::size_t k = 0; k < axis.size(); ++k) {
-    const ds::AxisStress e = ds::uniform_disc_on_axis(p_mean, kRadius, axis[k].z(), 0.3);
-    worst = std::max({worst, std::abs(s[k].zz - e.vertical) / p_mean, std::abs(s[k].xx - e.radial) / p_mean});
-  }
-  return worst;
+  return ds::testing::worst_axis_error(block, fem::PatchProfile::Uniform, kRadius, kForce, 0.3);
 }
 
 ds::ContactLoads one_patch() {

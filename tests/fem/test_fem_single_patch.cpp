@@ -1,5 +1,6 @@
 // FEM reference (label fem): patch force balance and agreement with the closed-form patch
 // solutions on the axis of a deep block.
+#include "axis_error.h"
 #include "block_elasticity.h"
 #include "compare.h"
 #include "io/hdf5_file.h"
@@ -28,20 +29,7 @@ fem::BlockParameters deep_block(double a, double cell) {
   return p;
 }
 
-double worst_axis_error(const fem::BlockElasticity& block, fem::PatchProfile profile, double a, double f, double nu) {
-  std::vector<ds::Vec3> axis;
-  for (double z = 0.25 * a; z <= 3.0 * a; z += 0.25 * a) axis.emplace_back(0, 0, z);
-  const auto s = block.stress_at(axis);
-  const double p_mean = f / (M_PI * a * a);
-  double worst = 0.0;
-  for (std::size_t k = 0; k < axis.size(); ++k) {
-    const ds::AxisStress e = profile == fem::PatchProfile::Hertz ? ds::hertz_on_axis(1.5 * p_mean, a, axis[k].z(), nu)
-                                                                 : ds::uniform_disc_on_axis(p_mean, a, axis[k].z(), nu);
-    worst = std::max({worst, std::abs(s[k].zz - e.vertical) / p_mean, std::abs(s[k].xx - e.radial) / p_mean,
-                      std::abs(s[k].yy - e.radial) / p_mean});
-  }
-  return worst;
-}
+using depostress::testing::worst_axis_error;
 
 }  // namespace
 
