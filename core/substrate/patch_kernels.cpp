@@ -133,16 +133,18 @@ Stress point_centred(const Vec3& f, double a, double x, double y, double z, doub
     const double rho_e = root - pe, rho_2 = -root - pe;  // exit distance, and the root behind P
     const double rho_m = 0.5 * rho_e;
     // Pressure per unit area at distance rho along the ray: (1 - |s|^2/a^2) = (rho_e - rho)(rho - rho_2)/a^2.
+    // Hertz's factor sqrt(rho_e - rho) is passed in already smoothed (segment 2: t sqrt(h)).
+    const bool hertz = profile == PatchProfile::Hertz;
     auto weight = [&](double rho, double sqrt_rho_e_minus_rho) {
-      if (profile == PatchProfile::Uniform) return inv_area;
-      return 1.5 * inv_area * sqrt_rho_e_minus_rho * std::sqrt(rho - rho_2) / a;
+      return hertz ? 1.5 * inv_area * sqrt_rho_e_minus_rho * std::sqrt(rho - rho_2) / a : inv_area;
     };
     Stress ray;
     const double u1 = std::asinh(rho_m / z);
     for (std::size_t k = 0; k < ru.x.size(); ++k) {
       const double u = 0.5 * u1 * (ru.x[k] + 1.0);
       const double rho = z * std::sinh(u), jac = z * std::cosh(u) * 0.5 * u1;
-      ray += point_load(f, -rho * ex, -rho * ey, z, nu) * (ru.w[k] * jac * rho * weight(rho, std::sqrt(rho_e - rho)));
+      ray += point_load(f, -rho * ex, -rho * ey, z, nu) *
+             (ru.w[k] * jac * rho * weight(rho, hertz ? std::sqrt(rho_e - rho) : 0.0));
     }
     const double h = rho_e - rho_m;
     for (std::size_t k = 0; k < rt.x.size(); ++k) {

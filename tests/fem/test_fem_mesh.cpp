@@ -37,14 +37,19 @@ ds::ContactLoads one_patch() {
 
 bool have_test_mesh() { return std::string(DEPOSTRESS_TEST_MESH).size() > 0 && fs::exists(DEPOSTRESS_TEST_MESH); }
 
+// The build's gmsh block, refined geometrically toward the patch down to a/2.
+fem::BlockParameters gmsh_block() {
+  fem::BlockParameters p;
+  p.mesh_file = DEPOSTRESS_TEST_MESH;
+  p.local_refinements = 8, p.refine_target = 0.5 * kRadius;
+  return p;
+}
+
 }  // namespace
 
 TEST(FemGmshMesh, GradedBlockFromTheGeoSourceMatchesTheClosedForm) {
   if (!have_test_mesh()) GTEST_SKIP() << "gmsh was not found at configure time";
-  fem::BlockParameters p;
-  p.mesh_file = DEPOSTRESS_TEST_MESH;
-  p.local_refinements = 8, p.refine_target = 0.5 * kRadius;
-  fem::BlockElasticity block(p, one_patch());
+  fem::BlockElasticity block(gmsh_block(), one_patch());
   // The mesh sets the block: 20a x 20a x 10a, top at z = 0.
   EXPECT_NEAR(block.lower_corner().x(), -0.1, 1e-12);
   EXPECT_NEAR(block.upper_corner().y(), 0.1, 1e-12);
@@ -58,9 +63,7 @@ TEST(FemGmshMesh, GradedBlockFromTheGeoSourceMatchesTheClosedForm) {
 
 TEST(FemGmshMesh, KellyRefinementReducesTheAxisError) {
   if (!have_test_mesh()) GTEST_SKIP() << "gmsh was not found at configure time";
-  fem::BlockParameters p;
-  p.mesh_file = DEPOSTRESS_TEST_MESH;
-  p.local_refinements = 8, p.refine_target = 0.5 * kRadius;
+  fem::BlockParameters p = gmsh_block();
   fem::BlockElasticity geometric(p, one_patch());
   geometric.solve(one_patch());
   p.kelly_cycles = 1;
