@@ -42,8 +42,11 @@ pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
 
 set(DEPOSTRESS_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
 # sqrt may set errno, which makes it a branch and stops loops from vectorizing; nothing here
-# reads errno (a numerical failure is detected from the values).
-set(DEPOSTRESS_MATH_FLAGS -fno-math-errno)
+# reads errno (a numerical failure is detected from the values). Nothing enables FP traps
+# either, and with -ftrapping-math GCC will not if-convert a guarded multiply or divide, which
+# keeps the branch-free contact loops (core/dynamics/contact_loops.h) scalar. Neither flag
+# changes a rounding: results stay IEEE.
+set(DEPOSTRESS_MATH_FLAGS -fno-math-errno -fno-trapping-math)
 # GCC 12 reports -Wrestrict false positives inside libstdc++'s string concatenation (GCC PR 105329).
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   list(APPEND DEPOSTRESS_WARNINGS -Wno-restrict)

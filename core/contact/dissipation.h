@@ -13,7 +13,8 @@ struct ContactDashpot {
   static constexpr bool active = true;
   double c_cd = 0.0;
   // Force on body i; v_rel = v_j - v_i, n = unit normal from i to j.
-  Vec3 operator()(const Vec3& v_rel, const Vec3& n, double area) const {
+  template <class V>  // Vec3 or LaneVec3
+  V operator()(const V& v_rel, const V& n, double area) const {
     return (c_cd * area * v_rel.dot(n)) * n;
   }
 };

@@ -9,7 +9,9 @@
 namespace depostress {
 
 // Tangential part of v with respect to the unit normal n (14).
-inline Vec3 tangential_part(const Vec3& v, const Vec3& n) { return v - v.dot(n) * n; }
+// (Templates over the vector type: Eigen's Vec3 or the SIMD loops' LaneVec3, common/lane_vec3.h.)
+template <class V>
+V tangential_part(const V& v, const V& n) { return v - v.dot(n) * n; }
 
 struct NoFriction {
   static constexpr bool active = false;
@@ -22,12 +24,14 @@ struct RegularizedFriction {
   double mu_d = 0.0;
 
   // v_tau_rel = v_tau,j^c - v_tau,i^c (already tangential); normal_force = |Psi^con,n| [N].
-  Vec3 operator()(const Vec3& v_tau_rel, double area, double dt, double normal_force) const {
+  // Written without branches (selects) so the contact loops vectorize: the stick force is
+  // K_f A dt v (no division), the slip force mu_d N v/|v|; |v| = 0 sticks with zero force.
+  template <class V>
+  V operator()(const V& v_tau_rel, double area, double dt, double normal_force) const {
     const double speed = v_tau_rel.norm();
-    if (speed == 0.0) return Vec3::Zero();
-    const double stick = kf * speed * area * dt;
-    const double magnitude = stick < mu_s * normal_force ? stick : mu_d * normal_force;
-    return (magnitude / speed) * v_tau_rel;
+    const double stick_per_speed = kf * area * dt;
+    const double slip_per_speed = speed > 0.0 ? mu_d * normal_force / speed : 0.0;
+    return (stick_per_speed * speed < mu_s * normal_force ? stick_per_speed : slip_per_speed) * v_tau_rel;
   }
   bool sticks(double speed, double area, double dt, double normal_force) const {
     return kf * speed * area * dt < mu_s * normal_force;

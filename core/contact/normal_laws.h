@@ -9,8 +9,17 @@
 
 namespace depostress {
 
-// |E|^p with a fast path for the paper's p = 2 (the branch is perfectly predictable).
-inline double strain_power(double strain, double p) { return p == 2.0 ? strain * strain : std::pow(strain, p); }
+// |E|^p as a type: the paper's p = 2 is a multiply, so the contact loops (compiled for SIMD) hold
+// no pow call and no branch; any other exponent is RealPower.
+struct SquarePower {
+  double operator()(double strain) const { return strain * strain; }
+  double exponent() const { return 2.0; }
+};
+struct RealPower {
+  double p = 2.0;
+  double operator()(double strain) const { return std::pow(strain, p); }
+  double exponent() const { return p; }
+};
 
 struct NormalContact {
   double force = 0.0;           // [N] repulsive magnitude, >= 0
@@ -20,24 +29,26 @@ struct NormalContact {
 
 // (7): |Psi^con,n| = K_p,ij |E_ij|^pp A_ij, E_ij = delta/(R_i + R_j); wall: K_w |E|^pp A with
 // E = delta/R_i (MODEL.md section 3 [choice]).
+template <class Power>
 struct OverlapPowerLaw {
-  double pp = 2.0;
+  Power power;      // |E|^pp
   double kw = 1e9;  // [N/m^2] wall stiffness K_w
 
   NormalContact pair(double r_i, double r_j, double d, double overlap, double k_ij) const {
     const double a2 = pair_contact_radius_sq(r_i, r_j, d);
     const double area = disc_area(a2);
-    return {k_ij * strain_power(overlap / (r_i + r_j), pp) * area, area, std::sqrt(a2)};
+    return {k_ij * power(overlap / (r_i + r_j)) * area, area, std::sqrt(a2)};
   }
   NormalContact wall(double r, double overlap) const {
     const double a2 = wall_contact_radius_sq(r, overlap);
     const double area = disc_area(a2);
-    return {kw * strain_power(overlap / r, pp) * area, area, std::sqrt(a2)};
+    return {kw * power(overlap / r) * area, area, std::sqrt(a2)};
   }
   // Elastic energy stored in a wall contact at overlap delta (for energy-conservation tests):
   // U = K_w pi / R^pp * (2R delta^(pp+2)/(pp+2) - delta^(pp+3)/(pp+3)).
   double wall_energy(double r, double overlap) const {
     if (overlap <= 0) return 0.0;
+    const double pp = power.exponent();
     return kw * std::numbers::pi / std::pow(r, pp) *
            (2.0 * r * std::pow(overlap, pp + 2) / (pp + 2) - std::pow(overlap, pp + 3) / (pp + 3));
   }

@@ -1,124 +1,37 @@
 #include "dynamics/force_model.h"
 
 #include "common/parallel.h"
+#include "dynamics/contact_loops.h"
 
 #include "contact/thermal_softening.h"
 
 #include <algorithm>
 #include <sstream>
 
+#include <omp.h>
+
 namespace depostress {
 
 namespace {
 
-const Vec3 kWallNormal(0.0, 0.0, -1.0);  // from a particle toward the substrate below it
-
-// ---- the pair loop, written once and instantiated per law combination -------------------------
-// Each candidate k of row i is written by exactly one iteration, so the loop is deterministic
-// for any thread count; forces are gathered per particle afterwards.
-template <class Normal, class Damping, class Friction, class Bond>
-void pair_contacts(const Normal& normal, const Damping& damping, const Friction& friction, const Bond& bond,
-                   const ParticleSet& p, const StateRef& s, const NeighborList& nl, double dt, bool update_bonds,
-                   ForceBuffers& out) {
-  constexpr bool kTangential = Friction::active || Bond::active;
-  const int n = static_cast<int>(p.size());
-  int contacts = 0;
-#pragma omp parallel for schedule(static) reduction(+ : contacts) if(n >= parallel_threshold())
-  for (int i = 0; i < n; ++i) {
-    const Vec3 xi = s.x[i];
-    const double ri = p.radius[i];
-    for (int k = nl.row_begin(i); k < nl.row_end(i); ++k) {
-      const int j = nl.col(k);
-      const Vec3 dx = s.x[j] - xi;
-      const double d2 = dx.squaredNorm();
-      const double rsum = ri + p.radius[j];
-      if (d2 >= rsum * rsum) {  // (5): not in contact
-        out.pair_force[k].setZero();
-        if constexpr (kTangential) out.pair_moment[k].setZero();
-        if constexpr (Bond::active)
-          if (update_bonds) out.pair_bonded[k] = 0;
-        continue;
-      }
-      ++contacts;
-      const double d = std::sqrt(d2);
-      const Vec3 nij = dx / d;                 // (9)
-      const double overlap = rsum - d;         // (6)
-      const double strain = overlap / rsum;    // (8)
-      const NormalContact c = normal.pair(ri, p.radius[j], d, overlap, pair_stiffness(p.stiffness[i], p.stiffness[j]));
-      Vec3 f = -c.force * nij;                 // (7): pushes i away from j
-      if constexpr (Damping::active) f += damping(s.v[j] - s.v[i], nij, c.area);  // (10)
-      if constexpr (kTangential) {
-        // (3): contact-point velocities; (13)-(14): relative tangential velocity j - i.
-        const Vec3 vci = s.v[i] + s.w[i].cross(ri * nij);
-        const Vec3 vcj = s.v[j] - s.w[j].cross(p.radius[j] * nij);
-        const Vec3 vt = tangential_part(vcj - vci, nij);
-        Vec3 ft = Vec3::Zero();
-        if constexpr (Friction::active) ft += friction(vt, c.area, dt, c.force);  // (11)-(15)
-        if constexpr (Bond::active) {
-          const bool bonded = out.pair_bonded[k] || bond.activates(strain);
-          if (bonded) {
-            f += bond.normal(strain, c.area) * nij;  // (16): toward j
-            ft += bond.rotational(vt, c.area, dt);   // (17)
-          }
-          if (update_bonds) out.pair_bonded[k] = bonded;
-        }
-        f += ft;
-        // Moments: R_i n x F on i and (-R_j n) x (-F) = R_j n x F on j; the gather scales n x F.
-        out.pair_moment[k] = nij.cross(ft);
-      }
-      out.pair_force[k] = f;
-    }
+// Splits [0, n) into one contiguous chunk per thread and runs body(begin, end) on each; serial
+// below the threshold (no OpenMP call at all). The loops write each item once, so any split
+// gives the same numbers; counts come back summed.
+template <class Body>
+int for_chunks(int n, const Body& body) {
+  if (n < parallel_threshold()) return body(0, n);
+  int total = 0;
+#pragma omp parallel reduction(+ : total)
+  {
+    const int nt = omp_get_num_threads(), t = omp_get_thread_num();
+    const long begin = static_cast<long>(n) * t / nt, end = static_cast<long>(n) * (t + 1) / nt;
+    total += body(static_cast<int>(begin), static_cast<int>(end));
   }
-  out.n_pair_contacts = contacts;
+  return total;
 }
 
-// Particle-substrate contact (MODEL.md section 3): the same laws with the wall as the second body.
-template <class Normal, class Damping, class Friction, class Bond>
-void wall_contacts(const Normal& normal, const Damping& damping, const Friction& friction, const Bond& bond,
-                   const ParticleSet& p, const StateRef& s, const NeighborList& nl, const WallState& wall,
-                   double dt, bool update_bonds, ForceBuffers& out) {
-  constexpr bool kTangential = Friction::active || Bond::active;
-  const auto& cand = nl.wall_candidates();
-  const int n = static_cast<int>(cand.size());
-  int contacts = 0;
-#pragma omp parallel for schedule(static) reduction(+ : contacts) if(n >= parallel_threshold())
-  for (int m = 0; m < n; ++m) {
-    const int i = cand[m];
-    const double r = p.radius[i];
-    const double overlap = r - (s.x[i].z() - wall.surface_z);
-    if (overlap <= 0.0) {
-      out.wall_force[m].setZero();
-      out.wall_contact_radius[m] = 0.0;
-      if constexpr (Bond::active)
-        if (update_bonds) out.wall_bonded[i] = 0;
-      continue;
-    }
-    ++contacts;
-    const double strain = overlap / r;  // [choice] E_iw = delta/R_i
-    const NormalContact c = normal.wall(r, overlap);
-    Vec3 f = -c.force * kWallNormal;
-    if constexpr (Damping::active) f += damping(wall.velocity - s.v[i], kWallNormal, c.area);
-    if constexpr (kTangential) {
-      const Vec3 vci = s.v[i] + s.w[i].cross(r * kWallNormal);
-      const Vec3 vt = tangential_part(wall.velocity - vci, kWallNormal);
-      Vec3 ft = Vec3::Zero();
-      if constexpr (Friction::active) ft += friction(vt, c.area, dt, c.force);
-      if constexpr (Bond::active) {
-        const bool bonded = out.wall_bonded[i] || bond.activates(strain);
-        if (bonded) {
-          f += bond.normal(strain, c.area) * kWallNormal;
-          ft += bond.rotational(vt, c.area, dt);
-        }
-        if (update_bonds) out.wall_bonded[i] = bonded;
-      }
-      f += ft;
-      out.moment[i] += (r * kWallNormal).cross(ft);  // each wall candidate is a distinct particle
-    }
-    out.wall_force[m] = f;
-    out.wall_contact_radius[m] = c.contact_radius;
-  }
-  out.n_wall_contacts = contacts;
-}
+double* raw(std::vector<Vec3>& a) { return a.empty() ? nullptr : a.front().data(); }
+const double* raw(const std::vector<Vec3>& a) { return a.empty() ? nullptr : a.front().data(); }
 
 void near_field_pairs(const NearFieldLaw& law, NearFieldScaling scaling, const ParticleSet& p, const StateRef& s,
                       const NeighborList& nl, ForceBuffers& out) {
@@ -150,7 +63,8 @@ ForceModel::ForceModel(const Scene& scene) : contact_(scene.contact) {
                                                 scene.substrate.poisson);
     normal_ = h;
   } else {
-    normal_ = OverlapPowerLaw{c.pp, scene.substrate.kw};
+    if (c.pp == 2.0) normal_ = OverlapPowerLaw<SquarePower>{{}, scene.substrate.kw};
+    else normal_ = OverlapPowerLaw<RealPower>{{c.pp}, scene.substrate.kw};
   }
   if (c.c_cd > 0.0) damping_ = ContactDashpot{c.c_cd};
   if (c.friction.enabled && (c.friction.kf > 0.0 || c.friction.mu_d > 0.0)) {
@@ -159,9 +73,15 @@ ForceModel::ForceModel(const Scene& scene) : contact_(scene.contact) {
     if (scene.substrate.friction) wall_friction_ = f;
   }
   if (c.bonding.enabled) {
-    const AdhesiveBond b{c.bonding.e_star, c.bonding.knb, c.bonding.pb, c.bonding.krb};
-    bonding_ = b;
-    if (scene.substrate.bonding) wall_bonding_ = b;
+    if (c.bonding.pb == 2.0) {
+      const AdhesiveBond<SquarePower> b{c.bonding.e_star, c.bonding.knb, {}, c.bonding.krb};
+      bonding_ = b;
+      if (scene.substrate.bonding) wall_bonding_ = b;
+    } else {
+      const AdhesiveBond<RealPower> b{c.bonding.e_star, c.bonding.knb, {c.bonding.pb}, c.bonding.krb};
+      bonding_ = b;
+      if (scene.substrate.bonding) wall_bonding_ = b;
+    }
   }
   rotation_ = !std::holds_alternative<NoFriction>(friction_) || !std::holds_alternative<NoFriction>(wall_friction_) ||
               !std::holds_alternative<NoBonding>(bonding_) || !std::holds_alternative<NoBonding>(wall_bonding_);
@@ -192,58 +112,80 @@ void ForceModel::initialize_particles(ParticleSet& p, std::size_t first) const {
 void ForceModel::evaluate(const ParticleSet& p, const StateRef& s, const NeighborList& nl, const WallState& wall,
                           double dt, bool update_bonds, ForceBuffers& out) const {
   const int n = static_cast<int>(p.size());
+  const contact_loops::StateView view{raw(s.x), raw(s.v), raw(s.w), p.radius.data(), p.stiffness.data()};
+
+  // Pair contacts: one flat SIMD loop over the candidates.
+  const int n_pairs = static_cast<int>(nl.n_pairs());
+  out.n_pair_contacts = std::visit(
+      [&](const auto& normal, const auto& damping, const auto& friction, const auto& bond) {
+        return for_chunks(n_pairs, [&](int begin, int end) {
+          return contact_loops::pair_contacts(normal, damping, friction, bond, view, nl.rows(), nl.cols(), begin, end,
+                                              dt, raw(out.pair_force), raw(out.pair_moment), out.pair_bonded.data(),
+                                              out.pair_bonded_next.data());
+        });
+      },
+      normal_, damping_, friction_, bonding_);
+  if (update_bonds && !std::holds_alternative<NoBonding>(bonding_)) out.pair_bonded.swap(out.pair_bonded_next);
+  if (near_field_) near_field_pairs(*near_field_, near_field_scaling_, p, s, nl, out);
+
+  // Wall contacts, the same way over the wall candidates.
+  const auto& cand = nl.wall_candidates();
+  const int n_wall = static_cast<int>(cand.size());
+  out.n_wall_contacts = std::visit(
+      [&](const auto& normal, const auto& damping, const auto& friction, const auto& bond) {
+        return for_chunks(n_wall, [&](int begin, int end) {
+          return contact_loops::wall_contacts(normal, damping, friction, bond, view, cand.data(), begin, end,
+                                              wall.surface_z, wall.velocity, dt, raw(out.wall_force),
+                                              raw(out.wall_moment), out.wall_contact_radius.data(),
+                                              out.wall_bonded.data(), out.wall_bonded_next.data());
+        });
+      },
+      normal_, damping_, wall_friction_, wall_bonding_);
+  if (update_bonds && !std::holds_alternative<NoBonding>(wall_bonding_))
+    for (int m = 0; m < n_wall; ++m) out.wall_bonded[cand[m]] = out.wall_bonded_next[m];
+
+  // Gather per particle: row contributions minus transposed ones, in a fixed order.
+  const bool pair_tangential =
+      !std::holds_alternative<NoFriction>(friction_) || !std::holds_alternative<NoBonding>(bonding_);
+  for_chunks(n, [&](int begin, int end) {
+    for (int i = begin; i < end; ++i) {
+      Vec3 f = Vec3::Zero();
+      for (int k = nl.row_begin(i); k < nl.row_end(i); ++k) f += out.pair_force[k];
+      for (int m = nl.tcol_begin(i); m < nl.tcol_end(i); ++m) f -= out.pair_force[nl.tpair(m)];
+      out.force[i] = f;
+      if (rotation_) {
+        Vec3 mo = Vec3::Zero();
+        if (pair_tangential) {
+          for (int k = nl.row_begin(i); k < nl.row_end(i); ++k) mo += out.pair_moment[k];
+          for (int m = nl.tcol_begin(i); m < nl.tcol_end(i); ++m) mo += out.pair_moment[nl.tpair(m)];
+        }
+        out.moment[i] = p.radius[i] * mo;
+      }
+    }
+    return 0;
+  });
+  for (int m = 0; m < n_wall; ++m) out.force[cand[m]] += out.wall_force[m];
+  if (rotation_)
+    for (int m = 0; m < n_wall; ++m) out.moment[cand[m]] += out.wall_moment[m];
 
   // Body forces: one tight loop per enabled term.
-#pragma omp parallel for schedule(static) if(n >= parallel_threshold())
-  for (int i = 0; i < n; ++i) out.force[i].setZero();
   for (const BodyTerm& term : body_terms_) {
     std::visit(
         [&](const auto& law) {
-#pragma omp parallel for schedule(static) if(n >= parallel_threshold())
-          for (int i = 0; i < n; ++i)
-            out.force[i] += law(BodyInput{s.x[i], s.v[i], p.mass[i], p.radius[i], p.charge[i], p.magnetic_gamma[i]});
+          for_chunks(n, [&](int begin, int end) {
+            for (int i = begin; i < end; ++i)
+              out.force[i] += law(BodyInput{s.x[i], s.v[i], p.mass[i], p.radius[i], p.charge[i], p.magnetic_gamma[i]});
+            return 0;
+          });
         },
         term);
   }
-
-  std::visit([&](const auto& nl_law, const auto& d, const auto& f,
-                 const auto& b) { pair_contacts(nl_law, d, f, b, p, s, nl, dt, update_bonds, out); },
-             normal_, damping_, friction_, bonding_);
-  if (near_field_) near_field_pairs(*near_field_, near_field_scaling_, p, s, nl, out);
-
-  // Gather: row contributions minus transposed ones, in a fixed order.
-#pragma omp parallel for schedule(static) if(n >= parallel_threshold())
-  for (int i = 0; i < n; ++i) {
-    Vec3 f = out.force[i];
-    for (int k = nl.row_begin(i); k < nl.row_end(i); ++k) f += out.pair_force[k];
-    for (int m = nl.tcol_begin(i); m < nl.tcol_end(i); ++m) f -= out.pair_force[nl.tpair(m)];
-    out.force[i] = f;
-  }
-  if (rotation_) {
-    const bool pair_tangential =
-        !std::holds_alternative<NoFriction>(friction_) || !std::holds_alternative<NoBonding>(bonding_);
-#pragma omp parallel for schedule(static) if(n >= parallel_threshold())
-    for (int i = 0; i < n; ++i) {
-      Vec3 mo = Vec3::Zero();
-      if (pair_tangential) {
-        for (int k = nl.row_begin(i); k < nl.row_end(i); ++k) mo += out.pair_moment[k];
-        for (int m = nl.tcol_begin(i); m < nl.tcol_end(i); ++m) mo += out.pair_moment[nl.tpair(m)];
-      }
-      out.moment[i] = p.radius[i] * mo;
-    }
-  }
-
-  std::visit([&](const auto& nl_law, const auto& d, const auto& f,
-                 const auto& b) { wall_contacts(nl_law, d, f, b, p, s, nl, wall, dt, update_bonds, out); },
-             normal_, damping_, wall_friction_, wall_bonding_);
-  const auto& cand = nl.wall_candidates();
-  for (std::size_t m = 0; m < cand.size(); ++m) out.force[cand[m]] += out.wall_force[m];
 }
 
 void ForceModel::resize_after_rebuild(const NeighborList& old_nl, const NeighborList& new_nl,
                                       std::size_t n_particles, ForceBuffers& buf) const {
   const std::size_t n_pairs = new_nl.n_pairs();
-  std::vector<std::uint8_t> bonded(n_pairs, 0);
+  std::vector<BondFlag> bonded(n_pairs, 0);
   if (!std::holds_alternative<NoBonding>(bonding_) && !buf.pair_bonded.empty()) {
     // Carry each bonded pair (i, j) over to its new slot: rows are sorted by partner.
     for (std::size_t i = 0; i < old_nl.n_particles(); ++i)
@@ -260,12 +202,15 @@ void ForceModel::resize_after_rebuild(const NeighborList& old_nl, const Neighbor
       }
   }
   buf.pair_bonded = std::move(bonded);
+  buf.pair_bonded_next.assign(n_pairs, 0);
   buf.pair_force.resize(n_pairs);
   if (rotation_) buf.pair_moment.resize(n_pairs);
   buf.force.resize(n_particles);
   buf.moment.assign(n_particles, Vec3::Zero());
   buf.wall_bonded.resize(n_particles, 0);
   buf.wall_force.assign(new_nl.wall_candidates().size(), Vec3::Zero());
+  buf.wall_moment.assign(new_nl.wall_candidates().size(), Vec3::Zero());
+  buf.wall_bonded_next.assign(new_nl.wall_candidates().size(), 0);
   buf.wall_contact_radius.assign(new_nl.wall_candidates().size(), 0.0);
 }
 

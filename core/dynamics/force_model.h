@@ -45,11 +45,14 @@ struct ForceBuffers {
   // per pair candidate k: force on the row particle i, and n_ij x F_tangential (the moment on
   // either body is its radius times this)
   std::vector<Vec3> pair_force, pair_moment;
-  std::vector<std::uint8_t> pair_bonded;  // persistent bond state (see contact/bonding.h)
+  std::vector<BondFlag> pair_bonded;       // persistent bond state (see contact/bonding.h)
+  std::vector<BondFlag> pair_bonded_next;  // the state the last evaluation would accept
   // per wall candidate m
-  std::vector<Vec3> wall_force;           // [N] on the particle
+  std::vector<Vec3> wall_force;             // [N] on the particle
+  std::vector<Vec3> wall_moment;            // [N m] on the particle
   std::vector<double> wall_contact_radius;  // [m], 0 when not touching
-  std::vector<std::uint8_t> wall_bonded;  // per particle
+  std::vector<BondFlag> wall_bonded;       // per particle
+  std::vector<BondFlag> wall_bonded_next;  // per wall candidate
   int n_pair_contacts = 0;
   int n_wall_contacts = 0;
 };
@@ -79,10 +82,10 @@ class ForceModel {
   std::string describe() const;
 
  private:
-  using NormalVariant = std::variant<OverlapPowerLaw, HertzLaw>;
+  using NormalVariant = std::variant<OverlapPowerLaw<SquarePower>, OverlapPowerLaw<RealPower>, HertzLaw>;
   using DampingVariant = std::variant<NoDamping, ContactDashpot>;
   using FrictionVariant = std::variant<NoFriction, RegularizedFriction>;
-  using BondVariant = std::variant<NoBonding, AdhesiveBond>;
+  using BondVariant = std::variant<NoBonding, AdhesiveBond<SquarePower>, AdhesiveBond<RealPower>>;
   using BodyTerm = std::variant<Gravity, StokesDamping, LorentzForce, MagneticGradientForce>;
 
   NormalVariant normal_;

@@ -38,6 +38,9 @@ class NeighborList {
   int tcol_end(std::size_t i) const { return t_start_[i + 1]; }
   int tpair(int m) const { return t_pair_[m]; }
   int row_of_pair(int k) const { return row_of_[k]; }
+  // The flat arrays (row of each candidate, partner of each candidate) for the contact loops.
+  const int* rows() const { return row_of_.data(); }
+  const int* cols() const { return col_.data(); }
 
   const std::vector<int>& wall_candidates() const { return wall_; }
 

@@ -35,7 +35,7 @@ void place(ds::Simulation& sim, std::vector<ds::Vec3> x, std::vector<ds::Vec3> v
   sim.refresh();
 }
 
-double total_energy(const ds::Simulation& sim, const ds::OverlapPowerLaw& law, double g) {
+double total_energy(const ds::Simulation& sim, const ds::OverlapPowerLaw<ds::SquarePower>& law, double g) {
   const auto& p = sim.particles();
   double e = p.kinetic_energy();
   for (std::size_t i = 0; i < p.size(); ++i)
@@ -56,7 +56,7 @@ BounceEnergy bounce_energy(double dt) {
       small_scene(1, kNoDissipation + "[integrator]\ndt0 = " + std::to_string(dt) + "\ndt_lim = " + std::to_string(dt) + "\n");
   ds::Simulation sim(scene, 1);
   place(sim, {ds::Vec3(0, 0, 0.5)}, {ds::Vec3::Zero()});
-  const ds::OverlapPowerLaw law{2.0, scene.substrate.kw};
+  const ds::OverlapPowerLaw<ds::SquarePower> law{{}, scene.substrate.kw};
   const double e0 = total_energy(sim, law, 9.81);
   BounceEnergy out;
   bool touching = false;
@@ -147,7 +147,7 @@ ds::Vec3 initial_friction_force(double speed, ds::Simulation*& out, std::unique_
              ", 0.0, 0.0]\n[contact]\nc_cd = 0.0\n[contact.friction]\nmu_s = 0.04\nmu_d = 0.03\n[damping]\nc_e = 0.0\n"));
   static std::unique_ptr<ds::Simulation> sim;
   sim = std::make_unique<ds::Simulation>(*keep, 1);
-  const ds::OverlapPowerLaw law{2.0, keep->substrate.kw};
+  const ds::OverlapPowerLaw<ds::SquarePower> law{{}, keep->substrate.kw};
   const double w = sim->particles().mass[0] * 9.81;
   double lo = 0.0, hi = 0.01;  // bisection for the static overlap
   for (int k = 0; k < 200; ++k) (law.wall(0.05, 0.5 * (lo + hi)).force < w ? lo : hi) = 0.5 * (lo + hi);
