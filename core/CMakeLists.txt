@@ -1,5 +1,6 @@
 # depostress_core: the production path (never deal.II). depostress: the CLI.
 add_library(depostress_core
+  common/parallel.cpp
   common/types.cpp
   scene/scene.cpp
   scene/toml_reader.cpp

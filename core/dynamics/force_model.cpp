@@ -8,26 +8,41 @@
 #include <algorithm>
 #include <sstream>
 
-#include <omp.h>
 
 namespace depostress {
 
 namespace {
 
-// Splits [0, n) into one contiguous chunk per thread and runs body(begin, end) on each; serial
-// below the threshold (no OpenMP call at all). The loops write each item once, so any split
-// gives the same numbers; counts come back summed.
-template <class Body>
-int for_chunks(int n, const Body& body) {
-  if (n < parallel_threshold()) return body(0, n);
-  int total = 0;
-#pragma omp parallel reduction(+ : total)
-  {
-    const int nt = omp_get_num_threads(), t = omp_get_thread_num();
-    const long begin = static_cast<long>(n) * t / nt, end = static_cast<long>(n) * (t + 1) / nt;
-    total += body(static_cast<int>(begin), static_cast<int>(end));
+// Raw views of the per-particle gather.
+struct GatherView {
+  const int *row_start, *t_start, *t_pair;
+  const double *pair_force, *pair_moment;  // pair_moment null: no pair moments
+  const double* radius;
+  double *force, *moment;  // moment null: rotation off
+};
+
+// force_i = sum over row i of F_k - sum over column i of F_k; moment_i = R_i (sum of both).
+int gather_pairs(const GatherView g, int begin, int end) {
+  for (int i = begin; i < end; ++i) {
+    double f0 = 0.0, f1 = 0.0, f2 = 0.0, m0 = 0.0, m1 = 0.0, m2 = 0.0;
+    for (int k = g.row_start[i]; k < g.row_start[i + 1]; ++k) {
+      f0 += g.pair_force[3 * k], f1 += g.pair_force[3 * k + 1], f2 += g.pair_force[3 * k + 2];
+      if (g.pair_moment)
+        m0 += g.pair_moment[3 * k], m1 += g.pair_moment[3 * k + 1], m2 += g.pair_moment[3 * k + 2];
+    }
+    for (int t = g.t_start[i]; t < g.t_start[i + 1]; ++t) {
+      const int k = g.t_pair[t];
+      f0 -= g.pair_force[3 * k], f1 -= g.pair_force[3 * k + 1], f2 -= g.pair_force[3 * k + 2];
+      if (g.pair_moment)
+        m0 += g.pair_moment[3 * k], m1 += g.pair_moment[3 * k + 1], m2 += g.pair_moment[3 * k + 2];
+    }
+    g.force[3 * i] = f0, g.force[3 * i + 1] = f1, g.force[3 * i + 2] = f2;
+    if (g.moment) {
+      const double r = g.radius[i];
+      g.moment[3 * i] = r * m0, g.moment[3 * i + 1] = r * m1, g.moment[3 * i + 2] = r * m2;
+    }
   }
-  return total;
+  return 0;
 }
 
 double* raw(std::vector<Vec3>& a) { return a.empty() ? nullptr : a.front().data(); }
@@ -147,23 +162,10 @@ void ForceModel::evaluate(const ParticleSet& p, const StateRef& s, const Neighbo
   // Gather per particle: row contributions minus transposed ones, in a fixed order.
   const bool pair_tangential =
       !std::holds_alternative<NoFriction>(friction_) || !std::holds_alternative<NoBonding>(bonding_);
-  for_chunks(n, [&](int begin, int end) {
-    for (int i = begin; i < end; ++i) {
-      Vec3 f = Vec3::Zero();
-      for (int k = nl.row_begin(i); k < nl.row_end(i); ++k) f += out.pair_force[k];
-      for (int m = nl.tcol_begin(i); m < nl.tcol_end(i); ++m) f -= out.pair_force[nl.tpair(m)];
-      out.force[i] = f;
-      if (rotation_) {
-        Vec3 mo = Vec3::Zero();
-        if (pair_tangential) {
-          for (int k = nl.row_begin(i); k < nl.row_end(i); ++k) mo += out.pair_moment[k];
-          for (int m = nl.tcol_begin(i); m < nl.tcol_end(i); ++m) mo += out.pair_moment[nl.tpair(m)];
-        }
-        out.moment[i] = p.radius[i] * mo;
-      }
-    }
-    return 0;
-  });
+  const GatherView g{nl.row_starts(), nl.tcol_starts(), nl.tpairs(), raw(out.pair_force),
+                     rotation_ && pair_tangential ? raw(out.pair_moment) : nullptr, p.radius.data(),
+                     raw(out.force), rotation_ ? raw(out.moment) : nullptr};
+  for_chunks(n, [&](int begin, int end) { return gather_pairs(g, begin, end); });
   for (int m = 0; m < n_wall; ++m) out.force[cand[m]] += out.wall_force[m];
   if (rotation_)
     for (int m = 0; m < n_wall; ++m) out.moment[cand[m]] += out.wall_moment[m];

@@ -1,12 +1,68 @@
 #include "dynamics/phi_integrator.h"
 
+#include "common/lane_vec3.h"
 #include "common/parallel.h"
+#include "common/simd_clones.h"
 
 #include <cmath>
 #include <limits>
 #include <sstream>
 
 namespace depostress {
+
+namespace {
+
+// Raw views of one fixed-point update (Vec3 arrays as three doubles per particle).
+struct UpdateView {
+  const double *x0, *v0, *f0, *fk, *inv_mass, *radius;
+  const double* x_prev;  // the previous iterate (x0 for the first)
+  double *x_new, *v_new, *err_num, *err_den;
+  double h, phi, travel_cap, max_travel;
+};
+
+// (26)-(27) for particles [begin, end), with each particle's share of eps_K (numerator and
+// denominator) and its travel check; returns how many moved beyond min(travel_cap, max_travel R).
+// A flat SIMD loop (see dynamics/contact_loops.h for why LaneVec3 and not Eigen).
+DEPOSTRESS_SIMD_CLONES int phi_update(const UpdateView u, int begin, int end) {
+  const double* __restrict x0 = u.x0;
+  const double* __restrict v0 = u.v0;
+  const double* __restrict f0 = u.f0;
+  const double* __restrict fk = u.fk;
+  const double* __restrict inv_mass = u.inv_mass;
+  const double* __restrict radius = u.radius;
+  const double* x_prev = u.x_prev;  // may be x_new itself (updated in place, same index)
+  double* x_new = u.x_new;
+  double* __restrict v_new = u.v_new;
+  double* __restrict err_num = u.err_num;
+  double* __restrict err_den = u.err_den;
+  const double h = u.h, phi = u.phi;
+  int too_far = 0;
+#pragma GCC ivdep
+  for (int i = begin; i < end; ++i) {
+    const double a = h * inv_mass[i];
+    int c3 = 3 * i;
+    const LaneVec3 v(v0[c3] + a * (phi * fk[c3] + (1.0 - phi) * f0[c3]),
+                     v0[c3 + 1] + a * (phi * fk[c3 + 1] + (1.0 - phi) * f0[c3 + 1]),
+                     v0[c3 + 2] + a * (phi * fk[c3 + 2] + (1.0 - phi) * f0[c3 + 2]));  // (26)
+    const LaneVec3 x(x0[c3] + h * (phi * v.x() + (1.0 - phi) * v0[c3]),
+                     x0[c3 + 1] + h * (phi * v.y() + (1.0 - phi) * v0[c3 + 1]),
+                     x0[c3 + 2] + h * (phi * v.z() + (1.0 - phi) * v0[c3 + 2]));  // (27)
+    const LaneVec3 prev(x_prev[c3], x_prev[c3 + 1], x_prev[c3 + 2]);
+    const LaneVec3 start(x0[c3], x0[c3 + 1], x0[c3 + 2]);
+    err_num[i] = (x - prev).norm();
+    const double moved = (x - start).norm();
+    err_den[i] = moved;
+    too_far += moved > std::min(u.travel_cap, u.max_travel * radius[i]) ? 1 : 0;
+    x_new[c3] = x.x(), x_new[c3 + 1] = x.y(), x_new[c3 + 2] = x.z();
+    v_new[c3] = v.x(), v_new[c3 + 1] = v.y(), v_new[c3 + 2] = v.z();
+  }
+  return too_far;
+}
+
+const double* raw(const std::vector<Vec3>& a) { return a.empty() ? nullptr : a.front().data(); }
+double* raw(std::vector<Vec3>& a) { return a.empty() ? nullptr : a.front().data(); }
+
+}  // namespace
 
 double step_size_factor(double tol, double eps0, double eps_k, int k, int kd, double p) {
   if (eps_k <= 0.0 || eps0 <= 0.0) return std::numeric_limits<double>::infinity();
@@ -28,7 +84,7 @@ StepResult PhiIntegrator::step(ParticleSet& p, double t, double dt, double dt_ca
   buf.force.resize(n);
   if (rotation_) m0_.swap(buf.moment), buf.moment.resize(n);
   xk_.resize(n), vk_.resize(n), wk_.resize(n);
-  err_num_.resize(n), err_den_.resize(n), too_far_.resize(n);
+  err_num_.resize(n), err_den_.resize(n);
 
   StepResult result;
   const bool clipped = dt_cap < dt;
@@ -49,25 +105,17 @@ StepResult PhiIntegrator::step(ParticleSet& p, double t, double dt, double dt_ca
         fk = &buf.force;
         mk = &buf.moment;
       }
-#pragma omp parallel for schedule(static) if(n >= parallel_threshold())
-      for (int i = 0; i < n; ++i) {
-        const Vec3 v_new = v0[i] + (h * p.inv_mass[i]) * (phi * (*fk)[i] + (1.0 - phi) * f0_[i]);   // (26)
-        const Vec3 x_new = x0[i] + h * (phi * v_new + (1.0 - phi) * v0[i]);                       // (27)
-        err_num_[i] = (x_new - (k == 1 ? x0[i] : xk_[i])).norm();  // the 0th iterate is r(t)
-        err_den_[i] = (x_new - x0[i]).norm();
-        too_far_[i] = err_den_[i] > std::min(travel_cap, params_.max_travel * p.radius[i]);
-        xk_[i] = x_new;
-        vk_[i] = v_new;
-      }
+      const UpdateView view{raw(x0), raw(v0), raw(f0_), raw(*fk), p.inv_mass.data(), p.radius.data(),
+                            k == 1 ? raw(x0) : raw(xk_), raw(xk_), raw(vk_), err_num_.data(), err_den_.data(),
+                            h, phi, travel_cap, params_.max_travel};
+      const bool jumped = for_chunks(n, [&](int begin, int end) { return phi_update(view, begin, end); }) > 0;
       if (rotation_) {
 #pragma omp parallel for schedule(static) if(n >= parallel_threshold())
         for (int i = 0; i < n; ++i)
           wk_[i] = w0[i] + (h * p.inv_inertia[i]) * (phi * (*mk)[i] + (1.0 - phi) * m0_[i]);
       }
-      // Serial sums: the error (and so every decision on Dt) is identical for any thread count.
-      double num = 0.0, den = 0.0;
-      bool jumped = false;
-      for (int i = 0; i < n; ++i) num += err_num_[i], den += err_den_[i], jumped |= too_far_[i] != 0;
+      // Fixed-order sums: the error (and so every decision on Dt) is identical for any thread count.
+      const double num = fixed_order_sum(err_num_.data(), n), den = fixed_order_sum(err_den_.data(), n);
       eps = den > 0.0 ? num / den : (num > 0.0 ? 1.0 : 0.0);
       if (!std::isfinite(eps)) fail_non_finite(p, t, h, buf);
       if (k == 1) eps0 = eps;

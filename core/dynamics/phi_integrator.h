@@ -49,7 +49,6 @@ class PhiIntegrator {
   bool rotation_;
   std::vector<Vec3> f0_, m0_, xk_, vk_, wk_;  // Psi(t), M(t) and the iterates
   std::vector<double> err_num_, err_den_;
-  std::vector<std::uint8_t> too_far_;
 };
 
 }  // namespace depostress

@@ -77,12 +77,21 @@ void NeighborList::build(const std::vector<Vec3>& x, const std::vector<double>& 
         const int row = (z * ny + y) * nx;
         const int first = cell_start_[row + std::max(cx - 1, 0)];
         const int last = cell_start_[row + std::min(cx + 1, nx - 1) + 1];
+        // Branch-free append (write always, advance on a hit): half the tests fail j > i and
+        // the distance test is a coin flip, so branches here mispredict constantly.
+        const std::size_t base = col_.size();
+        col_.resize(base + static_cast<std::size_t>(last - first));
+        int* out = col_.data() + base;
+        int hits = 0;
         for (int m = first; m < last; ++m) {
           const int j = cell_items_[m];
-          if (j <= static_cast<int>(i)) continue;
           const double reach = std::max(ri + cell_rad_[m], extra_cutoff) + skin;
-          if ((cell_pos_[m] - xi).squaredNorm() < reach * reach) col_.push_back(j);
+          const Vec3& xm = cell_pos_[m];
+          const double dx = xm.x() - xi.x(), dy = xm.y() - xi.y(), dz = xm.z() - xi.z();
+          out[hits] = j;
+          hits += (j > static_cast<int>(i)) & (dx * dx + dy * dy + dz * dz < reach * reach);
         }
+        col_.resize(base + static_cast<std::size_t>(hits));
       }
     // Sorted partners: a layout independent of the cell traversal, and friendlier to the cache.
     std::sort(col_.begin() + static_cast<long>(row_first), col_.end());

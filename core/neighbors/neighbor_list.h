@@ -41,6 +41,9 @@ class NeighborList {
   // The flat arrays (row of each candidate, partner of each candidate) for the contact loops.
   const int* rows() const { return row_of_.data(); }
   const int* cols() const { return col_.data(); }
+  const int* row_starts() const { return row_start_.data(); }  // [n + 1]
+  const int* tcol_starts() const { return t_start_.data(); }   // [n + 1]
+  const int* tpairs() const { return t_pair_.data(); }
 
   const std::vector<int>& wall_candidates() const { return wall_; }
 
