@@ -53,6 +53,12 @@ int cmd_validate(const std::string& scene_path, const std::vector<std::string>& 
   return ds::kExitOk;
 }
 
+std::string format_seconds(double s) {
+  std::ostringstream o;
+  o << std::setprecision(3) << s;
+  return o.str();
+}
+
 int cmd_run(const std::string& scene_path, const std::vector<std::string>& sets, std::string out_dir, bool quiet,
             bool no_stress) {
   const ds::Scene scene = ds::load_scene(scene_path, sets);  // validates before anything is created
@@ -75,7 +81,11 @@ int cmd_run(const std::string& scene_path, const std::vector<std::string>& sets,
   if (scene.output.volume.enabled && !no_stress)
     std::cout << "  peak metric(24): " << s.peak_volume_metric << " Pa\n";
   std::cout << std::setprecision(3) << "  wall time      : " << s.wall_seconds << " s (DEM " << s.dem_seconds
-            << " s, stress " << s.stress_seconds << " s, output " << s.output_seconds << " s)\n";
+            << " s, stress " << s.stress_seconds << " s"
+            << (s.stress_on_worker
+                    ? " on a second thread alongside the DEM, " + format_seconds(s.stress_wait_seconds) + " s waited for"
+                    : std::string())
+            << ", output " << s.output_seconds << " s)\n";
   return ds::kExitOk;
 }
 

@@ -9,8 +9,16 @@
 
 #include <chrono>
 #include <filesystem>
+#include <condition_variable>
+#include <deque>
+#include <functional>
+#include <future>
+#include <mutex>
+#include <thread>
 #include <memory>
 #include <optional>
+
+#include <omp.h>
 
 namespace depostress {
 
@@ -19,7 +27,60 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-// Collects one realization: the step series, and per frame the stresses (written at once).
+// One thread running submitted tasks in submission order; their futures become ready in that
+// order. Used so the (stateful) stress evaluator is only ever touched by one thread.
+template <class Result>
+class OrderedWorker {
+ public:
+  explicit OrderedWorker(int omp_threads) : thread_([this, omp_threads] { loop(omp_threads); }) {}
+  ~OrderedWorker() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    wake_.notify_all();
+    thread_.join();
+  }
+  std::future<Result> submit(std::function<Result()> f) {
+    std::packaged_task<Result()> task(std::move(f));
+    std::future<Result> done = task.get_future();
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      queue_.push_back(std::move(task));
+    }
+    wake_.notify_one();
+    return done;
+  }
+
+ private:
+  void loop(int omp_threads) {
+    omp_set_num_threads(omp_threads);  // this thread's parallel regions only
+    for (;;) {
+      std::packaged_task<Result()> task;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        wake_.wait(lock, [this] { return stop_ || !queue_.empty(); });
+        if (queue_.empty()) return;  // stop requested and nothing left
+        task = std::move(queue_.front());
+        queue_.pop_front();
+      }
+      task();
+    }
+  }
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::deque<std::packaged_task<Result()>> queue_;
+  bool stop_ = false;
+  std::thread thread_;  // last: starts after the members it uses exist
+};
+
+// Collects one realization: the step series, and per frame the stresses.
+// The stress of frame f is evaluated on a worker thread while the DEM integrates toward frame
+// f + 1: a paper-size DEM runs on one core (below the OpenMP threshold), so the second core would
+// otherwise idle through the whole run. Up to kMaxInFlight frames queue for the worker, so the DEM
+// never stalls on one slow frame. HDF5 is written from this thread only, in frame order (a frame
+// goes to disk at the first on_frame after its stress is done, or at flush()). With one thread
+// the stress is evaluated inline.
 class RealizationObserver : public SimulationObserver {
  public:
   RealizationObserver(const Scene& scene, int realization, RunWriter& writer, const std::vector<EvaluationSet>& sets,
@@ -28,7 +89,8 @@ class RealizationObserver : public SimulationObserver {
         progress_(progress), sim_(sim),
         evaluator_(sets, scene.output.volume.enabled ? std::optional<BoxZone>(volume_zone(scene.output.volume)) : std::nullopt,
                    scene.substrate.poisson, plane_method_of(scene.output), scene.output.fft_correction_radius,
-                   patch_options_of(scene.output)) {}
+                   patch_options_of(scene.output)),
+        worker_threads_(omp_get_max_threads() >= 2 ? omp_get_max_threads() - 1 : 0) {}
 
   void on_step(const StepRecord& r) override {
     steps.push_back({r.time, r.dt, r.iterations, r.restarts, r.kinetic_energy, r.substrate_force, r.n_wall_contacts,
@@ -37,31 +99,83 @@ class RealizationObserver : public SimulationObserver {
   }
 
   void on_frame(int frame, double time, const ParticleSet& particles, const ContactLoads& loads) override {
-    FrameSeriesRow row{time, 0.0, {}, static_cast<int>(loads.size())};
-    std::optional<FrameStress> fs;
-    if (stress_) {
-      const auto t0 = Clock::now();
-      fs = evaluator_.evaluate(loads);
-      stress_seconds += seconds_since(t0);
-      row.volume_metric = fs->volume_metric;
+    FrameJob job{frame, time, particles, loads, std::nullopt, 0.0};
+    if (!stress_ || worker_threads_ == 0) {
+      if (stress_) evaluate(job);
+      write(job);
+      return;
+    }
+    // Write what is finished; wait only when the queue is full.
+    while (!pending_.empty() &&
+           (pending_.size() >= kMaxInFlight ||
+            pending_.front().wait_for(std::chrono::seconds(0)) == std::future_status::ready))
+      write_next();
+    if (!worker_) worker_ = std::make_unique<OrderedWorker<FrameJob>>(worker_threads_);
+    pending_.push_back(worker_->submit([this, job = std::move(job)]() mutable {
+      evaluate(job);
+      return std::move(job);
+    }));
+  }
+
+  // Waits for every frame in flight (rethrowing the first error) and writes them in order.
+  void flush() {
+    while (!pending_.empty()) write_next();
+  }
+
+  bool on_worker() const { return stress_ && worker_threads_ > 0; }
+
+  std::vector<TimeseriesRow> steps;
+  std::vector<FrameSeriesRow> frames;
+  std::vector<std::vector<std::vector<double>>> dev_norm_frames;  // [frame][set][point]
+  // stress: evaluation time (on the worker, overlapping the DEM); wait: time the DEM thread
+  // stood waiting for it; output: writing.
+  double stress_seconds = 0.0, wait_seconds = 0.0, output_seconds = 0.0;
+
+ private:
+  struct FrameJob {
+    int frame;
+    double time;
+    ParticleSet particles;  // copies: the DEM moves on while the stress is evaluated
+    ContactLoads loads;
+    std::optional<FrameStress> stress;
+    double seconds;
+  };
+
+  static constexpr std::size_t kMaxInFlight = 8;  // bounds the particle copies held
+
+  void write_next() {
+    std::future<FrameJob> next = std::move(pending_.front());
+    pending_.pop_front();
+    const auto t0 = Clock::now();
+    FrameJob job = next.get();
+    wait_seconds += seconds_since(t0);
+    write(job);
+  }
+
+  void evaluate(FrameJob& job) {
+    const auto t0 = Clock::now();
+    job.stress = evaluator_.evaluate(job.loads);
+    job.seconds = seconds_since(t0);
+  }
+
+  void write(FrameJob& job) {
+    FrameSeriesRow row{job.time, 0.0, {}, static_cast<int>(job.loads.size())};
+    if (job.stress) {
+      stress_seconds += job.seconds;
+      row.volume_metric = job.stress->volume_metric;
       std::vector<std::vector<double>> dev;
-      for (const SetStress& s : fs->sets) row.peak_dev_norm.push_back(s.peak_dev_norm), dev.push_back(s.derived.dev_norm);
+      for (const SetStress& s : job.stress->sets)
+        row.peak_dev_norm.push_back(s.peak_dev_norm), dev.push_back(s.derived.dev_norm);
       dev_norm_frames.push_back(std::move(dev));
     }
     const auto t1 = Clock::now();
-    writer_.write_frame(realization_, frame, time, particles, loads, fs ? &*fs : nullptr);
+    writer_.write_frame(realization_, job.frame, job.time, job.particles, job.loads, job.stress ? &*job.stress : nullptr);
     frames.push_back(row);
     // The series so far goes to disk with every frame: a killed run keeps it up to this frame.
     writer_.write_timeseries(realization_, steps, frames);
     output_seconds += seconds_since(t1);
   }
 
-  std::vector<TimeseriesRow> steps;
-  std::vector<FrameSeriesRow> frames;
-  std::vector<std::vector<std::vector<double>>> dev_norm_frames;  // [frame][set][point]
-  double stress_seconds = 0.0, output_seconds = 0.0;
-
- private:
   const Scene& scene_;
   int realization_;
   RunWriter& writer_;
@@ -70,7 +184,22 @@ class RealizationObserver : public SimulationObserver {
   Progress& progress_;
   const Simulation*& sim_;
   StressEvaluator evaluator_;
+  int worker_threads_;  // 0: evaluate inline
+  std::deque<std::future<FrameJob>> pending_;  // in frame order
+  std::unique_ptr<OrderedWorker<FrameJob>> worker_;  // last: joined before the members it uses go
 };
+
+// On the error paths: the frames in flight go to disk if they can; their own errors must not
+// mask the one being reported.
+void flush_quietly(RealizationObserver& obs) {
+  for (;;) {
+    try {
+      obs.flush();
+      return;
+    } catch (const std::exception&) {  // that frame is lost; keep the ones after it
+    }
+  }
+}
 
 }  // namespace
 
@@ -104,12 +233,15 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
     sim_ptr = &sim;
     try {
       sim.run(obs);
+      obs.flush();
     } catch (const NumericalError&) {
+      flush_quietly(obs);
       progress.finish();
       writer.write_timeseries(r, obs.steps, obs.frames);
       writer.write_xdmf(summary.xdmf_path);
       throw;
     } catch (const Interrupted&) {
+      flush_quietly(obs);
       progress.finish();
       writer.write_xdmf(summary.xdmf_path);  // the series is on disk up to the last frame
       throw;
@@ -118,7 +250,10 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
     const double elapsed = seconds_since(t0);
     summary.stress_seconds += obs.stress_seconds;
     summary.output_seconds += obs.output_seconds;
-    summary.dem_seconds += elapsed - obs.stress_seconds - obs.output_seconds;
+    // The DEM thread's own time: what it did not spend writing or waiting for a stress frame.
+    summary.dem_seconds += elapsed - obs.wait_seconds - obs.output_seconds;
+    summary.stress_wait_seconds += obs.wait_seconds;
+    summary.stress_on_worker = obs.on_worker();
     writer.write_timeseries(r, obs.steps, obs.frames);
     summary.steps += sim.steps(), summary.evaluations += sim.evaluations(), summary.restarts += sim.restarts();
     summary.neighbor_builds += sim.neighbors().n_builds();

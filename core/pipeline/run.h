@@ -23,7 +23,11 @@ struct RunSummary {
   int n_substrate_contacts = 0;
   std::vector<std::pair<std::string, double>> peak_dev_norm;  // per set, over all frames [Pa]
   double peak_volume_metric = 0.0;
+  // stress_seconds: evaluation time, on a worker thread overlapping the DEM when there are two
+  // or more threads; stress_wait_seconds: how long the DEM thread waited for it.
   double wall_seconds = 0.0, dem_seconds = 0.0, stress_seconds = 0.0, output_seconds = 0.0;
+  double stress_wait_seconds = 0.0;
+  bool stress_on_worker = false;  // evaluated on a worker thread alongside the DEM
   long long steps = 0, evaluations = 0, restarts = 0, neighbor_builds = 0;
   double final_time = 0.0;
 };

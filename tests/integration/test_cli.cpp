@@ -287,3 +287,40 @@ TEST(Cli, AnInterruptedRunKeepsItsFramesAndTheTimeSeriesUpToTheLastFrame) {
   EXPECT_EQ(ds::h5::read_doubles(f.id(), "timeseries/peak_dev_norm_p").size(), frame_time.size());
   fs::remove_all(out);
 }
+
+// With two or more threads the stress of each frame is evaluated on a worker thread while the
+// DEM goes on (frames queue, written in order); with one it is evaluated inline. Same numbers.
+TEST(Cli, StressOnAWorkerThreadGivesTheInlineResults) {
+  const fs::path scene = write("depostress_worker.toml",
+                               "[[sources]]\ncount = 80\ncylinder_radius = 0.2\nz_min = 0.06\nz_max = 0.8\n"
+                               "[simulation]\nduration = 0.5\n[output]\nframe_interval = 0.05\n"
+                               "[[output.planes]]\nname = \"top\"\ndepth = 0.05\nnx = 40\nny = 40\n"
+                               "[[output.lines]]\nname = \"axis\"\nstart = [0.0, 0.0, 0.02]\nend = [0.0, 0.0, 0.4]\nn = 9\n"
+                               "[output.volume]\nenabled = true\nnx = 4\nny = 4\nnz = 2\n");
+  const std::string tag = std::to_string(::getpid());
+  const fs::path inline_out = fs::temp_directory_path() / ("depostress_inline_" + tag);
+  const fs::path worker_out = fs::temp_directory_path() / ("depostress_worker_" + tag);
+  std::string msg;
+  ASSERT_EQ(run("run " + scene.string() + " --threads 1 -o " + inline_out.string(), &msg), 0) << msg;
+  EXPECT_EQ(msg.find("on a second thread"), std::string::npos) << msg;
+  ASSERT_EQ(run("run " + scene.string() + " --threads 2 -o " + worker_out.string(), &msg), 0) << msg;
+  EXPECT_NE(msg.find("on a second thread"), std::string::npos) << msg;
+  ds::h5::Handle a = ds::h5::open_file((inline_out / "run.h5").string());
+  ds::h5::Handle b = ds::h5::open_file((worker_out / "run.h5").string());
+  EXPECT_EQ(ds::h5::read_doubles(a.id(), "timeseries/volume_metric"), ds::h5::read_doubles(b.id(), "timeseries/volume_metric"));
+  EXPECT_EQ(ds::h5::read_doubles(a.id(), "timeseries/time"), ds::h5::read_doubles(b.id(), "timeseries/time"));
+  double peak = 0.0;
+  for (int f = 0; f <= 10; ++f) {
+    char frame[32];
+    std::snprintf(frame, sizeof frame, "frames/%06d", f);
+    for (const char* set : {"top", "axis"}) {
+      const std::string path = std::string(frame) + "/stress/" + set + "/dev_norm";
+      ASSERT_TRUE(ds::h5::exists(b.id(), path)) << path;
+      const auto da = ds::h5::read_doubles(a.id(), path), db = ds::h5::read_doubles(b.id(), path);
+      EXPECT_EQ(da, db) << path;
+      for (double v : da) peak = std::max(peak, v);
+    }
+  }
+  EXPECT_GT(peak, 0.0);  // the frames carry stress, so the comparison means something
+  fs::remove_all(inline_out), fs::remove_all(worker_out);
+}
