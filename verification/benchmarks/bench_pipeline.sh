@@ -20,7 +20,11 @@ row() {  # label, particles, then depostress run arguments
   /usr/bin/time -f 'PEAK_KB %M' "$exe" run "$scene" -q -o "$tmp/run" "$@" >"$tmp/log" 2>&1 || { cat "$tmp/log"; exit 1; }
   awk -v label="$label" -v n="$n" '
     /steps          :/ { steps = $3; evals = $7 }
-    /wall time/ { gsub(/[(),s]/, " "); wall = $4; dem = $6; stress = $8; out = $10 }
+    /wall time/ { line = $0
+                  match(line, /wall time *: [0-9.e+-]+/); wall = substr(line, RSTART, RLENGTH); sub(/.*: /, "", wall)
+                  match(line, /DEM [0-9.e+-]+/); dem = substr(line, RSTART + 4, RLENGTH - 4)
+                  match(line, /stress [0-9.e+-]+/); stress = substr(line, RSTART + 7, RLENGTH - 7)
+                  match(line, /output [0-9.e+-]+/); out = substr(line, RSTART + 7, RLENGTH - 7) }
     /PEAK_KB/ { peak = $2 / 1024 }
     END {
       printf "| %s | %d | %.2f | %.2f | %.2f | %.2f | %d | %.2f | %.3g | %.3g | %.3g | %.0f |\n",
