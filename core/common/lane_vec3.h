@@ -6,7 +6,10 @@
 // loops with this one: one formula, two callers.
 #pragma once
 
+#include "common/types.h"
+
 #include <cmath>
+#include <vector>
 
 namespace depostress {
 
@@ -35,5 +38,9 @@ inline LaneVec3 operator-(const LaneVec3& a, const LaneVec3& b) { return {a.vx -
 inline LaneVec3 operator-(const LaneVec3& a) { return {-a.vx, -a.vy, -a.vz}; }
 inline LaneVec3 operator*(double s, const LaneVec3& a) { return {s * a.vx, s * a.vy, s * a.vz}; }
 inline LaneVec3 operator*(const LaneVec3& a, double s) { return s * a; }
+
+// A Vec3 array as 3 n doubles (Eigen's Vector3d is exactly three doubles), for the SIMD loops.
+inline const double* raw(const std::vector<Vec3>& a) { return a.empty() ? nullptr : a.front().data(); }
+inline double* raw(std::vector<Vec3>& a) { return a.empty() ? nullptr : a.front().data(); }
 
 }  // namespace depostress

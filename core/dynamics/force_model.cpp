@@ -1,5 +1,6 @@
 #include "dynamics/force_model.h"
 
+#include "common/lane_vec3.h"
 #include "common/parallel.h"
 #include "dynamics/contact_loops.h"
 
@@ -45,8 +46,6 @@ int gather_pairs(const GatherView g, int begin, int end) {
   return 0;
 }
 
-double* raw(std::vector<Vec3>& a) { return a.empty() ? nullptr : a.front().data(); }
-const double* raw(const std::vector<Vec3>& a) { return a.empty() ? nullptr : a.front().data(); }
 
 void near_field_pairs(const NearFieldLaw& law, NearFieldScaling scaling, const ParticleSet& p, const StateRef& s,
                       const NeighborList& nl, ForceBuffers& out) {

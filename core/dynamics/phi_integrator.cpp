@@ -59,8 +59,6 @@ DEPOSTRESS_SIMD_CLONES int phi_update(const UpdateView u, int begin, int end) {
   return too_far;
 }
 
-const double* raw(const std::vector<Vec3>& a) { return a.empty() ? nullptr : a.front().data(); }
-double* raw(std::vector<Vec3>& a) { return a.empty() ? nullptr : a.front().data(); }
 
 }  // namespace
 
