@@ -20,6 +20,7 @@
 #include "contact/contact_area.h"
 #include "contact/friction.h"
 #include "contact/normal_laws.h"
+#include "contact/thermal_softening.h"
 
 #include <cmath>
 #include <cstdint>
@@ -74,7 +75,7 @@ DEPOSTRESS_SIMD_CLONES int pair_contacts(const Normal normal, const Damping damp
     const double d = d2 * inv_d;
     const V nij = inv_d * dx;                           // (9)
     const double overlap = touching ? rsum - d : 0.0;   // (6)
-    const NormalContact c = normal.pair(ri, rj, d, overlap, 0.5 * (stiffness[i] + stiffness[j]));  // (7), (37)
+    const NormalContact c = normal.pair(ri, rj, d, overlap, pair_stiffness(stiffness[i], stiffness[j]));  // (7), (37)
     V f = -c.force * nij;                 // pushes i away from j
     if constexpr (Damping::active) f += damping(load3(v, j) - load3(v, i), nij, c.area);  // (10)
     if constexpr (kTangential) {
