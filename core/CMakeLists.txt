@@ -8,6 +8,7 @@ add_library(depostress_core
   particles/particle_set.cpp
   particles/sources.cpp
   neighbors/neighbor_list.cpp
+  dynamics/contact_loops.cpp
   dynamics/force_model.cpp
   dynamics/phi_integrator.cpp
   dynamics/simulation.cpp

@@ -30,6 +30,25 @@ int for_chunks(long n, const Body& body) {
   return total;
 }
 
+// As for_chunks, with body(chunk, begin, end) told its chunk's number (chunks are numbered in
+// the order of their ranges); `n_chunks` receives how many there were.
+template <class Body>
+int for_numbered_chunks(long n, int& n_chunks, const Body& body) {
+  if (n < parallel_threshold()) {
+    n_chunks = 1;
+    return body(0, 0, static_cast<int>(n));
+  }
+  int total = 0, used = 1;
+#pragma omp parallel reduction(+ : total)
+  {
+    const long nt = omp_get_num_threads(), t = omp_get_thread_num();
+    if (t == 0) used = static_cast<int>(nt);
+    total += body(static_cast<int>(t), static_cast<int>(n * t / nt), static_cast<int>(n * (t + 1) / nt));
+  }
+  n_chunks = used;
+  return total;
+}
+
 // Sum of a[0..n) in a fixed order independent of the ISA and the thread count (eight interleaved
 // partial sums, then a fixed tree): vectorizes, and every decision taken from it is reproducible.
 double fixed_order_sum(const double* a, long n);

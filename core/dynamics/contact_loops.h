@@ -1,13 +1,20 @@
-// The two contact loops of one force evaluation (MODEL.md (5)-(17) and section 3), written once
-// and instantiated per law combination by the force model.
+// The contact loops of one force evaluation (MODEL.md (5)-(17) and section 3), written once and
+// instantiated per law combination by the force model.
 //
-// Why they look like this: one evaluation of the paper scene visits ~6 000 pair candidates, half
-// of them touching, and the phi-scheme needs two evaluations per step. A loop with a branch per
-// candidate and sqrt -> divide chains per contact is latency- and misprediction-bound, so the loops
-// run flat over the candidates with no branch at all: every lane computes its contact (at zero
-// overlap when not touching) and is scaled by 0 or 1. Compiled as SIMD clones (AVX-512, AVX2,
-// baseline; picked at load time) this evaluates 4-8 candidates per instruction. The laws are the
-// same inline functions the unit tests check; they are written branch-free for this reason.
+// Why they look like this: one evaluation of the paper scene visits ~4 500 pair candidates (the
+// Verlet skin's shell included), about 40 % of them touching, and the phi-scheme needs two
+// evaluations per step. A loop with a branch per candidate and sqrt -> divide chains per contact
+// is latency- and misprediction-bound, so the pair candidates go through three flat passes:
+//   1. pair_touching: a cheap SIMD pass over every candidate (distance test only);
+//   2. compact_touching: the touching ones into a list (branch-free append);
+//   3. pair_contacts over the list: the laws, into outputs per list entry;
+// then add_pair_loads adds them to the particles (serial below the thread threshold, else each
+// thread owns a range of particles and walks the whole list: no atomics, one summation order).
+// Pass 3 has no branch at all: every lane computes its contact (at zero overlap when not
+// touching, the case when the list holds every candidate) and is scaled by 0 or 1. Compiled as
+// SIMD clones (AVX-512, AVX2, baseline; picked at load time) they evaluate 4-8 candidates per
+// instruction. The laws are the same inline functions the unit tests check; they are written
+// branch-free for this reason.
 //
 // Each candidate k (or wall candidate m) is written by exactly one iteration, so any split of the
 // range over threads gives the same numbers.
@@ -41,15 +48,37 @@ using V = LaneVec3;  // not Eigen inside the loops (see common/lane_vec3.h)
 inline V load3(const double* a, int i) { return V(a[3 * i], a[3 * i + 1], a[3 * i + 2]); }
 inline void store3(double* a, int k, const V& v) { a[3 * k] = v.x(), a[3 * k + 1] = v.y(), a[3 * k + 2] = v.z(); }
 
-// Pair candidates k in [k_begin, k_end) of the half list (row[k] = i < col[k] = j).
-// Writes per candidate: force[k] on i, moment[k] = n_ij x F_tangential (each body's moment is its
-// radius times this), bonded_out[k] (the bond state this iterate would accept). Returns the number
-// of touching candidates.
+// Pass 1: touching[k] = 1 when pair candidate k (row[k] = i < col[k] = j) touches, (5):
+// |x_j - x_i|^2 < touch2[k] = (R_i + R_j)^2.
+void pair_touching(const double* x, const int* row, const int* col, const double* touch2, int k_begin, int k_end,
+                   std::int32_t* touching);
+
+// Pass 2: appends to list[0..) every k in [k_begin, k_end) with touching[k] (or every k when
+// `every`), returns how many. Where was_touching[k] && !touching[k] the candidate's bond state
+// (bonded, if not null) is zeroed, so it is zero for every candidate not listed; was_touching
+// becomes touching.
+int compact_touching(const std::int32_t* touching, std::int32_t* was_touching, int k_begin, int k_end, bool every,
+                     int* list, BondFlag* bonded);
+
+// After pass 3: bond state of list entry c to candidate list[c].
+void scatter_bonds(const int* list, int c_begin, int c_end, const BondFlag* bonded_c, BondFlag* bonded);
+
+// Adds the pair loads of list entries [c_begin, c_end) to the particles in [p_begin, p_end):
+// force[i] += F_c and force[j] -= F_c, moment[i] += R_i M_c and moment[j] += R_j M_c (moment null:
+// none). In list order, so each particle sums its contacts in the same order for any split.
+void add_pair_loads(const int* row, const int* col, const int* list, int c_begin, int c_end, const double* force_c,
+                    const double* moment_c, const double* radius, int p_begin, int p_end, double* force,
+                    double* moment);
+
+// Pass 3: the pair candidates k = list[c], c in [c_begin, c_end) (row[k] = i < col[k] = j).
+// Writes per entry c: force[c] on i, moment[c] = n_ij x F_tangential (each body's moment is its
+// radius times this), bonded_out[c] (the bond state this iterate would accept); bonded_in is per
+// candidate k. Returns the number of touching entries.
 template <class Normal, class Damping, class Friction, class Bond>
 DEPOSTRESS_SIMD_CLONES int pair_contacts(const Normal normal, const Damping damping, const Friction friction,
                                          const Bond bond, const StateView s, const int* __restrict row,
-                                         const int* __restrict col, int k_begin, int k_end, double dt,
-                                         double* __restrict force, double* __restrict moment,
+                                         const int* __restrict col, const int* __restrict list, int c_begin,
+                                         int c_end, double dt, double* __restrict force, double* __restrict moment,
                                          const BondFlag* __restrict bonded_in, BondFlag* __restrict bonded_out) {
   constexpr bool kTangential = Friction::active || Bond::active;
   // Restrict-qualified copies: the outputs never alias the state, so no runtime alias checks.
@@ -60,7 +89,8 @@ DEPOSTRESS_SIMD_CLONES int pair_contacts(const Normal normal, const Damping damp
   const double* __restrict stiffness = s.stiffness;
   int contacts = 0;
 #pragma GCC ivdep
-  for (int k = k_begin; k < k_end; ++k) {
+  for (int e = c_begin; e < c_end; ++e) {
+    const int k = list[e];
     const int i = row[k], j = col[k];
     const V dx = load3(x, j) - load3(x, i);
     const double d2 = dx.squaredNorm();
@@ -91,12 +121,12 @@ DEPOSTRESS_SIMD_CLONES int pair_contacts(const Normal normal, const Damping damp
         const double held = bonded ? 1.0 : 0.0;
         f += (held * bond.normal(strain, c.area)) * nij;  // (16): toward j
         ft += held * bond.rotational(vt, c.area, dt);      // (17)
-        bonded_out[k] = bonded ? 1 : 0;
+        bonded_out[e] = bonded ? 1 : 0;
       }
       f += ft;
-      store3(moment, k, on * nij.cross(ft));
+      store3(moment, e, on * nij.cross(ft));
     }
-    store3(force, k, on * f);
+    store3(force, e, on * f);
   }
   return contacts;
 }

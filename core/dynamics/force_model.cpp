@@ -9,43 +9,12 @@
 #include <algorithm>
 #include <sstream>
 
+#include <omp.h>
+
 
 namespace depostress {
 
 namespace {
-
-// Raw views of the per-particle gather.
-struct GatherView {
-  const int *row_start, *t_start, *t_pair;
-  const double *pair_force, *pair_moment;  // pair_moment null: no pair moments
-  const double* radius;
-  double *force, *moment;  // moment null: rotation off
-};
-
-// force_i = sum over row i of F_k - sum over column i of F_k; moment_i = R_i (sum of both).
-int gather_pairs(const GatherView g, int begin, int end) {
-  for (int i = begin; i < end; ++i) {
-    double f0 = 0.0, f1 = 0.0, f2 = 0.0, m0 = 0.0, m1 = 0.0, m2 = 0.0;
-    for (int k = g.row_start[i]; k < g.row_start[i + 1]; ++k) {
-      f0 += g.pair_force[3 * k], f1 += g.pair_force[3 * k + 1], f2 += g.pair_force[3 * k + 2];
-      if (g.pair_moment)
-        m0 += g.pair_moment[3 * k], m1 += g.pair_moment[3 * k + 1], m2 += g.pair_moment[3 * k + 2];
-    }
-    for (int t = g.t_start[i]; t < g.t_start[i + 1]; ++t) {
-      const int k = g.t_pair[t];
-      f0 -= g.pair_force[3 * k], f1 -= g.pair_force[3 * k + 1], f2 -= g.pair_force[3 * k + 2];
-      if (g.pair_moment)
-        m0 += g.pair_moment[3 * k], m1 += g.pair_moment[3 * k + 1], m2 += g.pair_moment[3 * k + 2];
-    }
-    g.force[3 * i] = f0, g.force[3 * i + 1] = f1, g.force[3 * i + 2] = f2;
-    if (g.moment) {
-      const double r = g.radius[i];
-      g.moment[3 * i] = r * m0, g.moment[3 * i + 1] = r * m1, g.moment[3 * i + 2] = r * m2;
-    }
-  }
-  return 0;
-}
-
 
 void near_field_pairs(const NearFieldLaw& law, NearFieldScaling scaling, const ParticleSet& p, const StateRef& s,
                       const NeighborList& nl, ForceBuffers& out) {
@@ -60,7 +29,7 @@ void near_field_pairs(const NearFieldLaw& law, NearFieldScaling scaling, const P
       const double scale = scaling == NearFieldScaling::Mass     ? p.mass[i] * p.mass[j]
                            : scaling == NearFieldScaling::Charge ? p.charge[i] * p.charge[j]
                                                                   : 1.0;
-      out.pair_force[k] += (law.along_normal(d, scale) / d) * dx;
+      out.list_force[k] += (law.along_normal(d, scale) / d) * dx;  // every candidate is listed: entry k is k
     }
   }
 }
@@ -128,18 +97,40 @@ void ForceModel::evaluate(const ParticleSet& p, const StateRef& s, const Neighbo
   const int n = static_cast<int>(p.size());
   const contact_loops::StateView view{raw(s.x), raw(s.v), raw(s.w), p.radius.data(), p.stiffness.data()};
 
-  // Pair contacts: one flat SIMD loop over the candidates.
+  // Pair contacts: the touching candidates listed, then the laws over the list (flat SIMD passes,
+  // see dynamics/contact_loops.h). The near field also acts on candidates that do not touch, so
+  // with it on every candidate is listed.
   const int n_pairs = static_cast<int>(nl.n_pairs());
+  const bool pair_tangential =
+      !std::holds_alternative<NoFriction>(friction_) || !std::holds_alternative<NoBonding>(bonding_);
+  const bool pair_bonding = !std::holds_alternative<NoBonding>(bonding_);
+  BondFlag* const pair_bonded_next = pair_bonding ? out.pair_bonded_next.data() : nullptr;
+  const bool every = near_field_.has_value();
+  out.list_chunks.resize(static_cast<std::size_t>(std::max(1, omp_get_max_threads())));
+  int n_chunks = 1;
   out.n_pair_contacts = std::visit(
       [&](const auto& normal, const auto& damping, const auto& friction, const auto& bond) {
-        return for_chunks(n_pairs, [&](int begin, int end) {
-          return contact_loops::pair_contacts(normal, damping, friction, bond, view, nl.rows(), nl.cols(), begin, end,
-                                              dt, raw(out.pair_force), raw(out.pair_moment), out.pair_bonded.data(),
-                                              out.pair_bonded_next.data());
+        return for_numbered_chunks(n_pairs, n_chunks, [&](int chunk, int begin, int end) {
+          if (!every)
+            contact_loops::pair_touching(view.x, nl.rows(), nl.cols(), nl.touch_distance_sq(), begin, end,
+                                         out.pair_touching.data());
+          int* list = out.pair_list.data() + begin;
+          const int listed = contact_loops::compact_touching(out.pair_touching.data(), out.pair_was_touching.data(),
+                                                             begin, end, every, list, pair_bonded_next);
+          out.list_chunks[chunk] = {begin, listed};
+          BondFlag* bonded_c = out.list_bonded.data() + begin;
+          const int touching = contact_loops::pair_contacts(
+              normal, damping, friction, bond, view, nl.rows(), nl.cols(), list, 0, listed, dt,
+              raw(out.list_force) + 3 * begin, pair_tangential ? raw(out.list_moment) + 3 * begin : nullptr,
+              out.pair_bonded.data(), bonded_c);
+          if (pair_bonding) contact_loops::scatter_bonds(list, 0, listed, bonded_c, pair_bonded_next);
+          return touching;
         });
       },
       normal_, damping_, friction_, bonding_);
-  if (update_bonds && !std::holds_alternative<NoBonding>(bonding_)) out.pair_bonded.swap(out.pair_bonded_next);
+  // Every candidate not listed has a zero bond state in pair_bonded_next (see compact_touching).
+  if (update_bonds && pair_bonding)
+    std::copy(out.pair_bonded_next.begin(), out.pair_bonded_next.end(), out.pair_bonded.begin());
   if (near_field_) near_field_pairs(*near_field_, near_field_scaling_, p, s, nl, out);
 
   // Wall contacts, the same way over the wall candidates.
@@ -158,29 +149,33 @@ void ForceModel::evaluate(const ParticleSet& p, const StateRef& s, const Neighbo
   if (update_bonds && !std::holds_alternative<NoBonding>(wall_bonding_))
     for (int m = 0; m < n_wall; ++m) out.wall_bonded[cand[m]] = out.wall_bonded_next[m];
 
-  // Gather per particle: row contributions minus transposed ones, in a fixed order.
-  const bool pair_tangential =
-      !std::holds_alternative<NoFriction>(friction_) || !std::holds_alternative<NoBonding>(bonding_);
-  const GatherView g{nl.row_starts(), nl.tcol_starts(), nl.tpairs(), raw(out.pair_force),
-                     rotation_ && pair_tangential ? raw(out.pair_moment) : nullptr, p.radius.data(),
-                     raw(out.force), rotation_ ? raw(out.moment) : nullptr};
-  for_chunks(n, [&](int begin, int end) { return gather_pairs(g, begin, end); });
-  for (int m = 0; m < n_wall; ++m) out.force[cand[m]] += out.wall_force[m];
-  if (rotation_)
-    for (int m = 0; m < n_wall; ++m) out.moment[cand[m]] += out.wall_moment[m];
-
-  // Body forces: one tight loop per enabled term.
-  for (const BodyTerm& term : body_terms_) {
-    std::visit(
-        [&](const auto& law) {
-          for_chunks(n, [&](int begin, int end) {
+  // Per particle: body forces, then the wall loads, then the pair loads in list order. Each
+  // thread owns a range of particles, so every sum has one order for any thread count.
+  const double* pair_moment_c = rotation_ && pair_tangential ? raw(out.list_moment) : nullptr;
+  for_chunks(n, [&](int begin, int end) {
+    std::fill(out.force.begin() + begin, out.force.begin() + end, Vec3::Zero());
+    if (rotation_) std::fill(out.moment.begin() + begin, out.moment.begin() + end, Vec3::Zero());
+    for (const BodyTerm& term : body_terms_)
+      std::visit(
+          [&](const auto& law) {
             for (int i = begin; i < end; ++i)
               out.force[i] += law(BodyInput{s.x[i], s.v[i], p.mass[i], p.radius[i], p.charge[i], p.magnetic_gamma[i]});
-            return 0;
-          });
-        },
-        term);
-  }
+          },
+          term);
+    for (int m = 0; m < n_wall; ++m) {
+      const int i = cand[m];
+      if (i < begin || i >= end) continue;
+      out.force[i] += out.wall_force[m];
+      if (rotation_) out.moment[i] += out.wall_moment[m];
+    }
+    for (int c = 0; c < n_chunks; ++c) {
+      const auto [first, listed] = out.list_chunks[c];
+      contact_loops::add_pair_loads(nl.rows(), nl.cols(), out.pair_list.data(), first, first + listed,
+                                    raw(out.list_force), pair_moment_c, p.radius.data(), begin, end, raw(out.force),
+                                    rotation_ ? raw(out.moment) : nullptr);
+    }
+    return 0;
+  });
 }
 
 void ForceModel::resize_after_rebuild(const NeighborList& old_nl, const NeighborList& new_nl,
@@ -203,9 +198,15 @@ void ForceModel::resize_after_rebuild(const NeighborList& old_nl, const Neighbor
       }
   }
   buf.pair_bonded = std::move(bonded);
+  // The contact passes keep the bond state of every candidate not touching at zero (see
+  // compact_touching): start from zero.
   buf.pair_bonded_next.assign(n_pairs, 0);
-  buf.pair_force.resize(n_pairs);
-  if (rotation_) buf.pair_moment.resize(n_pairs);
+  buf.pair_was_touching.assign(n_pairs, 0);
+  buf.pair_touching.resize(n_pairs);
+  buf.pair_list.resize(n_pairs);
+  buf.list_force.resize(n_pairs);
+  if (rotation_) buf.list_moment.resize(n_pairs);
+  buf.list_bonded.resize(n_pairs);
   buf.force.resize(n_particles);
   buf.moment.assign(n_particles, Vec3::Zero());
   buf.wall_bonded.resize(n_particles, 0);

@@ -42,11 +42,17 @@ struct StateRef {
 struct ForceBuffers {
   std::vector<Vec3> force;   // [N] total per particle
   std::vector<Vec3> moment;  // [N m] (only when rotation is active)
-  // per pair candidate k: force on the row particle i, and n_ij x F_tangential (the moment on
-  // either body is its radius times this)
-  std::vector<Vec3> pair_force, pair_moment;
+  // per pair candidate k (see dynamics/contact_loops.h): the bond state, touching at the last
+  // evaluation, and the list of touching candidates
   std::vector<BondFlag> pair_bonded;       // persistent bond state (see contact/bonding.h)
   std::vector<BondFlag> pair_bonded_next;  // the state the last evaluation would accept
+  std::vector<std::int32_t> pair_was_touching, pair_touching;
+  std::vector<int> pair_list;  // chunk c lists its candidates at [first, first + count)
+  std::vector<std::pair<int, int>> list_chunks;  // (first, count) per chunk of the last evaluation
+  // per list entry: force on the row particle i, and n_ij x F_tangential (the moment on either
+  // body is its radius times this), the bond state
+  std::vector<Vec3> list_force, list_moment;
+  std::vector<BondFlag> list_bonded;
   // per wall candidate m
   std::vector<Vec3> wall_force;             // [N] on the particle
   std::vector<Vec3> wall_moment;            // [N m] on the particle

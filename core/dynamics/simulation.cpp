@@ -27,9 +27,7 @@ Simulation::Simulation(const Scene& scene, std::uint64_t seed)
                               scene.neighbors.skin);
   for (auto& nz : nozzles_) nz.emit_until(0.0, particles_);
   model_.initialize_particles(particles_, 0);
-  nl_.build(particles_.position, particles_.radius, scene.neighbors.skin, model_.pair_cutoff(),
-            scene.substrate.surface_at(0.0));
-  model_.resize_after_rebuild(nl_scratch_, nl_, particles_.size(), buf_);
+  rebuild_lists(scene.substrate.surface_at(0.0));
   evaluate_at(StateRef{particles_.position, particles_.velocity, particles_.angular_velocity}, 0.0, dt_, true);
 }
 
@@ -39,11 +37,16 @@ void Simulation::evaluate_at(const StateRef& s, double t, double dt, bool update
   ++evaluations_;
 }
 
-void Simulation::refresh() {
-  nl_scratch_ = nl_;
-  nl_.build(particles_.position, particles_.radius, scene_.neighbors.skin, model_.pair_cutoff(),
-            scene_.substrate.surface_at(t_));
+// The previous lists stay in nl_scratch_ for one rebuild: bond flags are carried over from them.
+void Simulation::rebuild_lists(double surface_z) {
+  std::swap(nl_scratch_, nl_);
+  nl_.build(particles_.position, particles_.radius, scene_.neighbors.skin, model_.pair_cutoff(), surface_z);
   model_.resize_after_rebuild(nl_scratch_, nl_, particles_.size(), buf_);
+  ++builds_;
+}
+
+void Simulation::refresh() {
+  rebuild_lists(scene_.substrate.surface_at(t_));
   evaluate_at(StateRef{particles_.position, particles_.velocity, particles_.angular_velocity}, t_, dt_, true);
 }
 
@@ -55,14 +58,12 @@ void Simulation::after_accept() {
   double v_max = scene_.substrate.velocity_at(t_).norm();
   for (const Vec3& v : particles_.velocity) v_max = std::max(v_max, v.norm());
   const double reach = scene_.integrator.dt_lim;
-  // Keep at least a tenth of the skin in hand so the next step always has room to move.
-  const double margin = std::max(2.0 * v_max * reach + scene_.simulation.gravity.norm() * reach * reach,
+  // The coming step moves a particle about |v|max dt; 1.5x leaves room for impacts speeding a
+  // particle up within the step (an iterate beyond the allowance restarts the step, see
+  // PhiIntegrator::step), and at least a tenth of the skin stays in hand.
+  const double margin = std::max(1.5 * v_max * reach + scene_.simulation.gravity.norm() * reach * reach,
                                  0.1 * scene_.neighbors.skin);
-  if (particles_.size() != before || nl_.needs_rebuild(particles_.position, zs, margin)) {
-    std::swap(nl_scratch_, nl_);
-    nl_.build(particles_.position, particles_.radius, scene_.neighbors.skin, model_.pair_cutoff(), zs);
-    model_.resize_after_rebuild(nl_scratch_, nl_, particles_.size(), buf_);
-  }
+  if (particles_.size() != before || nl_.needs_rebuild(particles_.position, zs, margin)) rebuild_lists(zs);
   evaluate_at(StateRef{particles_.position, particles_.velocity, particles_.angular_velocity}, t_, dt_, true);
 }
 

@@ -60,10 +60,13 @@ class Simulation {
   std::int64_t evaluations() const { return evaluations_; }
   std::int64_t steps() const { return steps_; }
   std::int64_t restarts() const { return restarts_; }
+  // Neighbour-list builds so far, the initial one included.
+  std::int64_t neighbor_builds() const { return builds_; }
 
  private:
   void evaluate_at(const StateRef& s, double t, double dt, bool update_bonds);
   void after_accept();  // emit from nozzles, rebuild lists when needed, forces at the new state
+  void rebuild_lists(double surface_z);
 
   const Scene& scene_;
   ParticleSet particles_;
@@ -74,7 +77,7 @@ class Simulation {
   std::vector<NozzleSource> nozzles_;
   double t_ = 0.0;
   double dt_ = 0.0;
-  std::int64_t evaluations_ = 0, steps_ = 0, restarts_ = 0;
+  std::int64_t evaluations_ = 0, steps_ = 0, restarts_ = 0, builds_ = 0;
 };
 
 }  // namespace depostress

@@ -8,7 +8,6 @@ namespace depostress {
 void NeighborList::build(const std::vector<Vec3>& x, const std::vector<double>& radius, double skin,
                          double extra_cutoff, double surface_z) {
   const std::size_t n = x.size();
-  ++n_builds_;
   skin_ = skin;
   x_build_ = x;
   surface_build_ = surface_z;
@@ -16,6 +15,7 @@ void NeighborList::build(const std::vector<Vec3>& x, const std::vector<double>& 
   col_.clear();
   row_of_.clear();
   wall_.clear();
+  touch2_.clear();
   if (n == 0) {
     t_start_.assign(1, 0);
     t_pair_.clear();
@@ -100,8 +100,13 @@ void NeighborList::build(const std::vector<Vec3>& x, const std::vector<double>& 
   }
 
   row_of_.resize(col_.size());
+  touch2_.resize(col_.size());
   for (std::size_t i = 0; i < n; ++i)
-    for (int k = row_start_[i]; k < row_start_[i + 1]; ++k) row_of_[k] = static_cast<int>(i);
+    for (int k = row_start_[i]; k < row_start_[i + 1]; ++k) {
+      row_of_[k] = static_cast<int>(i);
+      const double rsum = radius[i] + radius[col_[k]];
+      touch2_[k] = rsum * rsum;
+    }
   t_start_.assign(n + 1, 0);
   for (int j : col_) ++t_start_[j + 1];
   for (std::size_t i = 0; i < n; ++i) t_start_[i + 1] += t_start_[i];

@@ -17,7 +17,7 @@ class NeighborList {
   // when a longer-ranged pair law (near field) is on (pass 0 otherwise).
   void build(const std::vector<Vec3>& x, const std::vector<double>& radius, double skin, double extra_cutoff,
              double surface_z);
-  // `margin` [m]: how far a particle may still move before the next check (about 2 |v|max dt), so
+  // `margin` [m]: how far a particle may still move before the next check (about 1.5 |v|max dt), so
   // the lists stay valid through every iterate of the coming step.
   bool needs_rebuild(const std::vector<Vec3>& x, double surface_z, double margin) const;
 
@@ -27,7 +27,6 @@ class NeighborList {
 
   std::size_t n_pairs() const { return col_.size(); }
   std::size_t n_particles() const { return row_start_.empty() ? 0 : row_start_.size() - 1; }
-  std::int64_t n_builds() const { return n_builds_; }
 
   // Row i: pair indices k in [row_begin(i), row_end(i)), partner col(k) > i.
   int row_begin(std::size_t i) const { return row_start_[i]; }
@@ -44,17 +43,19 @@ class NeighborList {
   const int* row_starts() const { return row_start_.data(); }  // [n + 1]
   const int* tcol_starts() const { return t_start_.data(); }   // [n + 1]
   const int* tpairs() const { return t_pair_.data(); }
+  // (R_i + R_j)^2 of each candidate: the touching test (5) reads one array, not two radii.
+  const double* touch_distance_sq() const { return touch2_.data(); }
 
   const std::vector<int>& wall_candidates() const { return wall_; }
 
  private:
   std::vector<int> row_start_, col_, row_of_;
+  std::vector<double> touch2_;
   std::vector<int> t_start_, t_pair_;
   std::vector<int> wall_;
   std::vector<Vec3> x_build_;
   double surface_build_ = 0.0;
   double skin_ = 0.0;
-  std::int64_t n_builds_ = 0;
   // scratch reused across builds
   std::vector<int> cell_start_, cell_items_, cell_of_;
   std::vector<Vec3> cell_pos_;

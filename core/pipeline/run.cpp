@@ -256,7 +256,7 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
     summary.stress_on_worker = obs.on_worker();
     writer.write_timeseries(r, obs.steps, obs.frames);
     summary.steps += sim.steps(), summary.evaluations += sim.evaluations(), summary.restarts += sim.restarts();
-    summary.neighbor_builds += sim.neighbors().n_builds();
+    summary.neighbor_builds += sim.neighbor_builds();
 
     std::vector<double> metric;
     frame_times.clear();
