@@ -31,6 +31,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <utility>
 
 namespace depostress::contact_loops {
 
@@ -63,12 +64,16 @@ int compact_touching(const std::int32_t* touching, std::int32_t* was_touching, i
 // After pass 3: bond state of list entry c to candidate list[c].
 void scatter_bonds(const int* list, int c_begin, int c_end, const BondFlag* bonded_c, BondFlag* bonded);
 
-// Adds the pair loads of list entries [c_begin, c_end) to the particles in [p_begin, p_end):
-// force[i] += F_c and force[j] -= F_c, moment[i] += R_i M_c and moment[j] += R_j M_c (moment null:
-// none). In list order, so each particle sums its contacts in the same order for any split.
-void add_pair_loads(const int* row, const int* col, const int* list, int c_begin, int c_end, const double* force_c,
-                    const double* moment_c, const double* radius, int p_begin, int p_end, double* force,
-                    double* moment);
+// (first entry, count) of one chunk's part of the list.
+using ListChunk = std::pair<int, int>;
+
+// Adds the pair loads of the listed entries (chunks in order) to the particles in
+// [p_begin, p_end) of n_particles: force[i] += F_c and force[j] -= F_c, moment[i] += R_i M_c and
+// moment[j] += R_j M_c (moment null: none). In list order (a row's entries summed first), so each
+// particle sums its contacts in the same order for any split of the list or of the particles.
+void add_pair_loads(const int* row, const int* col, const int* list, const ListChunk* chunks, int n_chunks,
+                    const double* force_c, const double* moment_c, const double* radius, int p_begin, int p_end,
+                    int n_particles, double* force, double* moment);
 
 // Pass 3: the pair candidates k = list[c], c in [c_begin, c_end) (row[k] = i < col[k] = j).
 // Writes per entry c: force[c] on i, moment[c] = n_ij x F_tangential (each body's moment is its

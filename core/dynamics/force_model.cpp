@@ -16,6 +16,20 @@ namespace depostress {
 
 namespace {
 
+// One body-force term on particles [begin, end); restrict-qualified locals so the loop does not
+// reload every array's address after each store.
+template <class Law>
+void add_body_term(const Law& law, const ParticleSet& p, const StateRef& s, int begin, int end,
+                   Vec3* __restrict force) {
+  const Vec3* __restrict x = s.x.data();
+  const Vec3* __restrict v = s.v.data();
+  const double* __restrict mass = p.mass.data();
+  const double* __restrict radius = p.radius.data();
+  const double* __restrict charge = p.charge.data();
+  const double* __restrict gamma = p.magnetic_gamma.data();
+  for (int i = begin; i < end; ++i) force[i] += law(BodyInput{x[i], v[i], mass[i], radius[i], charge[i], gamma[i]});
+}
+
 void near_field_pairs(const NearFieldLaw& law, NearFieldScaling scaling, const ParticleSet& p, const StateRef& s,
                       const NeighborList& nl, ForceBuffers& out) {
   const int n = static_cast<int>(p.size());
@@ -156,24 +170,16 @@ void ForceModel::evaluate(const ParticleSet& p, const StateRef& s, const Neighbo
     std::fill(out.force.begin() + begin, out.force.begin() + end, Vec3::Zero());
     if (rotation_) std::fill(out.moment.begin() + begin, out.moment.begin() + end, Vec3::Zero());
     for (const BodyTerm& term : body_terms_)
-      std::visit(
-          [&](const auto& law) {
-            for (int i = begin; i < end; ++i)
-              out.force[i] += law(BodyInput{s.x[i], s.v[i], p.mass[i], p.radius[i], p.charge[i], p.magnetic_gamma[i]});
-          },
-          term);
+      std::visit([&](const auto& law) { add_body_term(law, p, s, begin, end, out.force.data()); }, term);
     for (int m = 0; m < n_wall; ++m) {
       const int i = cand[m];
       if (i < begin || i >= end) continue;
       out.force[i] += out.wall_force[m];
       if (rotation_) out.moment[i] += out.wall_moment[m];
     }
-    for (int c = 0; c < n_chunks; ++c) {
-      const auto [first, listed] = out.list_chunks[c];
-      contact_loops::add_pair_loads(nl.rows(), nl.cols(), out.pair_list.data(), first, first + listed,
-                                    raw(out.list_force), pair_moment_c, p.radius.data(), begin, end, raw(out.force),
-                                    rotation_ ? raw(out.moment) : nullptr);
-    }
+    contact_loops::add_pair_loads(nl.rows(), nl.cols(), out.pair_list.data(), out.list_chunks.data(), n_chunks,
+                                  raw(out.list_force), pair_moment_c, p.radius.data(), begin, end, n, raw(out.force),
+                                  rotation_ ? raw(out.moment) : nullptr);
     return 0;
   });
 }

@@ -42,8 +42,9 @@ void NeighborList::build(const std::vector<Vec3>& x, const std::vector<double>& 
   const int nz = static_cast<int>(extent.z() / h) + 1;
   const std::size_t n_cells = static_cast<std::size_t>(nx) * ny * nz;
 
+  const double inv_h = 1.0 / h;
   auto cell_coord = [&](const Vec3& p, int axis, int nmax) {
-    return std::min(nmax - 1, static_cast<int>((p[axis] - lo[axis]) / h));
+    return std::min(nmax - 1, static_cast<int>((p[axis] - lo[axis]) * inv_h));
   };
   cell_of_.resize(n);
   cell_start_.assign(n_cells + 1, 0);
@@ -66,38 +67,51 @@ void NeighborList::build(const std::vector<Vec3>& x, const std::vector<double>& 
     }
   }
 
+  // col_ is written through a pointer and grown geometrically: no per-cell resize.
+  std::size_t count = 0;
+  if (col_.size() < 8 * n) col_.resize(8 * n);
   for (std::size_t i = 0; i < n; ++i) {
     const int cx = cell_coord(x[i], 0, nx), cy = cell_coord(x[i], 1, ny), cz = cell_coord(x[i], 2, nz);
-    const std::size_t row_first = col_.size();
+    // The three cells along x are adjacent in memory: one contiguous range per (y, z) row.
+    int first[9], last[9], rows = 0;
+    std::size_t reach_max = 0;
+    for (int z = std::max(cz - 1, 0); z <= std::min(cz + 1, nz - 1); ++z)
+      for (int y = std::max(cy - 1, 0); y <= std::min(cy + 1, ny - 1); ++y, ++rows) {
+        const int row = (z * ny + y) * nx;
+        first[rows] = cell_start_[row + std::max(cx - 1, 0)];
+        last[rows] = cell_start_[row + std::min(cx + 1, nx - 1) + 1];
+        reach_max += static_cast<std::size_t>(last[rows] - first[rows]);
+      }
+    if (count + reach_max > col_.size()) col_.resize(2 * (count + reach_max));
+    int* const row_out = col_.data() + count;
+    int hits = 0;
     const Vec3 xi = x[i];
     const double ri = radius[i];
-    for (int z = std::max(cz - 1, 0); z <= std::min(cz + 1, nz - 1); ++z)
-      for (int y = std::max(cy - 1, 0); y <= std::min(cy + 1, ny - 1); ++y) {
-        // The three cells along x are adjacent in memory: one contiguous range.
-        const int row = (z * ny + y) * nx;
-        const int first = cell_start_[row + std::max(cx - 1, 0)];
-        const int last = cell_start_[row + std::min(cx + 1, nx - 1) + 1];
-        // Branch-free append (write always, advance on a hit): half the tests fail j > i and
-        // the distance test is a coin flip, so branches here mispredict constantly.
-        const std::size_t base = col_.size();
-        col_.resize(base + static_cast<std::size_t>(last - first));
-        int* out = col_.data() + base;
-        int hits = 0;
-        for (int m = first; m < last; ++m) {
-          const int j = cell_items_[m];
-          const double reach = std::max(ri + cell_rad_[m], extra_cutoff) + skin;
-          const Vec3& xm = cell_pos_[m];
-          const double dx = xm.x() - xi.x(), dy = xm.y() - xi.y(), dz = xm.z() - xi.z();
-          out[hits] = j;
-          hits += (j > static_cast<int>(i)) & (dx * dx + dy * dy + dz * dz < reach * reach);
-        }
-        col_.resize(base + static_cast<std::size_t>(hits));
+    const int self = static_cast<int>(i);
+    for (int r = 0; r < rows; ++r)
+      // Branch-free append (write always, advance on a hit): half the tests fail j > i and
+      // the distance test is a coin flip, so branches here mispredict constantly.
+      for (int m = first[r]; m < last[r]; ++m) {
+        const int j = cell_items_[m];
+        const double reach = std::max(ri + cell_rad_[m], extra_cutoff) + skin;
+        const Vec3& xm = cell_pos_[m];
+        const double dx = xm.x() - xi.x(), dy = xm.y() - xi.y(), dz = xm.z() - xi.z();
+        row_out[hits] = j;
+        hits += (j > self) & (dx * dx + dy * dy + dz * dz < reach * reach);
       }
     // Sorted partners: a layout independent of the cell traversal, and friendlier to the cache.
-    std::sort(col_.begin() + static_cast<long>(row_first), col_.end());
-    row_start_[i + 1] = static_cast<int>(col_.size());
-    if (x[i].z() - radius[i] - surface_z < skin) wall_.push_back(static_cast<int>(i));
+    // Rows hold a few entries: insertion sort.
+    for (int a = 1; a < hits; ++a) {
+      const int v = row_out[a];
+      int b = a;
+      for (; b > 0 && row_out[b - 1] > v; --b) row_out[b] = row_out[b - 1];
+      row_out[b] = v;
+    }
+    count += static_cast<std::size_t>(hits);
+    row_start_[i + 1] = static_cast<int>(count);
+    if (x[i].z() - radius[i] - surface_z < skin) wall_.push_back(self);
   }
+  col_.resize(count);
 
   row_of_.resize(col_.size());
   touch2_.resize(col_.size());

@@ -1,5 +1,6 @@
 // DEM engine against closed forms and conservation laws (issue 3, tests 1-8, 11, 12).
 #include "contact/normal_laws.h"
+#include "contact/thermal_softening.h"
 #include "common/parallel.h"
 #include "dynamics/simulation.h"
 #include "test_util.h"
@@ -321,4 +322,71 @@ TEST(DemDeterminism, OneAndTwoThreadsGiveBitIdenticalResults) {
   ds::parallel_threshold() = saved;
   EXPECT_EQ(one.first, two.first);
   EXPECT_EQ(one.second, two.second);
+}
+
+// The listed, SIMD pair passes and the per-particle sums against a plain double loop over every
+// pair (no neighbour list) with the same laws, at a pile with bonds, friction and damping: catches
+// a contact missed by the touching test, a stale entry of the list, or a sign in the sums.
+TEST(DemForces, ListedPairPassesMatchAPlainLoopOverEveryPair) {
+  const ds::Scene scene = ds::parse_scene(
+      "[[sources]]\ncount = 300\ncylinder_radius = 0.3\nz_min = 0.1\nz_max = 1.5\n[contact.bonding]\nenabled = true\n",
+      "reference.toml");
+  ds::Simulation sim(scene, 5);
+  run_until(sim, 0.7);  // the stream has landed: a pile with many contacts, some bonded
+  const ds::ParticleSet& p = sim.particles();
+  const ds::ForceBuffers& buf = sim.forces();
+  const ds::NeighborList& nl = sim.neighbors();
+  const int n = static_cast<int>(p.size());
+  const ds::ContactParams& c = scene.contact;
+  const ds::OverlapPowerLaw<ds::SquarePower> normal{{}, scene.substrate.kw};
+  const ds::ContactDashpot damping{c.c_cd};
+  const ds::RegularizedFriction friction{c.friction.kf, c.friction.mu_s, c.friction.mu_d};
+  const ds::AdhesiveBond<ds::SquarePower> bond{c.bonding.e_star, c.bonding.knb, {}, c.bonding.krb};
+  auto bonded_in = [&](int i, int j) {
+    for (int k = nl.row_begin(i); k < nl.row_end(i); ++k)
+      if (nl.col(k) == j) return buf.pair_bonded[k] != 0;
+    return false;
+  };
+
+  std::vector<ds::Vec3> force(n), moment(n, ds::Vec3::Zero());
+  for (int i = 0; i < n; ++i)
+    force[i] = p.mass[i] * scene.simulation.gravity + (scene.damping.c_e * 6.0 * M_PI * p.radius[i]) * -p.velocity[i];
+  for (std::size_t m = 0; m < nl.wall_candidates().size(); ++m) {
+    force[nl.wall_candidates()[m]] += buf.wall_force[m];
+    moment[nl.wall_candidates()[m]] += buf.wall_moment[m];
+  }
+  int touching = 0, bonds = 0;
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j) {
+      const ds::Vec3 dx = p.position[j] - p.position[i];
+      const double d = dx.norm(), ri = p.radius[i], rj = p.radius[j];
+      if (d >= ri + rj) continue;
+      ++touching;
+      const ds::Vec3 nij = dx / d;
+      const double overlap = ri + rj - d;
+      const ds::NormalContact nc = normal.pair(ri, rj, d, overlap, ds::pair_stiffness(p.stiffness[i], p.stiffness[j]));
+      ds::Vec3 f = -nc.force * nij + damping(ds::Vec3(p.velocity[j] - p.velocity[i]), nij, nc.area);
+      const ds::Vec3 vci = p.velocity[i] + p.angular_velocity[i].cross(ri * nij);
+      const ds::Vec3 vcj = p.velocity[j] - p.angular_velocity[j].cross(rj * nij);
+      const ds::Vec3 vt = ds::tangential_part(ds::Vec3(vcj - vci), nij);
+      ds::Vec3 ft = friction(vt, nc.area, sim.dt(), nc.force);
+      const double strain = overlap / (ri + rj);
+      if (bonded_in(i, j) || bond.activates(strain)) {
+        ++bonds;
+        f += bond.normal(strain, nc.area) * nij;
+        ft += bond.rotational(vt, nc.area, sim.dt());
+      }
+      f += ft;
+      force[i] += f, force[j] -= f;
+      moment[i] += ri * nij.cross(ft), moment[j] += rj * nij.cross(ft);
+    }
+  ASSERT_GT(touching, 200);
+  ASSERT_GT(bonds, 0);
+  EXPECT_EQ(buf.n_pair_contacts, touching);
+  double f_scale = 0.0, m_scale = 0.0;
+  for (int i = 0; i < n; ++i) f_scale = std::max(f_scale, force[i].norm()), m_scale = std::max(m_scale, moment[i].norm());
+  for (int i = 0; i < n; ++i) {
+    EXPECT_LT((buf.force[i] - force[i]).norm(), 1e-12 * f_scale) << "particle " << i;
+    EXPECT_LT((buf.moment[i] - moment[i]).norm(), 1e-12 * m_scale) << "particle " << i;
+  }
 }
