@@ -1,6 +1,7 @@
 #include "dynamics/simulation.h"
 
 #include "common/interrupt.h"
+#include "common/parallel.h"
 
 #include <algorithm>
 #include <cmath>
@@ -43,6 +44,7 @@ void Simulation::rebuild_lists(double surface_z) {
   nl_.build(particles_.position, particles_.radius, scene_.neighbors.skin, model_.pair_cutoff(), surface_z);
   model_.resize_after_rebuild(nl_scratch_, nl_, particles_.size(), buf_);
   ++builds_;
+  moved_ = 0.0;
 }
 
 void Simulation::refresh() {
@@ -55,15 +57,21 @@ void Simulation::after_accept() {
   for (auto& nz : nozzles_) nz.emit_until(t_, particles_);
   if (particles_.size() != before) model_.initialize_particles(particles_, before);
   const double zs = scene_.substrate.surface_at(t_);
-  double v_max = scene_.substrate.velocity_at(t_).norm();
-  for (const Vec3& v : particles_.velocity) v_max = std::max(v_max, v.norm());
+  const long n = static_cast<long>(particles_.size());
+  const Vec3* velocity = particles_.velocity.data();
+  double v_max_sq = scene_.substrate.velocity_at(t_).squaredNorm();
+#pragma omp parallel for schedule(static) reduction(max : v_max_sq) if (n >= parallel_threshold())
+  for (long i = 0; i < n; ++i) v_max_sq = std::max(v_max_sq, velocity[i].squaredNorm());
+  const double v_max = std::sqrt(v_max_sq);
   const double reach = scene_.integrator.dt_lim;
   // The coming step moves a particle about |v|max dt; 1.5x leaves room for impacts speeding a
   // particle up within the step (an iterate beyond the allowance restarts the step, see
   // PhiIntegrator::step), and at least a tenth of the skin stays in hand.
   const double margin = std::max(1.5 * v_max * reach + scene_.simulation.gravity.norm() * reach * reach,
                                  0.1 * scene_.neighbors.skin);
-  if (particles_.size() != before || nl_.needs_rebuild(particles_.position, zs, margin)) rebuild_lists(zs);
+  // One scan of the displacements serves this check and the next step's travel allowance.
+  moved_ = particles_.size() != before ? 0.0 : nl_.max_displacement(particles_.position);
+  if (particles_.size() != before || nl_.needs_rebuild(particles_.size(), moved_, zs, margin)) rebuild_lists(zs);
   evaluate_at(StateRef{particles_.position, particles_.velocity, particles_.angular_velocity}, t_, dt_, true);
 }
 
@@ -75,7 +83,7 @@ StepResult Simulation::advance(double t_limit) {
   };
   // Wall motion eats into the same allowance as particle motion.
   const double wall_travel = scene_.substrate.velocity_at(t_).norm() * dt_;
-  const double allowance = nl_.travel_allowance(particles_.position) - wall_travel;
+  const double allowance = nl_.travel_allowance(moved_) - wall_travel;
   StepResult r;
   try {
     r = integrator_.step(particles_, t_, dt_, t_limit - t_, std::max(allowance, 0.0), eval, buf_);

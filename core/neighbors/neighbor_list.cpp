@@ -1,5 +1,7 @@
 #include "neighbors/neighbor_list.h"
 
+#include "common/parallel.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -129,21 +131,18 @@ void NeighborList::build(const std::vector<Vec3>& x, const std::vector<double>& 
   for (std::size_t k = 0; k < col_.size(); ++k) t_pair_[fill[col_[k]]++] = static_cast<int>(k);
 }
 
-bool NeighborList::needs_rebuild(const std::vector<Vec3>& x, double surface_z, double margin) const {
-  if (x.size() != x_build_.size()) return true;
-  const double half = 0.5 * skin_ - margin;
-  if (half <= 0.0) return true;
-  if (std::abs(surface_z - surface_build_) > half) return true;
-  const double limit = half * half;
-  for (std::size_t i = 0; i < x.size(); ++i)
-    if ((x[i] - x_build_[i]).squaredNorm() > limit) return true;
-  return false;
+double NeighborList::max_displacement(const std::vector<Vec3>& x) const {
+  const long n = static_cast<long>(std::min(x.size(), x_build_.size()));
+  double worst = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : worst) if (n >= parallel_threshold())
+  for (long i = 0; i < n; ++i) worst = std::max(worst, (x[i] - x_build_[i]).squaredNorm());
+  return std::sqrt(worst);
 }
 
-double NeighborList::travel_allowance(const std::vector<Vec3>& x) const {
-  double worst = 0.0;
-  for (std::size_t i = 0; i < x.size() && i < x_build_.size(); ++i) worst = std::max(worst, (x[i] - x_build_[i]).squaredNorm());
-  return 0.5 * skin_ - std::sqrt(worst);
+bool NeighborList::needs_rebuild(std::size_t n_particles, double moved, double surface_z, double margin) const {
+  if (n_particles != x_build_.size()) return true;
+  const double half = 0.5 * skin_ - margin;
+  return half <= 0.0 || std::abs(surface_z - surface_build_) > half || moved > half;
 }
 
 }  // namespace depostress

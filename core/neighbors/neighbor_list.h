@@ -17,13 +17,18 @@ class NeighborList {
   // when a longer-ranged pair law (near field) is on (pass 0 otherwise).
   void build(const std::vector<Vec3>& x, const std::vector<double>& radius, double skin, double extra_cutoff,
              double surface_z);
-  // `margin` [m]: how far a particle may still move before the next check (about 1.5 |v|max dt), so
-  // the lists stay valid through every iterate of the coming step.
-  bool needs_rebuild(const std::vector<Vec3>& x, double surface_z, double margin) const;
+  // Largest displacement of any particle since the build [m] (a max is exact, so any thread
+  // split gives the same value).
+  double max_displacement(const std::vector<Vec3>& x) const;
+
+  // True when the lists may miss a contact within the coming step: `moved` = max_displacement,
+  // `margin` [m] = how far a particle may still move before the next check (about
+  // 1.5 |v|max dt), so the lists stay valid through every iterate of the coming step.
+  bool needs_rebuild(std::size_t n_particles, double moved, double surface_z, double margin) const;
 
   // How far every particle may still move before the lists can miss a contact: skin/2 minus
   // the largest displacement since the build.
-  double travel_allowance(const std::vector<Vec3>& x) const;
+  double travel_allowance(double moved) const { return 0.5 * skin_ - moved; }
 
   std::size_t n_pairs() const { return col_.size(); }
   std::size_t n_particles() const { return row_start_.empty() ? 0 : row_start_.size() - 1; }
