@@ -18,11 +18,7 @@ void NeighborList::build(const std::vector<Vec3>& x, const std::vector<double>& 
   row_of_.clear();
   wall_.clear();
   touch2_.clear();
-  if (n == 0) {
-    t_start_.assign(1, 0);
-    t_pair_.clear();
-    return;
-  }
+  if (n == 0) return;
 
   double r_max = 0.0;
   Vec3 lo = x[0], hi = x[0];
@@ -123,12 +119,6 @@ void NeighborList::build(const std::vector<Vec3>& x, const std::vector<double>& 
       const double rsum = radius[i] + radius[col_[k]];
       touch2_[k] = rsum * rsum;
     }
-  t_start_.assign(n + 1, 0);
-  for (int j : col_) ++t_start_[j + 1];
-  for (std::size_t i = 0; i < n; ++i) t_start_[i + 1] += t_start_[i];
-  t_pair_.resize(col_.size());
-  std::vector<int> fill(t_start_.begin(), t_start_.end() - 1);
-  for (std::size_t k = 0; k < col_.size(); ++k) t_pair_[fill[col_[k]]++] = static_cast<int>(k);
 }
 
 double NeighborList::max_displacement(const std::vector<Vec3>& x) const {

@@ -1,5 +1,5 @@
-// Linked-cell neighbour lists with a Verlet skin. Half pair list in CSR form (j > i per row) plus
-// its transpose, so force loops can gather per particle deterministically without atomics;
+// Linked-cell neighbour lists with a Verlet skin. Half pair list in CSR form (j > i per row, rows
+// sorted by partner) with the row of each candidate, for flat loops over the candidates;
 // a wall candidate list holds the particles that can touch the substrate before the next rebuild.
 // Rebuild rule: any particle moved more than skin/2 since the build, or the surface did.
 #pragma once
@@ -37,17 +37,11 @@ class NeighborList {
   int row_begin(std::size_t i) const { return row_start_[i]; }
   int row_end(std::size_t i) const { return row_start_[i + 1]; }
   int col(int k) const { return col_[k]; }
-  // Column i: pair indices k (in rows of lower particles) where i is the partner.
-  int tcol_begin(std::size_t i) const { return t_start_[i]; }
-  int tcol_end(std::size_t i) const { return t_start_[i + 1]; }
-  int tpair(int m) const { return t_pair_[m]; }
   int row_of_pair(int k) const { return row_of_[k]; }
   // The flat arrays (row of each candidate, partner of each candidate) for the contact loops.
   const int* rows() const { return row_of_.data(); }
   const int* cols() const { return col_.data(); }
   const int* row_starts() const { return row_start_.data(); }  // [n + 1]
-  const int* tcol_starts() const { return t_start_.data(); }   // [n + 1]
-  const int* tpairs() const { return t_pair_.data(); }
   // (R_i + R_j)^2 of each candidate: the touching test (5) reads one array, not two radii.
   const double* touch_distance_sq() const { return touch2_.data(); }
 
@@ -56,7 +50,6 @@ class NeighborList {
  private:
   std::vector<int> row_start_, col_, row_of_;
   std::vector<double> touch2_;
-  std::vector<int> t_start_, t_pair_;
   std::vector<int> wall_;
   std::vector<Vec3> x_build_;
   double surface_build_ = 0.0;
