@@ -37,11 +37,9 @@ class NeighborList {
   int row_begin(std::size_t i) const { return row_start_[i]; }
   int row_end(std::size_t i) const { return row_start_[i + 1]; }
   int col(int k) const { return col_[k]; }
-  int row_of_pair(int k) const { return row_of_[k]; }
   // The flat arrays (row of each candidate, partner of each candidate) for the contact loops.
   const int* rows() const { return row_of_.data(); }
   const int* cols() const { return col_.data(); }
-  const int* row_starts() const { return row_start_.data(); }  // [n + 1]
   // (R_i + R_j)^2 of each candidate: the touching test (5) reads one array, not two radii.
   const double* touch_distance_sq() const { return touch2_.data(); }
 
