@@ -1,5 +1,7 @@
 #include "dynamics/contact_loops.h"
 
+#include <type_traits>
+
 namespace depostress::contact_loops {
 
 DEPOSTRESS_SIMD_CLONES void pair_touching(const double* __restrict x, const int* __restrict row,
@@ -10,20 +12,19 @@ DEPOSTRESS_SIMD_CLONES void pair_touching(const double* __restrict x, const int*
     touching[k] = (load3(x, col[k]) - load3(x, row[k])).squaredNorm() < touch2[k] ? 1 : 0;
 }
 
-int compact_touching(const std::int32_t* __restrict touching, std::int32_t* __restrict was_touching, int k_begin,
-                     int k_end, bool every, int* __restrict list, BondFlag* __restrict bonded) {
+int compact_touching(const std::int32_t* __restrict touching, int k_begin, int k_end, bool every,
+                     int* __restrict list, BondFlag* __restrict bonded) {
   int n = 0;
   if (every) {
     for (int k = k_begin; k < k_end; ++k) list[n++] = k;
     return n;
   }
   for (int k = k_begin; k < k_end; ++k) {
-    const std::int32_t now = touching[k];
-    if (bonded && was_touching[k] > now) bonded[k] = 0;  // separated since the last evaluation (rare)
-    was_touching[k] = now;
     list[n] = k;  // branch-free append: write always, advance on a hit
-    n += now;
+    n += touching[k];
   }
+  if (bonded)  // a candidate that does not touch holds no bond
+    for (int k = k_begin; k < k_end; ++k) bonded[k] *= touching[k];
   return n;
 }
 
@@ -75,14 +76,13 @@ void add_pair_loads_impl(const int* __restrict row, const int* __restrict col, c
 void add_pair_loads(const int* row, const int* col, const int* list, const ListChunk* chunks, int n_chunks,
                     const double* force_c, const double* moment_c, const double* radius, int p_begin, int p_end,
                     int n_particles, double* force, double* moment) {
-  const bool all = p_begin == 0 && p_end == n_particles;
-  if (moment) {
-    if (all) add_pair_loads_impl<false, true>(row, col, list, chunks, n_chunks, force_c, moment_c, radius, p_begin, p_end, force, moment);
-    else add_pair_loads_impl<true, true>(row, col, list, chunks, n_chunks, force_c, moment_c, radius, p_begin, p_end, force, moment);
-  } else {
-    if (all) add_pair_loads_impl<false, false>(row, col, list, chunks, n_chunks, force_c, moment_c, radius, p_begin, p_end, force, moment);
-    else add_pair_loads_impl<true, false>(row, col, list, chunks, n_chunks, force_c, moment_c, radius, p_begin, p_end, force, moment);
-  }
+  auto run = [&](auto ranged, auto with_moment) {
+    add_pair_loads_impl<decltype(ranged)::value, decltype(with_moment)::value>(
+        row, col, list, chunks, n_chunks, force_c, moment_c, radius, p_begin, p_end, force, moment);
+  };
+  const bool ranged = !(p_begin == 0 && p_end == n_particles);
+  if (moment) ranged ? run(std::true_type{}, std::true_type{}) : run(std::false_type{}, std::true_type{});
+  else ranged ? run(std::true_type{}, std::false_type{}) : run(std::false_type{}, std::false_type{});
 }
 
 }  // namespace depostress::contact_loops

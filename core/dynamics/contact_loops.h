@@ -55,11 +55,9 @@ void pair_touching(const double* x, const int* row, const int* col, const double
                    std::int32_t* touching);
 
 // Pass 2: appends to list[0..) every k in [k_begin, k_end) with touching[k] (or every k when
-// `every`), returns how many. Where was_touching[k] && !touching[k] the candidate's bond state
-// (bonded, if not null) is zeroed, so it is zero for every candidate not listed; was_touching
-// becomes touching.
-int compact_touching(const std::int32_t* touching, std::int32_t* was_touching, int k_begin, int k_end, bool every,
-                     int* list, BondFlag* bonded);
+// `every`), returns how many; the bond state (bonded, if not null) of each candidate that does
+// not touch is zeroed, so it is zero for every candidate not listed.
+int compact_touching(const std::int32_t* touching, int k_begin, int k_end, bool every, int* list, BondFlag* bonded);
 
 // After pass 3: bond state of list entry c to candidate list[c].
 void scatter_bonds(const int* list, int c_begin, int c_end, const BondFlag* bonded_c, BondFlag* bonded);

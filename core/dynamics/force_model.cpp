@@ -129,8 +129,8 @@ void ForceModel::evaluate(const ParticleSet& p, const StateRef& s, const Neighbo
             contact_loops::pair_touching(view.x, nl.rows(), nl.cols(), nl.touch_distance_sq(), begin, end,
                                          out.pair_touching.data());
           int* list = out.pair_list.data() + begin;
-          const int listed = contact_loops::compact_touching(out.pair_touching.data(), out.pair_was_touching.data(),
-                                                             begin, end, every, list, pair_bonded_next);
+          const int listed =
+              contact_loops::compact_touching(out.pair_touching.data(), begin, end, every, list, pair_bonded_next);
           out.list_chunks[chunk] = {begin, listed};
           BondFlag* bonded_c = out.list_bonded.data() + begin;
           const int touching = contact_loops::pair_contacts(
@@ -205,9 +205,8 @@ void ForceModel::resize_after_rebuild(const NeighborList& old_nl, const Neighbor
   }
   buf.pair_bonded = std::move(bonded);
   // The contact passes keep the bond state of every candidate not touching at zero (see
-  // compact_touching): start from zero.
+  // compact_touching).
   buf.pair_bonded_next.assign(n_pairs, 0);
-  buf.pair_was_touching.assign(n_pairs, 0);
   buf.pair_touching.resize(n_pairs);
   buf.pair_list.resize(n_pairs);
   buf.list_force.resize(n_pairs);

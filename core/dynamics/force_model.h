@@ -46,7 +46,7 @@ struct ForceBuffers {
   // evaluation, and the list of touching candidates
   std::vector<BondFlag> pair_bonded;       // persistent bond state (see contact/bonding.h)
   std::vector<BondFlag> pair_bonded_next;  // the state the last evaluation would accept
-  std::vector<std::int32_t> pair_was_touching, pair_touching;
+  std::vector<std::int32_t> pair_touching;
   std::vector<int> pair_list;  // chunk c lists its candidates at [first, first + count)
   std::vector<std::pair<int, int>> list_chunks;  // (first, count) per chunk of the last evaluation
   // per list entry: force on the row particle i, and n_ij x F_tangential (the moment on either
