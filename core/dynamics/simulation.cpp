@@ -44,7 +44,7 @@ void Simulation::rebuild_lists(double surface_z) {
   nl_.build(particles_.position, particles_.radius, scene_.neighbors.skin, model_.pair_cutoff(), surface_z);
   model_.resize_after_rebuild(nl_scratch_, nl_, particles_.size(), buf_);
   ++builds_;
-  moved_ = 0.0;
+  drift_ = {};
 }
 
 void Simulation::refresh() {
@@ -70,8 +70,8 @@ void Simulation::after_accept() {
   const double margin = std::max(1.5 * v_max * reach + scene_.simulation.gravity.norm() * reach * reach,
                                  0.1 * scene_.neighbors.skin);
   // One scan of the displacements serves this check and the next step's travel allowance.
-  moved_ = particles_.size() != before ? 0.0 : nl_.max_displacement(particles_.position);
-  if (particles_.size() != before || nl_.needs_rebuild(particles_.size(), moved_, zs, margin)) rebuild_lists(zs);
+  drift_ = particles_.size() != before ? NeighborList::Drift{} : nl_.drift(particles_.position);
+  if (particles_.size() != before || nl_.needs_rebuild(particles_.size(), drift_, zs, margin)) rebuild_lists(zs);
   evaluate_at(StateRef{particles_.position, particles_.velocity, particles_.angular_velocity}, t_, dt_, true);
 }
 
@@ -83,7 +83,7 @@ StepResult Simulation::advance(double t_limit) {
   };
   // Wall motion eats into the same allowance as particle motion.
   const double wall_travel = scene_.substrate.velocity_at(t_).norm() * dt_;
-  const double allowance = nl_.travel_allowance(moved_) - wall_travel;
+  const double allowance = nl_.travel_allowance(drift_, scene_.substrate.surface_at(t_), wall_travel);
   StepResult r;
   try {
     r = integrator_.step(particles_, t_, dt_, t_limit - t_, std::max(allowance, 0.0), eval, buf_);

@@ -78,7 +78,7 @@ class Simulation {
   double t_ = 0.0;
   double dt_ = 0.0;
   std::int64_t evaluations_ = 0, steps_ = 0, restarts_ = 0, builds_ = 0;
-  double moved_ = 0.0;  // [m] largest displacement since the last build, at the accepted state
+  NeighborList::Drift drift_;  // since the last build, at the accepted state
 };
 
 }  // namespace depostress

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace depostress {
 
@@ -67,6 +68,7 @@ void NeighborList::build(const std::vector<Vec3>& x, const std::vector<double>& 
 
   // col_ is written through a pointer and grown geometrically: no per-cell resize.
   std::size_t count = 0;
+  wall_gap_.resize(n);
   if (col_.size() < 8 * n) col_.resize(8 * n);
   for (std::size_t i = 0; i < n; ++i) {
     const int cx = cell_coord(x[i], 0, nx), cy = cell_coord(x[i], 1, ny), cz = cell_coord(x[i], 2, nz);
@@ -107,7 +109,9 @@ void NeighborList::build(const std::vector<Vec3>& x, const std::vector<double>& 
     }
     count += static_cast<std::size_t>(hits);
     row_start_[i + 1] = static_cast<int>(count);
-    if (x[i].z() - radius[i] - surface_z < skin) wall_.push_back(self);
+    const double gap = x[i].z() - radius[i] - surface_z;
+    if (gap < skin) wall_.push_back(self);
+    wall_gap_[i] = gap < skin ? std::numeric_limits<double>::max() : gap;
   }
   col_.resize(count);
 
@@ -121,18 +125,33 @@ void NeighborList::build(const std::vector<Vec3>& x, const std::vector<double>& 
     }
 }
 
-double NeighborList::max_displacement(const std::vector<Vec3>& x) const {
+NeighborList::Drift NeighborList::drift(const std::vector<Vec3>& x) const {
   const long n = static_cast<long>(std::min(x.size(), x_build_.size()));
-  double worst = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : worst) if (n >= parallel_threshold())
-  for (long i = 0; i < n; ++i) worst = std::max(worst, (x[i] - x_build_[i]).squaredNorm());
-  return std::sqrt(worst);
+  constexpr double kBig = std::numeric_limits<double>::max();
+  double lo_x = kBig, lo_y = kBig, lo_z = kBig, hi_x = -kBig, hi_y = -kBig, hi_z = -kBig, max_sq = 0.0;
+  double clearance = kBig;
+#pragma omp parallel for schedule(static) if (n >= parallel_threshold()) \
+    reduction(min : lo_x, lo_y, lo_z, clearance) reduction(max : hi_x, hi_y, hi_z, max_sq)
+  for (long i = 0; i < n; ++i) {
+    const Vec3 d = x[i] - x_build_[i];
+    lo_x = std::min(lo_x, d.x()), lo_y = std::min(lo_y, d.y()), lo_z = std::min(lo_z, d.z());
+    hi_x = std::max(hi_x, d.x()), hi_y = std::max(hi_y, d.y()), hi_z = std::max(hi_z, d.z());
+    max_sq = std::max(max_sq, d.squaredNorm());
+    clearance = std::min(clearance, wall_gap_[i] + d.z());  // wall candidates: stays huge
+  }
+  if (n == 0) return {};
+  const double box = std::sqrt((hi_x - lo_x) * (hi_x - lo_x) + (hi_y - lo_y) * (hi_y - lo_y) + (hi_z - lo_z) * (hi_z - lo_z));
+  return {std::min(box, 2.0 * std::sqrt(max_sq)),
+          clearance >= 0.5 * kBig ? std::numeric_limits<double>::infinity() : clearance};
 }
 
-bool NeighborList::needs_rebuild(std::size_t n_particles, double moved, double surface_z, double margin) const {
+bool NeighborList::needs_rebuild(std::size_t n_particles, const Drift& d, double surface_z, double margin) const {
   if (n_particles != x_build_.size()) return true;
-  const double half = 0.5 * skin_ - margin;
-  return half <= 0.0 || std::abs(surface_z - surface_build_) > half || moved > half;
+  return d.spread + 2.0 * margin >= skin_ || d.wall_clearance - std::abs(surface_z - surface_build_) <= 2.0 * margin;
+}
+
+double NeighborList::travel_allowance(const Drift& d, double surface_z, double wall_travel) const {
+  return std::min(0.5 * (skin_ - d.spread), d.wall_clearance - std::abs(surface_z - surface_build_) - wall_travel);
 }
 
 }  // namespace depostress

@@ -1,12 +1,14 @@
 // Linked-cell neighbour lists with a Verlet skin. Half pair list in CSR form (j > i per row, rows
 // sorted by partner) with the row of each candidate, for flat loops over the candidates;
 // a wall candidate list holds the particles that can touch the substrate before the next rebuild.
-// Rebuild rule: any particle moved more than skin/2 since the build, or the surface did.
+// Rebuild rule: see Drift (relative displacements beyond the skin, or a particle or the surface
+// coming a skin closer to the other).
 #pragma once
 
 #include "common/types.h"
 
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace depostress {
@@ -17,18 +19,29 @@ class NeighborList {
   // when a longer-ranged pair law (near field) is on (pass 0 otherwise).
   void build(const std::vector<Vec3>& x, const std::vector<double>& radius, double skin, double extra_cutoff,
              double surface_z);
-  // Largest displacement of any particle since the build [m] (a max is exact, so any thread
-  // split gives the same value).
-  double max_displacement(const std::vector<Vec3>& x) const;
+  // How the particles moved since the build, as far as the lists care. A pair not listed was at
+  // least `skin` beyond touching, so it can only touch after the two moved by more than `skin`
+  // relative to each other: `spread` bounds |dx_i - dx_j| over all pairs (the smaller of the
+  // displacements' bounding-box diagonal and twice the largest displacement). A stream falling
+  // as one body has a small spread however far it fell, so it does not force rebuilds the way
+  // the classic max |dx| > skin/2 rule does. `wall_clearance` is the smallest gap to the
+  // substrate (as it was at the build) of the particles not in the wall list: the list misses
+  // none while that gap stays open, however far the particles high above the substrate fell.
+  struct Drift {
+    double spread = 0.0;                                              // [m]
+    double wall_clearance = std::numeric_limits<double>::infinity();  // [m]
+  };
+  // Min/max reductions only: exact, so any thread split gives the same value.
+  Drift drift(const std::vector<Vec3>& x) const;
 
-  // True when the lists may miss a contact within the coming step: `moved` = max_displacement,
-  // `margin` [m] = how far a particle may still move before the next check (about
-  // 1.5 |v|max dt), so the lists stay valid through every iterate of the coming step.
-  bool needs_rebuild(std::size_t n_particles, double moved, double surface_z, double margin) const;
+  // True when the lists may miss a contact within the coming step: `margin` [m] = how far a
+  // particle (or the substrate) may still move before the next check (about 1.5 |v|max dt), so
+  // the lists stay valid through every iterate of the coming step.
+  bool needs_rebuild(std::size_t n_particles, const Drift& d, double surface_z, double margin) const;
 
-  // How far every particle may still move before the lists can miss a contact: skin/2 minus
-  // the largest displacement since the build.
-  double travel_allowance(double moved) const { return 0.5 * skin_ - moved; }
+  // How far every particle may still move from here before the lists can miss a contact, when
+  // the substrate moves `wall_travel` [m] meanwhile.
+  double travel_allowance(const Drift& d, double surface_z, double wall_travel) const;
 
   std::size_t n_pairs() const { return col_.size(); }
   std::size_t n_particles() const { return row_start_.empty() ? 0 : row_start_.size() - 1; }
@@ -48,6 +61,7 @@ class NeighborList {
  private:
   std::vector<int> row_start_, col_, row_of_;
   std::vector<double> touch2_;
+  std::vector<double> wall_gap_;  // per particle at the build: gap to the substrate, or the largest double for wall candidates
   std::vector<int> wall_;
   std::vector<Vec3> x_build_;
   double surface_build_ = 0.0;

@@ -332,7 +332,6 @@ TEST(DemForces, ListedPairPassesMatchAPlainLoopOverEveryPair) {
       "[[sources]]\ncount = 300\ncylinder_radius = 0.3\nz_min = 0.1\nz_max = 1.5\n[contact.bonding]\nenabled = true\n",
       "reference.toml");
   ds::Simulation sim(scene, 5);
-  run_until(sim, 0.7);  // the stream has landed: a pile with many contacts, some bonded
   const ds::ParticleSet& p = sim.particles();
   const ds::ForceBuffers& buf = sim.forces();
   const ds::NeighborList& nl = sim.neighbors();
@@ -348,45 +347,56 @@ TEST(DemForces, ListedPairPassesMatchAPlainLoopOverEveryPair) {
     return false;
   };
 
-  std::vector<ds::Vec3> force(n), moment(n, ds::Vec3::Zero());
-  for (int i = 0; i < n; ++i)
-    force[i] = p.mass[i] * scene.simulation.gravity + (scene.damping.c_e * 6.0 * M_PI * p.radius[i]) * -p.velocity[i];
-  for (std::size_t m = 0; m < nl.wall_candidates().size(); ++m) {
-    force[nl.wall_candidates()[m]] += buf.wall_force[m];
-    moment[nl.wall_candidates()[m]] += buf.wall_moment[m];
-  }
-  int touching = 0, bonds = 0;
-  for (int i = 0; i < n; ++i)
-    for (int j = i + 1; j < n; ++j) {
-      const ds::Vec3 dx = p.position[j] - p.position[i];
-      const double d = dx.norm(), ri = p.radius[i], rj = p.radius[j];
-      if (d >= ri + rj) continue;
-      ++touching;
-      const ds::Vec3 nij = dx / d;
-      const double overlap = ri + rj - d;
-      const ds::NormalContact nc = normal.pair(ri, rj, d, overlap, ds::pair_stiffness(p.stiffness[i], p.stiffness[j]));
-      ds::Vec3 f = -nc.force * nij + damping(ds::Vec3(p.velocity[j] - p.velocity[i]), nij, nc.area);
-      const ds::Vec3 vci = p.velocity[i] + p.angular_velocity[i].cross(ri * nij);
-      const ds::Vec3 vcj = p.velocity[j] - p.angular_velocity[j].cross(rj * nij);
-      const ds::Vec3 vt = ds::tangential_part(ds::Vec3(vcj - vci), nij);
-      ds::Vec3 ft = friction(vt, nc.area, sim.dt(), nc.force);
-      const double strain = overlap / (ri + rj);
-      if (bonded_in(i, j) || bond.activates(strain)) {
-        ++bonds;
-        f += bond.normal(strain, nc.area) * nij;
-        ft += bond.rotational(vt, nc.area, sim.dt());
-      }
-      f += ft;
-      force[i] += f, force[j] -= f;
-      moment[i] += ri * nij.cross(ft), moment[j] += rj * nij.cross(ft);
+  // At the current state: how many pairs touch and how many of them are bonded.
+  auto check = [&] {
+    std::vector<ds::Vec3> force(n), moment(n, ds::Vec3::Zero());
+    for (int i = 0; i < n; ++i)
+      force[i] = p.mass[i] * scene.simulation.gravity + (scene.damping.c_e * 6.0 * M_PI * p.radius[i]) * -p.velocity[i];
+    for (std::size_t m = 0; m < nl.wall_candidates().size(); ++m) {
+      force[nl.wall_candidates()[m]] += buf.wall_force[m];
+      moment[nl.wall_candidates()[m]] += buf.wall_moment[m];
     }
-  ASSERT_GT(touching, 200);
-  ASSERT_GT(bonds, 0);
-  EXPECT_EQ(buf.n_pair_contacts, touching);
-  double f_scale = 0.0, m_scale = 0.0;
-  for (int i = 0; i < n; ++i) f_scale = std::max(f_scale, force[i].norm()), m_scale = std::max(m_scale, moment[i].norm());
-  for (int i = 0; i < n; ++i) {
-    EXPECT_LT((buf.force[i] - force[i]).norm(), 1e-12 * f_scale) << "particle " << i;
-    EXPECT_LT((buf.moment[i] - moment[i]).norm(), 1e-12 * m_scale) << "particle " << i;
+    int touching = 0, bonds = 0;
+    for (int i = 0; i < n; ++i)
+      for (int j = i + 1; j < n; ++j) {
+        const ds::Vec3 dx = p.position[j] - p.position[i];
+        const double d = dx.norm(), ri = p.radius[i], rj = p.radius[j];
+        if (d >= ri + rj) continue;
+        ++touching;
+        const ds::Vec3 nij = dx / d;
+        const double overlap = ri + rj - d;
+        const ds::NormalContact nc = normal.pair(ri, rj, d, overlap, ds::pair_stiffness(p.stiffness[i], p.stiffness[j]));
+        ds::Vec3 f = -nc.force * nij + damping(ds::Vec3(p.velocity[j] - p.velocity[i]), nij, nc.area);
+        const ds::Vec3 vci = p.velocity[i] + p.angular_velocity[i].cross(ri * nij);
+        const ds::Vec3 vcj = p.velocity[j] - p.angular_velocity[j].cross(rj * nij);
+        const ds::Vec3 vt = ds::tangential_part(ds::Vec3(vcj - vci), nij);
+        ds::Vec3 ft = friction(vt, nc.area, sim.dt(), nc.force);
+        const double strain = overlap / (ri + rj);
+        if (bonded_in(i, j) || bond.activates(strain)) {
+          ++bonds;
+          f += bond.normal(strain, nc.area) * nij;
+          ft += bond.rotational(vt, nc.area, sim.dt());
+        }
+        f += ft;
+        force[i] += f, force[j] -= f;
+        moment[i] += ri * nij.cross(ft), moment[j] += rj * nij.cross(ft);
+      }
+    EXPECT_EQ(buf.n_pair_contacts, touching);
+    double f_scale = 0.0, m_scale = 0.0;
+    for (int i = 0; i < n; ++i) f_scale = std::max(f_scale, force[i].norm()), m_scale = std::max(m_scale, moment[i].norm());
+    for (int i = 0; i < n; ++i) {
+      EXPECT_LT((buf.force[i] - force[i]).norm(), 1e-12 * f_scale) << "particle " << i;
+      EXPECT_LT((buf.moment[i] - moment[i]).norm(), 1e-12 * m_scale) << "particle " << i;
+    }
+    return std::pair{touching, bonds};
+  };
+  // While the stream lands (the lists are rebuilt and kept between), and at the pile.
+  for (const double t : {0.3, 0.4, 0.5, 0.6}) {
+    run_until(sim, t);
+    check();
   }
+  run_until(sim, 0.7);
+  const auto [touching, bonds] = check();
+  EXPECT_GT(touching, 200);
+  EXPECT_GT(bonds, 0);
 }
