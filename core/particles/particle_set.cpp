@@ -1,5 +1,8 @@
 #include "particles/particle_set.h"
 
+#include "common/lane_vec3.h"
+#include "common/simd_clones.h"
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -33,13 +36,25 @@ std::size_t ParticleSet::add(const Vec3& x, const Vec3& v, const ParticlePropert
   return position.size() - 1;
 }
 
-double ParticleSet::kinetic_energy() const {
-  double e = 0.0;
-  for (std::size_t i = 0; i < size(); ++i) {
-    e += 0.5 * mass[i] * velocity[i].squaredNorm();
-    e += 0.5 * angular_velocity[i].squaredNorm() / inv_inertia[i];
-  }
-  return e;
+// Eight interleaved partial sums in a fixed order (as fixed_order_sum): vectorizes, and the
+// value does not depend on the ISA clone.
+DEPOSTRESS_SIMD_CLONES double ParticleSet::kinetic_energy() const {
+  const double* __restrict v = raw(velocity);
+  const double* __restrict w = raw(angular_velocity);
+  const double* __restrict m = mass.data();
+  const double* __restrict inv_j = inv_inertia.data();
+  auto energy = [&](long i) {
+    const long c = 3 * i;
+    return 0.5 * (m[i] * (v[c] * v[c] + v[c + 1] * v[c + 1] + v[c + 2] * v[c + 2]) +
+                  (w[c] * w[c] + w[c + 1] * w[c + 1] + w[c + 2] * w[c + 2]) / inv_j[i]);
+  };
+  const long n = static_cast<long>(size());
+  double acc[8] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  long i = 0;
+  for (; i + 8 <= n; i += 8)
+    for (int l = 0; l < 8; ++l) acc[l] += energy(i + l);
+  for (int l = 0; i < n; ++i, ++l) acc[l] += energy(i);
+  return ((acc[0] + acc[4]) + (acc[2] + acc[6])) + ((acc[1] + acc[5]) + (acc[3] + acc[7]));
 }
 
 namespace {
