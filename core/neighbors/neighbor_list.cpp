@@ -66,54 +66,82 @@ void NeighborList::build(const std::vector<Vec3>& x, const std::vector<double>& 
     }
   }
 
-  // col_ is written through a pointer and grown geometrically: no per-cell resize.
-  std::size_t count = 0;
-  wall_gap_.resize(n);
-  if (col_.size() < 8 * n) col_.resize(8 * n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const int cx = cell_coord(x[i], 0, nx), cy = cell_coord(x[i], 1, ny), cz = cell_coord(x[i], 2, nz);
-    // The three cells along x are adjacent in memory: one contiguous range per (y, z) row.
-    int first[9], last[9], rows = 0;
-    std::size_t reach_max = 0;
-    for (int z = std::max(cz - 1, 0); z <= std::min(cz + 1, nz - 1); ++z)
-      for (int y = std::max(cy - 1, 0); y <= std::min(cy + 1, ny - 1); ++y, ++rows) {
+  // Half-shell stencil: each particle is tested against the particles after it in its own cell
+  // and against the 13 neighbour cells that come after its cell in memory, so every pair is
+  // tested once. The hits go to (lo, hi) buffers (branch-free append: write always, advance on
+  // a hit; the distance test is a coin flip, so branches here mispredict constantly), then into
+  // rows by a counting sort.
+  std::size_t found = 0;
+  if (pair_lo_.size() < 8 * n) pair_lo_.resize(8 * n), pair_hi_.resize(8 * n);
+  for (int z = 0; z < nz; ++z)
+    for (int y = 0; y < ny; ++y)
+      for (int cx = 0; cx < nx; ++cx) {
         const int row = (z * ny + y) * nx;
-        first[rows] = cell_start_[row + std::max(cx - 1, 0)];
-        last[rows] = cell_start_[row + std::min(cx + 1, nx - 1) + 1];
-        reach_max += static_cast<std::size_t>(last[rows] - first[rows]);
+        const int c = row + cx;
+        if (cell_start_[c] == cell_start_[c + 1]) continue;
+        // Forward ranges (contiguous along x): the rest of this cell and the next one along x
+        // (filled in per particle below), the row y + 1 and the three rows of z + 1.
+        int first[5], last[5], ranges = 1;
+        std::size_t span = static_cast<std::size_t>(cell_start_[row + std::min(cx + 1, nx - 1) + 1] - cell_start_[c]);
+        auto add_row = [&](int zz, int yy) {
+          const int r = (zz * ny + yy) * nx;
+          first[ranges] = cell_start_[r + std::max(cx - 1, 0)];
+          last[ranges] = cell_start_[r + std::min(cx + 1, nx - 1) + 1];
+          span += static_cast<std::size_t>(last[ranges] - first[ranges]);
+          ++ranges;
+        };
+        if (y + 1 < ny) add_row(z, y + 1);
+        if (z + 1 < nz)
+          for (int yy = std::max(y - 1, 0); yy <= std::min(y + 1, ny - 1); ++yy) add_row(z + 1, yy);
+        last[0] = cell_start_[row + std::min(cx + 1, nx - 1) + 1];
+        const std::size_t in_cell = static_cast<std::size_t>(cell_start_[c + 1] - cell_start_[c]);
+        if (found + in_cell * span > pair_lo_.size())
+          pair_lo_.resize(2 * (found + in_cell * span)), pair_hi_.resize(2 * (found + in_cell * span));
+        int* const lo_out = pair_lo_.data();
+        int* const hi_out = pair_hi_.data();
+        for (int ma = cell_start_[c]; ma < cell_start_[c + 1]; ++ma) {
+          const int i = cell_items_[ma];
+          const Vec3 xi = cell_pos_[ma];
+          const double ri = cell_rad_[ma];
+          first[0] = ma + 1;
+          for (int r = 0; r < ranges; ++r)
+            for (int m = first[r]; m < last[r]; ++m) {
+              const int j = cell_items_[m];
+              const double reach = std::max(ri + cell_rad_[m], extra_cutoff) + skin;
+              const Vec3& xm = cell_pos_[m];
+              const double dx = xm.x() - xi.x(), dy = xm.y() - xi.y(), dz = xm.z() - xi.z();
+              lo_out[found] = std::min(i, j);
+              hi_out[found] = std::max(i, j);
+              found += dx * dx + dy * dy + dz * dz < reach * reach;
+            }
+        }
       }
-    if (count + reach_max > col_.size()) col_.resize(2 * (count + reach_max));
-    int* const row_out = col_.data() + count;
-    int hits = 0;
-    const Vec3 xi = x[i];
-    const double ri = radius[i];
-    const int self = static_cast<int>(i);
-    for (int r = 0; r < rows; ++r)
-      // Branch-free append (write always, advance on a hit): half the tests fail j > i and
-      // the distance test is a coin flip, so branches here mispredict constantly.
-      for (int m = first[r]; m < last[r]; ++m) {
-        const int j = cell_items_[m];
-        const double reach = std::max(ri + cell_rad_[m], extra_cutoff) + skin;
-        const Vec3& xm = cell_pos_[m];
-        const double dx = xm.x() - xi.x(), dy = xm.y() - xi.y(), dz = xm.z() - xi.z();
-        row_out[hits] = j;
-        hits += (j > self) & (dx * dx + dy * dy + dz * dz < reach * reach);
-      }
-    // Sorted partners: a layout independent of the cell traversal, and friendlier to the cache.
-    // Rows hold a few entries: insertion sort.
+
+  // Rows by a counting sort on the lower index; partners sorted within each row (a layout
+  // independent of the cell traversal; rows hold a few entries: insertion sort).
+  for (std::size_t e = 0; e < found; ++e) ++row_start_[pair_lo_[e] + 1];
+  for (std::size_t i = 0; i < n; ++i) row_start_[i + 1] += row_start_[i];
+  col_.resize(found);
+  {
+    std::vector<int> fill(row_start_.begin(), row_start_.end() - 1);
+    for (std::size_t e = 0; e < found; ++e) col_[fill[pair_lo_[e]]++] = pair_hi_[e];
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    int* const row_out = col_.data() + row_start_[i];
+    const int hits = row_start_[i + 1] - row_start_[i];
     for (int a = 1; a < hits; ++a) {
       const int v = row_out[a];
       int b = a;
       for (; b > 0 && row_out[b - 1] > v; --b) row_out[b] = row_out[b - 1];
       row_out[b] = v;
     }
-    count += static_cast<std::size_t>(hits);
-    row_start_[i + 1] = static_cast<int>(count);
+  }
+  wall_gap_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
     const double gap = x[i].z() - radius[i] - surface_z;
-    if (gap < skin) wall_.push_back(self);
+    if (gap < skin) wall_.push_back(static_cast<int>(i));
     wall_gap_[i] = gap < skin ? std::numeric_limits<double>::max() : gap;
   }
-  col_.resize(count);
 
   row_of_.resize(col_.size());
   touch2_.resize(col_.size());
