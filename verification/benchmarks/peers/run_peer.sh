@@ -14,16 +14,30 @@ mkdir -p "$work"
 calc() { awk "BEGIN { print $1 }"; }
 exe="$build/core/depostress"
 scene="$root/paper_figures/scenes/zohdi2016.toml"
-t0=$(date +%s.%N); "$exe" run "$scene" -o "$work/dem" --no-stress -q > "$work/dem.txt"; t1=$(date +%s.%N)
-"$exe" run "$scene" -o "$work/full" -q > "$work/full.txt"; t2=$(date +%s.%N)
+# Wall time in seconds of a command whose output goes to the file $1.
+timed() { local log=$1 t0 t1; shift; t0=$(date +%s.%N); "$@" > "$log"; t1=$(date +%s.%N); calc "$t1 - $t0"; }
+min() { calc "$1 < $2 ? $1 : $2"; }
+"$exe" run "$scene" -o "$work/dem" --no-stress -q > "$work/dem.txt"
 /usr/bin/python3 "$root/verification/benchmarks/peers/make_lammps_data.py" "$work/dem/run.h5" "$work/stream.data" >/dev/null
 cp "$root/verification/benchmarks/peers/in.stream" "$work/"
-(cd "$work" && t3=$(date +%s.%N) && lmp -in in.stream -log lammps.log -screen none && t4=$(date +%s.%N) && \
-  echo "lammps $(calc "$t4 - $t3")") > "$work/lmp_time.txt"
-lmp_s=$(awk '{print $2}' "$work/lmp_time.txt")
-dem_s=$(calc "$t1 - $t0"); full_s=$(calc "$t2 - $t1")
-printf "%-32s %8s %10s\n" "run" "wall [s]" "/ LAMMPS"
-printf "%-32s %8.2f %10.2f\n" "LAMMPS gran/hooke/history" "$lmp_s" 1
-printf "%-32s %8.2f %10.2f\n" "depostress --no-stress (DEM)" "$dem_s" "$(calc "$dem_s / $lmp_s")"
-printf "%-32s %8.2f %10.2f\n" "depostress full pipeline" "$full_s" "$(calc "$full_s / $lmp_s")"
+# This VM's speed drifts by tens of per cent within minutes: the five runs take turns, three
+# rounds, and each keeps its fastest (the least disturbed) time.
+# Like for like: LAMMPS as the deck is (no output), and writing the particle state every 80 steps
+# (depostress's 0.02 s frames) as a binary dump.
+rounds=${PEER_ROUNDS:-3}
+dem_s=1e9 bare_s=1e9 full_s=1e9 lmp_s=1e9 lmp_frames_s=1e9
+for _ in $(seq "$rounds"); do
+  dem_s=$(min "$dem_s" "$(timed "$work/dem.txt" "$exe" run "$scene" -o "$work/dem" --no-stress -q)")
+  lmp_frames_s=$(min "$lmp_frames_s" "$(cd "$work" && timed /dev/null lmp -var frames 1 -in in.stream -log lammps_frames.log -screen none)")
+  bare_s=$(min "$bare_s" "$(timed "$work/bare.txt" "$exe" run "$scene" -o "$work/bare" --no-stress -q --set output.particles=false)")
+  lmp_s=$(min "$lmp_s" "$(cd "$work" && timed /dev/null lmp -in in.stream -log lammps.log -screen none)")
+  full_s=$(min "$full_s" "$(timed "$work/full.txt" "$exe" run "$scene" -o "$work/full" -q)")
+done
+echo "fastest of $rounds interleaved rounds"
+printf "%-58s %8s %10s\n" "run" "wall [s]" "/ LAMMPS"
+printf "%-58s %8.2f %10.2f\n" "LAMMPS gran/hooke/history, no output" "$lmp_s" 1
+printf "%-58s %8.2f %10.2f\n" "LAMMPS, particle dump every 80 steps" "$lmp_frames_s" "$(calc "$lmp_frames_s / $lmp_s")"
+printf "%-58s %8.2f %10.2f\n" "depostress --no-stress, particle frames (vs LAMMPS + dump)" "$dem_s" "$(calc "$dem_s / $lmp_frames_s")"
+printf "%-58s %8.2f %10.2f\n" "depostress --no-stress, no particle frames" "$bare_s" "$(calc "$bare_s / $lmp_s")"
+printf "%-58s %8.2f %10.2f\n" "depostress full pipeline (vs LAMMPS DEM, no output)" "$full_s" "$(calc "$full_s / $lmp_s")"
 grep -E "Loop time" "$work/lammps.log" || true
