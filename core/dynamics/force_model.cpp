@@ -16,18 +16,29 @@ namespace depostress {
 
 namespace {
 
-// One body-force term on particles [begin, end); restrict-qualified locals so the loop does not
-// reload every array's address after each store.
+// One body-force term on particles [begin, end): a SIMD loop on raw arrays for the laws written
+// over the vector type (Law::lanes), an Eigen loop for the others.
 template <class Law>
-void add_body_term(const Law& law, const ParticleSet& p, const StateRef& s, int begin, int end,
-                   Vec3* __restrict force) {
-  const Vec3* __restrict x = s.x.data();
-  const Vec3* __restrict v = s.v.data();
-  const double* __restrict mass = p.mass.data();
-  const double* __restrict radius = p.radius.data();
-  const double* __restrict charge = p.charge.data();
-  const double* __restrict gamma = p.magnetic_gamma.data();
-  for (int i = begin; i < end; ++i) force[i] += law(BodyInput{x[i], v[i], mass[i], radius[i], charge[i], gamma[i]});
+DEPOSTRESS_SIMD_CLONES void add_body_lanes(const Law law, const double* __restrict x, const double* __restrict v,
+                                           const double* __restrict mass, const double* __restrict radius,
+                                           const double* __restrict charge, const double* __restrict gamma, int begin,
+                                           int end, double* __restrict force) {
+  using contact_loops::load3, contact_loops::store3;
+#pragma GCC ivdep
+  for (int i = begin; i < end; ++i)
+    store3(force, i, load3(force, i) + law(BodyState<LaneVec3>{load3(x, i), load3(v, i), mass[i], radius[i], charge[i], gamma[i]}));
+}
+
+template <class Law>
+void add_body_term(const Law& law, const ParticleSet& p, const StateRef& s, int begin, int end, Vec3* force) {
+  if (begin >= end) return;
+  if constexpr (Law::lanes) {
+    add_body_lanes(law, raw(s.x), raw(s.v), p.mass.data(), p.radius.data(), p.charge.data(), p.magnetic_gamma.data(),
+                   begin, end, force->data());
+  } else {
+    for (int i = begin; i < end; ++i)
+      force[i] += law(BodyInput{s.x[i], s.v[i], p.mass[i], p.radius[i], p.charge[i], p.magnetic_gamma[i]});
+  }
 }
 
 void near_field_pairs(const NearFieldLaw& law, NearFieldScaling scaling, const ParticleSet& p, const StateRef& s,

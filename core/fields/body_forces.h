@@ -9,34 +9,47 @@
 
 namespace depostress {
 
-struct BodyInput {
-  const Vec3& x;
-  const Vec3& v;
+// One particle's state as a body force reads it; V = Vec3, or LaneVec3 in the SIMD loops of the
+// force model (the laws that are templates over V run there; see common/lane_vec3.h).
+template <class V>
+struct BodyState {
+  V x, v;
   double mass, radius, charge, magnetic_gamma;
 };
+using BodyInput = BodyState<Vec3>;
+
+template <class V>
+V lane(const Vec3& a) { return V(a.x(), a.y(), a.z()); }
 
 struct Gravity {
+  static constexpr bool lanes = true;
   Vec3 g;
-  Vec3 operator()(const BodyInput& p) const { return p.mass * g; }
+  template <class V>
+  V operator()(const BodyState<V>& p) const { return p.mass * lane<V>(g); }
 };
 
 // (18): Psi^damp = c_e 6 pi R (v_e - v).
 struct StokesDamping {
+  static constexpr bool lanes = true;
   double c_e;
   Vec3 ambient_velocity;
-  Vec3 operator()(const BodyInput& p) const {
-    return (c_e * 6.0 * std::numbers::pi * p.radius) * (ambient_velocity - p.v);
+  template <class V>
+  V operator()(const BodyState<V>& p) const {
+    return (c_e * 6.0 * std::numbers::pi * p.radius) * (lane<V>(ambient_velocity) - p.v);
   }
 };
 
 // q (E + v x B) for uniform fields.
 struct LorentzForce {
+  static constexpr bool lanes = true;
   Vec3 electric, magnetic;
-  Vec3 operator()(const BodyInput& p) const { return p.charge * (electric + p.v.cross(magnetic)); }
+  template <class V>
+  V operator()(const BodyState<V>& p) const { return p.charge * (lane<V>(electric) + p.v.cross(lane<V>(magnetic))); }
 };
 
 // grad(gamma B.B) with B(x) = B0 + G x: 2 gamma G^T B(x).
 struct MagneticGradientForce {
+  static constexpr bool lanes = false;  // a matrix-vector product: Eigen only
   Vec3 b0;
   Mat3 gradient;
   Vec3 operator()(const BodyInput& p) const {
