@@ -119,7 +119,6 @@ void RunWriter::write_frame(int realization, int frame, double time, const Parti
     }
   }
   if (realization == 0) frames0_.push_back({frame, time, p.size()});
-  flush();
 }
 
 void RunWriter::write_timeseries(int realization, const std::vector<TimeseriesRow>& steps,

@@ -1,5 +1,6 @@
-// Writes run.h5 (layout in README "Output") and its XDMF sidecar for ParaView. Each frame is
-// flushed as it is written, so an interrupted run keeps every completed frame readable.
+// Writes run.h5 (layout in README "Output") and its XDMF sidecar for ParaView. The file is
+// flushed with every time-series write (the run writes the series at most once a second and on
+// an interrupt), so an interrupted run keeps every completed frame readable.
 #pragma once
 
 #include "common/contact_load.h"

@@ -124,6 +124,12 @@ class RealizationObserver : public SimulationObserver {
 
   bool on_worker() const { return stress_ && worker_threads_ > 0; }
 
+  // The step series up to the last frame written, and the frame series (on an interrupt).
+  void write_series_to_last_frame() {
+    writer_.write_timeseries(realization_, {steps.begin(), steps.begin() + static_cast<long>(steps_at_last_frame_)},
+                             frames);
+  }
+
   std::vector<TimeseriesRow> steps;
   std::vector<FrameSeriesRow> frames;
   std::vector<std::vector<std::vector<double>>> dev_norm_frames;  // [frame][set][point]
@@ -142,6 +148,7 @@ class RealizationObserver : public SimulationObserver {
   };
 
   static constexpr std::size_t kMaxInFlight = 8;  // bounds the particle copies held
+  static constexpr double kSeriesInterval = 1.0;   // [s] of wall time between series writes
 
   void write_next() {
     std::future<FrameJob> next = std::move(pending_.front());
@@ -171,8 +178,14 @@ class RealizationObserver : public SimulationObserver {
     const auto t1 = Clock::now();
     writer_.write_frame(realization_, job.frame, job.time, job.particles, job.loads, job.stress ? &*job.stress : nullptr);
     frames.push_back(row);
-    // The series so far goes to disk with every frame: a killed run keeps it up to this frame.
-    writer_.write_timeseries(realization_, steps, frames);
+    steps_at_last_frame_ = steps.size();
+    // The series so far, and a flush of the file, at most once per kSeriesInterval of wall time:
+    // per frame they cost more than the frames themselves in short runs. An interrupt writes
+    // the rest (write_series_to_last_frame); a hard kill loses at most that interval.
+    if (seconds_since(last_series_) >= kSeriesInterval) {
+      writer_.write_timeseries(realization_, steps, frames);
+      last_series_ = Clock::now();
+    }
     output_seconds += seconds_since(t1);
   }
 
@@ -185,6 +198,8 @@ class RealizationObserver : public SimulationObserver {
   const Simulation*& sim_;
   StressEvaluator evaluator_;
   int worker_threads_;  // 0: evaluate inline
+  std::size_t steps_at_last_frame_ = 0;
+  Clock::time_point last_series_ = Clock::now();
   std::deque<std::future<FrameJob>> pending_;  // in frame order
   std::unique_ptr<OrderedWorker<FrameJob>> worker_;  // last: joined before the members it uses go
 };
@@ -243,7 +258,8 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
     } catch (const Interrupted&) {
       flush_quietly(obs);
       progress.finish();
-      writer.write_xdmf(summary.xdmf_path);  // the series is on disk up to the last frame
+      obs.write_series_to_last_frame();
+      writer.write_xdmf(summary.xdmf_path);
       throw;
     }
     progress.finish();
