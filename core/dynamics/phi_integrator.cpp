@@ -60,6 +60,17 @@ DEPOSTRESS_SIMD_CLONES int phi_update(const UpdateView u, int begin, int end) {
 }
 
 
+// (26) for the angular velocities of particles [begin, end): w = w0 + h J^-1 (phi M_k + (1 - phi) M_0).
+DEPOSTRESS_SIMD_CLONES void spin_update(const double* __restrict w0, const double* __restrict m0,
+                                        const double* __restrict mk, const double* __restrict inv_inertia,
+                                        double* __restrict w_new, double h, double phi, int begin, int end) {
+#pragma GCC ivdep
+  for (int i = begin; i < end; ++i) {
+    const double a = h * inv_inertia[i];
+    for (int c = 3 * i; c < 3 * i + 3; ++c) w_new[c] = w0[c] + a * (phi * mk[c] + (1.0 - phi) * m0[c]);
+  }
+}
+
 }  // namespace
 
 double step_size_factor(double tol, double eps0, double eps_k, int k, int kd, double p) {
@@ -107,11 +118,11 @@ StepResult PhiIntegrator::step(ParticleSet& p, double t, double dt, double dt_ca
                             k == 1 ? raw(x0) : raw(xk_), raw(xk_), raw(vk_), err_num_.data(), err_den_.data(),
                             h, phi, travel_cap, params_.max_travel};
       const bool jumped = for_chunks(n, [&](int begin, int end) { return phi_update(view, begin, end); }) > 0;
-      if (rotation_) {
-#pragma omp parallel for schedule(static) if(n >= parallel_threshold())
-        for (int i = 0; i < n; ++i)
-          wk_[i] = w0[i] + (h * p.inv_inertia[i]) * (phi * (*mk)[i] + (1.0 - phi) * m0_[i]);
-      }
+      if (rotation_)
+        for_chunks(n, [&](int begin, int end) {
+          spin_update(raw(w0), raw(m0_), raw(*mk), p.inv_inertia.data(), raw(wk_), h, phi, begin, end);
+          return 0;
+        });
       // Fixed-order sums: the error (and so every decision on Dt) is identical for any thread count.
       const double num = fixed_order_sum(err_num_.data(), n), den = fixed_order_sum(err_den_.data(), n);
       eps = den > 0.0 ? num / den : (num > 0.0 ? 1.0 : 0.0);
