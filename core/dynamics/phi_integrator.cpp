@@ -67,7 +67,10 @@ DEPOSTRESS_SIMD_CLONES void spin_update(const double* __restrict w0, const doubl
 #pragma GCC ivdep
   for (int i = begin; i < end; ++i) {
     const double a = h * inv_inertia[i];
-    for (int c = 3 * i; c < 3 * i + 3; ++c) w_new[c] = w0[c] + a * (phi * mk[c] + (1.0 - phi) * m0[c]);
+    const int c = 3 * i;
+    w_new[c] = w0[c] + a * (phi * mk[c] + (1.0 - phi) * m0[c]);
+    w_new[c + 1] = w0[c + 1] + a * (phi * mk[c + 1] + (1.0 - phi) * m0[c + 1]);
+    w_new[c + 2] = w0[c + 2] + a * (phi * mk[c + 2] + (1.0 - phi) * m0[c + 2]);
   }
 }
 
