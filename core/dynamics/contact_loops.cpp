@@ -4,27 +4,22 @@
 
 namespace depostress::contact_loops {
 
-DEPOSTRESS_SIMD_CLONES void pair_touching(const double* __restrict x, const int* __restrict row,
-                                          const int* __restrict col, const double* __restrict touch2, int k_begin,
-                                          int k_end, std::int32_t* __restrict touching) {
-#pragma GCC ivdep
-  for (int k = k_begin; k < k_end; ++k)
-    touching[k] = (load3(x, col[k]) - load3(x, row[k])).squaredNorm() < touch2[k] ? 1 : 0;
-}
-
-int compact_touching(const std::int32_t* __restrict touching, int k_begin, int k_end, bool every,
-                     int* __restrict list, BondFlag* __restrict bonded) {
+// Scalar on purpose: a SIMD distance pass plus a separate compaction measured slower (the
+// compaction does not vectorize, and the pass had to store every flag).
+int list_touching(const double* __restrict x, const int* __restrict row, const int* __restrict col,
+                  const double* __restrict touch2, int k_begin, int k_end, bool every, int* __restrict list,
+                  BondFlag* __restrict bonded) {
   int n = 0;
   if (every) {
     for (int k = k_begin; k < k_end; ++k) list[n++] = k;
     return n;
   }
   for (int k = k_begin; k < k_end; ++k) {
+    const int touching = (load3(x, col[k]) - load3(x, row[k])).squaredNorm() < touch2[k] ? 1 : 0;
     list[n] = k;  // branch-free append: write always, advance on a hit
-    n += touching[k];
+    n += touching;
+    if (bonded) bonded[k] *= touching;  // a candidate that does not touch holds no bond
   }
-  if (bonded)  // a candidate that does not touch holds no bond
-    for (int k = k_begin; k < k_end; ++k) bonded[k] *= touching[k];
   return n;
 }
 

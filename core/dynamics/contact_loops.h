@@ -4,13 +4,13 @@
 // Why they look like this: one evaluation of the paper scene visits ~4 500 pair candidates (the
 // Verlet skin's shell included), about 40 % of them touching, and the phi-scheme needs two
 // evaluations per step. A loop with a branch per candidate and sqrt -> divide chains per contact
-// is latency- and misprediction-bound, so the pair candidates go through three flat passes:
-//   1. pair_touching: a cheap SIMD pass over every candidate (distance test only);
-//   2. compact_touching: the touching ones into a list (branch-free append);
-//   3. pair_contacts over the list: the laws, into outputs per list entry;
+// is latency- and misprediction-bound, so the pair candidates go through two flat passes:
+//   1. list_touching: the distance test over every candidate, the touching ones into a list
+//      (branch-free append);
+//   2. pair_contacts over the list: the laws, into outputs per list entry;
 // then add_pair_loads adds them to the particles (serial below the thread threshold, else each
 // thread owns a range of particles and walks the whole list: no atomics, one summation order).
-// Pass 3 has no branch at all: every lane computes its contact (at zero overlap when not
+// Pass 2 has no branch at all: every lane computes its contact (at zero overlap when not
 // touching, the case when the list holds every candidate) and is scaled by 0 or 1. Compiled as
 // SIMD clones (AVX-512, AVX2, baseline; picked at load time) they evaluate 4-8 candidates per
 // instruction. The laws are the same inline functions the unit tests check; they are written
@@ -49,17 +49,14 @@ using V = LaneVec3;  // not Eigen inside the loops (see common/lane_vec3.h)
 inline V load3(const double* a, int i) { return V(a[3 * i], a[3 * i + 1], a[3 * i + 2]); }
 inline void store3(double* a, int k, const V& v) { a[3 * k] = v.x(), a[3 * k + 1] = v.y(), a[3 * k + 2] = v.z(); }
 
-// Pass 1: touching[k] = 1 when pair candidate k (row[k] = i < col[k] = j) touches, (5):
-// |x_j - x_i|^2 < touch2[k] = (R_i + R_j)^2.
-void pair_touching(const double* x, const int* row, const int* col, const double* touch2, int k_begin, int k_end,
-                   std::int32_t* touching);
+// Pass 1: appends to list[0..) every k in [k_begin, k_end) whose pair touches, (5):
+// |x_j - x_i|^2 < touch2[k] = (R_i + R_j)^2 (row[k] = i < col[k] = j), or every k when `every`;
+// returns how many. The bond state (bonded, if not null) of each candidate that does not touch
+// is zeroed, so it is zero for every candidate not listed.
+int list_touching(const double* x, const int* row, const int* col, const double* touch2, int k_begin, int k_end,
+                  bool every, int* list, BondFlag* bonded);
 
-// Pass 2: appends to list[0..) every k in [k_begin, k_end) with touching[k] (or every k when
-// `every`), returns how many; the bond state (bonded, if not null) of each candidate that does
-// not touch is zeroed, so it is zero for every candidate not listed.
-int compact_touching(const std::int32_t* touching, int k_begin, int k_end, bool every, int* list, BondFlag* bonded);
-
-// After pass 3: bond state of list entry c to candidate list[c].
+// After pass 2: bond state of list entry c to candidate list[c].
 void scatter_bonds(const int* list, int c_begin, int c_end, const BondFlag* bonded_c, BondFlag* bonded);
 
 // (first entry, count) of one chunk's part of the list.
@@ -73,7 +70,7 @@ void add_pair_loads(const int* row, const int* col, const int* list, const ListC
                     const double* force_c, const double* moment_c, const double* radius, int p_begin, int p_end,
                     int n_particles, double* force, double* moment);
 
-// Pass 3: the pair candidates k = list[c], c in [c_begin, c_end) (row[k] = i < col[k] = j).
+// Pass 2: the pair candidates k = list[c], c in [c_begin, c_end) (row[k] = i < col[k] = j).
 // Writes per entry c: force[c] on i, moment[c] = n_ij x F_tangential (each body's moment is its
 // radius times this), bonded_out[c] (the bond state this iterate would accept); bonded_in is per
 // candidate k. Returns the number of touching entries.

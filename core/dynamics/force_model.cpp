@@ -136,12 +136,9 @@ void ForceModel::evaluate(const ParticleSet& p, const StateRef& s, const Neighbo
   out.n_pair_contacts = std::visit(
       [&](const auto& normal, const auto& damping, const auto& friction, const auto& bond) {
         return for_numbered_chunks(n_pairs, n_chunks, [&](int chunk, int begin, int end) {
-          if (!every)
-            contact_loops::pair_touching(view.x, nl.rows(), nl.cols(), nl.touch_distance_sq(), begin, end,
-                                         out.pair_touching.data());
           int* list = out.pair_list.data() + begin;
-          const int listed =
-              contact_loops::compact_touching(out.pair_touching.data(), begin, end, every, list, pair_bonded_next);
+          const int listed = contact_loops::list_touching(view.x, nl.rows(), nl.cols(), nl.touch_distance_sq(), begin,
+                                                          end, every, list, pair_bonded_next);
           out.list_chunks[chunk] = {begin, listed};
           BondFlag* bonded_c = out.list_bonded.data() + begin;
           const int touching = contact_loops::pair_contacts(
@@ -153,7 +150,7 @@ void ForceModel::evaluate(const ParticleSet& p, const StateRef& s, const Neighbo
         });
       },
       normal_, damping_, friction_, bonding_);
-  // Every candidate not listed has a zero bond state in pair_bonded_next (see compact_touching).
+  // Every candidate not listed has a zero bond state in pair_bonded_next (see list_touching).
   if (update_bonds && pair_bonding)
     std::copy(out.pair_bonded_next.begin(), out.pair_bonded_next.end(), out.pair_bonded.begin());
   if (near_field_) near_field_pairs(*near_field_, near_field_scaling_, p, s, nl, out);
@@ -216,9 +213,8 @@ void ForceModel::resize_after_rebuild(const NeighborList& old_nl, const Neighbor
   }
   buf.pair_bonded = std::move(bonded);
   // The contact passes keep the bond state of every candidate not touching at zero (see
-  // compact_touching).
+  // list_touching).
   buf.pair_bonded_next.assign(n_pairs, 0);
-  buf.pair_touching.resize(n_pairs);
   buf.pair_list.resize(n_pairs);
   buf.list_force.resize(n_pairs);
   if (rotation_) buf.list_moment.resize(n_pairs);

@@ -42,11 +42,10 @@ struct StateRef {
 struct ForceBuffers {
   std::vector<Vec3> force;   // [N] total per particle
   std::vector<Vec3> moment;  // [N m] (only when rotation is active)
-  // per pair candidate k (see dynamics/contact_loops.h): the bond state, touching at the last
-  // evaluation, and the list of touching candidates
+  // per pair candidate k (see dynamics/contact_loops.h): the bond state, and the list of the
+  // touching candidates
   std::vector<BondFlag> pair_bonded;       // persistent bond state (see contact/bonding.h)
   std::vector<BondFlag> pair_bonded_next;  // the state the last evaluation would accept
-  std::vector<std::int32_t> pair_touching;
   std::vector<int> pair_list;  // chunk c lists its candidates at [first, first + count)
   std::vector<std::pair<int, int>> list_chunks;  // (first, count) per chunk of the last evaluation
   // per list entry: force on the row particle i, and n_ij x F_tangential (the moment on either
