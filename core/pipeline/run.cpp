@@ -99,12 +99,14 @@ class RealizationObserver : public SimulationObserver {
   }
 
   void on_frame(int frame, double time, const ParticleSet& particles, const ContactLoads& loads) override {
-    FrameJob job{frame, time, particles, loads, std::nullopt, 0.0};
-    if (!stress_ || worker_threads_ == 0) {
-      if (stress_) evaluate(job);
-      write(job);
+    if (!stress_ || worker_threads_ == 0) {  // inline: no copy of the frame
+      std::optional<FrameStress> stress;
+      const auto t0 = Clock::now();
+      if (stress_) stress = evaluator_.evaluate(loads);
+      write({frame, time, particles, loads, stress ? &*stress : nullptr, seconds_since(t0)});
       return;
     }
+    FrameJob job{frame, time, particles, loads, std::nullopt, 0.0};
     // Write what is finished; wait only when the queue is full.
     while (!pending_.empty() &&
            (pending_.size() >= kMaxInFlight ||
@@ -156,7 +158,7 @@ class RealizationObserver : public SimulationObserver {
     const auto t0 = Clock::now();
     FrameJob job = next.get();
     wait_seconds += seconds_since(t0);
-    write(job);
+    write({job.frame, job.time, job.particles, job.loads, job.stress ? &*job.stress : nullptr, job.seconds});
   }
 
   void evaluate(FrameJob& job) {
@@ -165,7 +167,17 @@ class RealizationObserver : public SimulationObserver {
     job.seconds = seconds_since(t0);
   }
 
-  void write(FrameJob& job) {
+  // A finished frame, wherever its parts live.
+  struct FrameView {
+    int frame;
+    double time;
+    const ParticleSet& particles;
+    const ContactLoads& loads;
+    const FrameStress* stress;  // null: no stress sets
+    double seconds;             // spent on the stress
+  };
+
+  void write(const FrameView& job) {
     FrameSeriesRow row{job.time, 0.0, {}, static_cast<int>(job.loads.size())};
     if (job.stress) {
       stress_seconds += job.seconds;
@@ -176,7 +188,7 @@ class RealizationObserver : public SimulationObserver {
       dev_norm_frames.push_back(std::move(dev));
     }
     const auto t1 = Clock::now();
-    writer_.write_frame(realization_, job.frame, job.time, job.particles, job.loads, job.stress ? &*job.stress : nullptr);
+    writer_.write_frame(realization_, job.frame, job.time, job.particles, job.loads, job.stress);
     frames.push_back(row);
     steps_at_last_frame_ = steps.size();
     // The series so far, and a flush of the file, at most once per kSeriesInterval of wall time:
