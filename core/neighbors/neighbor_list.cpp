@@ -82,7 +82,8 @@ void NeighborList::build(const std::vector<Vec3>& x, const std::vector<double>& 
         // Forward ranges (contiguous along x): the rest of this cell and the next one along x
         // (filled in per particle below), the row y + 1 and the three rows of z + 1.
         int first[5], last[5], ranges = 1;
-        std::size_t span = static_cast<std::size_t>(cell_start_[row + std::min(cx + 1, nx - 1) + 1] - cell_start_[c]);
+        last[0] = cell_start_[row + std::min(cx + 1, nx - 1) + 1];
+        std::size_t span = static_cast<std::size_t>(last[0] - cell_start_[c]);
         auto add_row = [&](int zz, int yy) {
           const int r = (zz * ny + yy) * nx;
           first[ranges] = cell_start_[r + std::max(cx - 1, 0)];
@@ -93,7 +94,6 @@ void NeighborList::build(const std::vector<Vec3>& x, const std::vector<double>& 
         if (y + 1 < ny) add_row(z, y + 1);
         if (z + 1 < nz)
           for (int yy = std::max(y - 1, 0); yy <= std::min(y + 1, ny - 1); ++yy) add_row(z + 1, yy);
-        last[0] = cell_start_[row + std::min(cx + 1, nx - 1) + 1];
         const std::size_t in_cell = static_cast<std::size_t>(cell_start_[c + 1] - cell_start_[c]);
         if (found + in_cell * span > pair_lo_.size())
           pair_lo_.resize(2 * (found + in_cell * span)), pair_hi_.resize(2 * (found + in_cell * span));
@@ -140,7 +140,7 @@ void NeighborList::build(const std::vector<Vec3>& x, const std::vector<double>& 
   for (std::size_t i = 0; i < n; ++i) {
     const double gap = x[i].z() - radius[i] - surface_z;
     if (gap < skin) wall_.push_back(static_cast<int>(i));
-    wall_gap_[i] = gap < skin ? std::numeric_limits<double>::max() : gap;
+    wall_gap_[i] = gap < skin ? std::numeric_limits<double>::infinity() : gap;
   }
 
   row_of_.resize(col_.size());
@@ -157,7 +157,7 @@ NeighborList::Drift NeighborList::drift(const std::vector<Vec3>& x) const {
   const long n = static_cast<long>(std::min(x.size(), x_build_.size()));
   constexpr double kBig = std::numeric_limits<double>::max();
   double lo_x = kBig, lo_y = kBig, lo_z = kBig, hi_x = -kBig, hi_y = -kBig, hi_z = -kBig, max_sq = 0.0;
-  double clearance = kBig;
+  double clearance = std::numeric_limits<double>::infinity();
 #pragma omp parallel for schedule(static) if (n >= parallel_threshold()) \
     reduction(min : lo_x, lo_y, lo_z, clearance) reduction(max : hi_x, hi_y, hi_z, max_sq)
   for (long i = 0; i < n; ++i) {
@@ -165,12 +165,11 @@ NeighborList::Drift NeighborList::drift(const std::vector<Vec3>& x) const {
     lo_x = std::min(lo_x, d.x()), lo_y = std::min(lo_y, d.y()), lo_z = std::min(lo_z, d.z());
     hi_x = std::max(hi_x, d.x()), hi_y = std::max(hi_y, d.y()), hi_z = std::max(hi_z, d.z());
     max_sq = std::max(max_sq, d.squaredNorm());
-    clearance = std::min(clearance, wall_gap_[i] + d.z());  // wall candidates: stays huge
+    clearance = std::min(clearance, wall_gap_[i] + d.z());  // wall candidates: infinite
   }
   if (n == 0) return {};
   const double box = std::sqrt((hi_x - lo_x) * (hi_x - lo_x) + (hi_y - lo_y) * (hi_y - lo_y) + (hi_z - lo_z) * (hi_z - lo_z));
-  return {std::min(box, 2.0 * std::sqrt(max_sq)),
-          clearance >= 0.5 * kBig ? std::numeric_limits<double>::infinity() : clearance};
+  return {std::min(box, 2.0 * std::sqrt(max_sq)), clearance};
 }
 
 bool NeighborList::needs_rebuild(std::size_t n_particles, const Drift& d, double surface_z, double margin) const {

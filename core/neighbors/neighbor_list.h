@@ -61,7 +61,7 @@ class NeighborList {
  private:
   std::vector<int> row_start_, col_, row_of_;
   std::vector<double> touch2_;
-  std::vector<double> wall_gap_;  // per particle at the build: gap to the substrate, or the largest double for wall candidates
+  std::vector<double> wall_gap_;  // per particle at the build: gap to the substrate (infinite for wall candidates)
   std::vector<int> wall_;
   std::vector<Vec3> x_build_;
   double surface_build_ = 0.0;
