@@ -7,6 +7,8 @@
 
 #include <omp.h>
 
+#include <algorithm>
+
 namespace depostress {
 
 // Items (particles, points) below which loops stay serial. Tests lower it to exercise threads.
@@ -46,6 +48,47 @@ int for_numbered_chunks(long n, int& n_chunks, const Body& body) {
     total += body(static_cast<int>(t), static_cast<int>(n * t / nt), static_cast<int>(n * (t + 1) / nt));
   }
   n_chunks = used;
+  return total;
+}
+
+// Runs body(thread, n_threads) -> int once on every thread of one parallel region, or once as
+// (0, 1) on the calling thread below the threshold. The body may hold `#pragma omp barrier`s
+// under `if (n_threads > 1)` (so none runs when called serially, even inside some other
+// region). The ints come back summed.
+template <class Body>
+int in_parallel(long n, const Body& body) {
+  if (n < parallel_threshold()) return body(0, 1);
+  int total = 0;
+#pragma omp parallel reduction(+ : total)
+  total += body(omp_get_thread_num(), omp_get_num_threads());
+  return total;
+}
+
+// Items per block of the blocked passes: a block's scratch and outputs stay in L1 (256 Vec3 are
+// 6 KiB), so passes over one block after another reach memory once instead of once each.
+constexpr int kBlock = 256;
+inline long n_blocks(long n) { return (n + kBlock - 1) / kBlock; }
+
+// Runs body(block, begin, end) -> int on the blocks [b kBlock, min(n, (b + 1) kBlock)) of [0, n),
+// each thread a contiguous run of whole blocks (serial below the threshold). Per-block results
+// are independent of the thread count, so sums taken over blocks in order are too.
+template <class Body>
+int for_blocks(long n, const Body& body) {
+  const long nb = n_blocks(n);
+  auto run = [&](int b_begin, int b_end) {
+    int total = 0;
+    for (int b = b_begin; b < b_end; ++b)
+      total += body(b, static_cast<int>(static_cast<long>(b) * kBlock),
+                    static_cast<int>(std::min(n, (static_cast<long>(b) + 1) * kBlock)));
+    return total;
+  };
+  if (n < parallel_threshold()) return run(0, static_cast<int>(nb));
+  int total = 0;
+#pragma omp parallel reduction(+ : total)
+  {
+    const long nt = omp_get_num_threads(), t = omp_get_thread_num();
+    total += run(static_cast<int>(nb * t / nt), static_cast<int>(nb * (t + 1) / nt));
+  }
   return total;
 }
 

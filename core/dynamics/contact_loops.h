@@ -9,7 +9,8 @@
 //      (branch-free append);
 //   2. pair_contacts over the list: the laws, into outputs per list entry;
 // then add_pair_loads adds them to the particles (serial below the thread threshold, else each
-// thread owns a range of particles and walks the whole list: no atomics, one summation order).
+// thread owns a range of particles and the rows' entries, and hands the loads on partners beyond
+// its range to their owners: no atomics, one summation order).
 // Pass 2 has no branch at all: every lane computes its contact (at zero overlap when not
 // touching, the case when the list holds every candidate) and is scaled by 0 or 1. Compiled as
 // SIMD clones (AVX-512, AVX2, baseline; picked at load time) they evaluate 4-8 candidates per
@@ -29,9 +30,11 @@
 #include "contact/normal_laws.h"
 #include "contact/thermal_softening.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <utility>
+#include <vector>
 
 namespace depostress::contact_loops {
 
@@ -53,8 +56,9 @@ inline void store3(double* a, int k, const V& v) { a[3 * k] = v.x(), a[3 * k + 1
 // |x_j - x_i|^2 < touch2[k] = (R_i + R_j)^2 (row[k] = i < col[k] = j), or every k when `every`;
 // returns how many. The bond state (bonded, if not null) of each candidate that does not touch
 // is zeroed, so it is zero for every candidate not listed.
+// `prefetch`: request partners' positions ahead (worth it once the positions outgrow the cache).
 int list_touching(const double* x, const int* row, const int* col, const double* touch2, int k_begin, int k_end,
-                  bool every, int* list, BondFlag* bonded);
+                  bool every, bool prefetch, int* list, BondFlag* bonded);
 
 // After pass 2: bond state of list entry c to candidate list[c].
 void scatter_bonds(const int* list, int c_begin, int c_end, const BondFlag* bonded_c, BondFlag* bonded);
@@ -62,13 +66,54 @@ void scatter_bonds(const int* list, int c_begin, int c_end, const BondFlag* bond
 // (first entry, count) of one chunk's part of the list.
 using ListChunk = std::pair<int, int>;
 
-// Adds the pair loads of the listed entries (chunks in order) to the particles in
-// [p_begin, p_end) of n_particles: force[i] += F_c and force[j] -= F_c, moment[i] += R_i M_c and
-// moment[j] += R_j M_c (moment null: none). In list order (a row's entries summed first), so each
-// particle sums its contacts in the same order for any split of the list or of the particles.
-void add_pair_loads(const int* row, const int* col, const int* list, const ListChunk* chunks, int n_chunks,
-                    const double* force_c, const double* moment_c, const double* radius, int p_begin, int p_end,
-                    int n_particles, double* force, double* moment);
+// The list of one evaluation: chunk c holds its entries at positions [first, first + count) of
+// the list arrays, chunks in order. An entry's ordinal counts the entries before it over the
+// chunks; entries are in candidate order, so in row order.
+struct ChunkedList {
+  const int* list;
+  const ListChunk* chunks;
+  int n_chunks;
+
+  int size() const {
+    int total = 0;
+    for (int c = 0; c < n_chunks; ++c) total += chunks[c].second;
+    return total;
+  }
+  // Calls f(a_begin, a_end) for the runs of positions holding the ordinals [o_begin, o_end), in order.
+  template <class F>
+  void for_runs(int o_begin, int o_end, const F& f) const {
+    for (int c = 0, o = 0; c < n_chunks && o < o_end; o += chunks[c].second, ++c) {
+      const int lo = std::max(o_begin, o), hi = std::min(o_end, o + chunks[c].second);
+      if (lo < hi) f(chunks[c].first + lo - o, chunks[c].first + hi - o);
+    }
+  }
+  // Ordinal of the first entry whose candidate is >= k.
+  int lower_bound(int k) const {
+    int o = 0;
+    for (int c = 0; c < n_chunks; o += chunks[c].second, ++c) {
+      const int* first = list + chunks[c].first;
+      const int* last = first + chunks[c].second;
+      if (first == last || last[-1] < k) continue;
+      return o + static_cast<int>(std::lower_bound(first, last, k) - first);
+    }
+    return o;
+  }
+};
+
+// The pair loads of the listed entries added to the particles: force[i] += F_c, force[j] -= F_c,
+// moment[i] += R_i M_c, moment[j] += R_j M_c (moment null: none). Each particle sums its
+// contacts in list order (its row's entries as one sum, after the entries that name it as
+// partner), so the numbers are the same for any split of the particles over threads.
+// One thread's share: particles [p_begin, p_end), whose rows hold the entries with ordinals
+// [o_begin, o_end). Entries whose partner j lies beyond p_end belong to later threads: each
+// thread first lists its own (collect_spills), then, after a barrier, adds those the earlier
+// threads listed for it (spills, earliest thread first: they precede its own in list order),
+// then its own entries.
+// collect_spills appends to `out`.
+void collect_spills(const int* col, const ChunkedList& l, int o_begin, int o_end, int p_end, std::vector<int>& out);
+void add_pair_loads(const int* row, const int* col, const ChunkedList& l, int o_begin, int o_end,
+                    const std::vector<int>* spills, int n_spills, const double* force_c, const double* moment_c,
+                    const double* radius, int p_begin, int p_end, int n_particles, double* force, double* moment);
 
 // Pass 2: the pair candidates k = list[c], c in [c_begin, c_end) (row[k] = i < col[k] = j).
 // Writes per entry c: force[c] on i, moment[c] = n_ij x F_tangential (each body's moment is its

@@ -119,6 +119,23 @@ void ForceModel::initialize_particles(ParticleSet& p, std::size_t first) const {
 
 void ForceModel::evaluate(const ParticleSet& p, const StateRef& s, const NeighborList& nl, const WallState& wall,
                           double dt, bool update_bonds, ForceBuffers& out) const {
+  // Block by block: each block's forces stay in L1 across the body terms.
+  for_chunks(static_cast<long>(p.size()), [&](int begin, int end) {
+    for (int b = begin; b < end; b += kBlock) body_loads(p, s, b, std::min(end, b + kBlock), out);
+    return 0;
+  });
+  add_contact_loads(p, s, nl, wall, dt, update_bonds, out);
+}
+
+void ForceModel::body_loads(const ParticleSet& p, const StateRef& s, int begin, int end, ForceBuffers& out) const {
+  std::fill(out.force.begin() + begin, out.force.begin() + end, Vec3::Zero());
+  if (rotation_) std::fill(out.moment.begin() + begin, out.moment.begin() + end, Vec3::Zero());
+  for (const BodyTerm& term : body_terms_)
+    std::visit([&](const auto& law) { add_body_term(law, p, s, begin, end, out.force.data()); }, term);
+}
+
+void ForceModel::add_contact_loads(const ParticleSet& p, const StateRef& s, const NeighborList& nl,
+                                   const WallState& wall, double dt, bool update_bonds, ForceBuffers& out) const {
   const int n = static_cast<int>(p.size());
   const contact_loops::StateView view{raw(s.x), raw(s.v), raw(s.w), p.radius.data(), p.stiffness.data()};
 
@@ -131,21 +148,38 @@ void ForceModel::evaluate(const ParticleSet& p, const StateRef& s, const Neighbo
   const bool pair_bonding = !std::holds_alternative<NoBonding>(bonding_);
   BondFlag* const pair_bonded_next = pair_bonding ? out.pair_bonded_next.data() : nullptr;
   const bool every = near_field_.has_value();
-  out.list_chunks.resize(static_cast<std::size_t>(std::max(1, omp_get_max_threads())));
+  // Positions beyond what L2 holds (1 MiB here; 24 B per particle): prefetch the partners'.
+  const bool prefetch = n > 40000;
+  const int max_threads = std::max(1, omp_get_max_threads());
+  out.list_chunks.resize(static_cast<std::size_t>(max_threads));
   int n_chunks = 1;
+  // One region: each thread lists its share of the candidates; after a barrier each evaluates
+  // an equal share of the listed entries (the touching pairs gather where the stream lands,
+  // which is one end of the particle order).
   out.n_pair_contacts = std::visit(
       [&](const auto& normal, const auto& damping, const auto& friction, const auto& bond) {
-        return for_numbered_chunks(n_pairs, n_chunks, [&](int chunk, int begin, int end) {
-          int* list = out.pair_list.data() + begin;
+        return in_parallel(n_pairs, [&](int t, int nt) {
+          const int begin = static_cast<int>(static_cast<long>(n_pairs) * t / nt);
+          const int end = static_cast<int>(static_cast<long>(n_pairs) * (t + 1) / nt);
           const int listed = contact_loops::list_touching(view.x, nl.rows(), nl.cols(), nl.touch_distance_sq(), begin,
-                                                          end, every, list, pair_bonded_next);
-          out.list_chunks[chunk] = {begin, listed};
-          BondFlag* bonded_c = out.list_bonded.data() + begin;
-          const int touching = contact_loops::pair_contacts(
-              normal, damping, friction, bond, view, nl.rows(), nl.cols(), list, 0, listed, dt,
-              raw(out.list_force) + 3 * begin, pair_tangential ? raw(out.list_moment) + 3 * begin : nullptr,
-              out.pair_bonded.data(), bonded_c);
-          if (pair_bonding) contact_loops::scatter_bonds(list, 0, listed, bonded_c, pair_bonded_next);
+                                                          end, every, prefetch, out.pair_list.data() + begin,
+                                                          pair_bonded_next);
+          out.list_chunks[t] = {begin, listed};
+          if (t == 0) n_chunks = nt;
+          if (nt > 1) {
+#pragma omp barrier
+          }
+          const contact_loops::ChunkedList l{out.pair_list.data(), out.list_chunks.data(), nt};
+          const long total = l.size();
+          int touching = 0;
+          l.for_runs(static_cast<int>(total * t / nt), static_cast<int>(total * (t + 1) / nt), [&](int a0, int a1) {
+            touching += contact_loops::pair_contacts(
+                normal, damping, friction, bond, view, nl.rows(), nl.cols(), out.pair_list.data(), a0, a1, dt,
+                raw(out.list_force), pair_tangential ? raw(out.list_moment) : nullptr, out.pair_bonded.data(),
+                out.list_bonded.data());
+            if (pair_bonding)
+              contact_loops::scatter_bonds(out.pair_list.data(), a0, a1, out.list_bonded.data(), pair_bonded_next);
+          });
           return touching;
         });
       },
@@ -171,22 +205,41 @@ void ForceModel::evaluate(const ParticleSet& p, const StateRef& s, const Neighbo
   if (update_bonds && !std::holds_alternative<NoBonding>(wall_bonding_))
     for (int m = 0; m < n_wall; ++m) out.wall_bonded[cand[m]] = out.wall_bonded_next[m];
 
-  // Per particle: body forces, then the wall loads, then the pair loads in list order. Each
-  // thread owns a range of particles, so every sum has one order for any thread count.
+  // Per particle, after the body forces: the wall loads, then the pair loads in list order. Each
+  // thread owns a range of particles, so every sum has one order for any thread count; the
+  // ranges are cut so each holds about as many listed entries (see add_pair_loads).
   const double* pair_moment_c = rotation_ && pair_tangential ? raw(out.list_moment) : nullptr;
-  for_chunks(n, [&](int begin, int end) {
-    std::fill(out.force.begin() + begin, out.force.begin() + end, Vec3::Zero());
-    if (rotation_) std::fill(out.moment.begin() + begin, out.moment.begin() + end, Vec3::Zero());
-    for (const BodyTerm& term : body_terms_)
-      std::visit([&](const auto& law) { add_body_term(law, p, s, begin, end, out.force.data()); }, term);
+  const contact_loops::ChunkedList l{out.pair_list.data(), out.list_chunks.data(), n_chunks};
+  out.spills.resize(static_cast<std::size_t>(max_threads));
+  in_parallel(n, [&](int t, int nt) {
+    const int n_listed = l.size();
+    // The particle range with about equal weight (listed entries + 1/4 per particle) per thread.
+    auto cut = [&](int q) {
+      if (q == 0 || q == nt) return q == 0 ? 0 : n;
+      const double target = (n_listed + 0.25 * n) * q / nt;
+      int lo = 0, hi = n;
+      while (lo < hi) {
+        const int mid = lo + (hi - lo) / 2;
+        if (l.lower_bound(nl.row_begin(mid)) + 0.25 * mid < target) lo = mid + 1;
+        else hi = mid;
+      }
+      return lo;
+    };
+    const int begin = cut(t), end = cut(t + 1);
+    const int o_begin = l.lower_bound(nl.row_begin(begin)), o_end = l.lower_bound(nl.row_begin(end));
     for (int m = 0; m < n_wall; ++m) {
       const int i = cand[m];
       if (i < begin || i >= end) continue;
       out.force[i] += out.wall_force[m];
       if (rotation_) out.moment[i] += out.wall_moment[m];
     }
-    contact_loops::add_pair_loads(nl.rows(), nl.cols(), out.pair_list.data(), out.list_chunks.data(), n_chunks,
-                                  raw(out.list_force), pair_moment_c, p.radius.data(), begin, end, n, raw(out.force),
+    out.spills[t].clear();
+    if (t + 1 < nt) contact_loops::collect_spills(nl.cols(), l, o_begin, o_end, end, out.spills[t]);
+    if (nt > 1) {
+#pragma omp barrier
+    }
+    contact_loops::add_pair_loads(nl.rows(), nl.cols(), l, o_begin, o_end, out.spills.data(), t, raw(out.list_force),
+                                  pair_moment_c, p.radius.data(), begin, end, n, raw(out.force),
                                   rotation_ ? raw(out.moment) : nullptr);
     return 0;
   });

@@ -52,6 +52,7 @@ struct ForceBuffers {
   // body is its radius times this), the bond state
   std::vector<Vec3> list_force, list_moment;
   std::vector<BondFlag> list_bonded;
+  std::vector<std::vector<int>> spills;  // per thread: its entries whose partner another thread owns
   // per wall candidate m
   std::vector<Vec3> wall_force;             // [N] on the particle
   std::vector<Vec3> wall_moment;            // [N m] on the particle
@@ -70,10 +71,20 @@ class ForceModel {
   // particles [first, size).
   void initialize_particles(ParticleSet& p, std::size_t first) const;
 
-  // Evaluates every enabled force at `state` for time step `dt` (friction (11) depends on it).
-  // With `update_bonds` the persistent bond flags are updated (only at accepted states).
+  // Evaluates every enabled force at `state` for time step `dt` (friction (11) depends on it):
+  // body_loads on every particle, then add_contact_loads. With `update_bonds` the persistent
+  // bond flags are updated (only at accepted states).
   void evaluate(const ParticleSet& p, const StateRef& state, const NeighborList& nl, const WallState& wall,
                 double dt, bool update_bonds, ForceBuffers& out) const;
+
+  // The part of an evaluation that needs no neighbours: forces of particles [begin, end) set to
+  // their body forces at `state`, moments to zero. The integrator runs it on each block of
+  // particles right after updating the block, while its state is still in cache.
+  void body_loads(const ParticleSet& p, const StateRef& state, int begin, int end, ForceBuffers& out) const;
+
+  // The rest: adds the wall, pair and near-field loads at `state` to forces holding the body loads.
+  void add_contact_loads(const ParticleSet& p, const StateRef& state, const NeighborList& nl, const WallState& wall,
+                         double dt, bool update_bonds, ForceBuffers& out) const;
 
   // Sizes the per-contact buffers after a neighbour rebuild, carrying bond flags over.
   void resize_after_rebuild(const NeighborList& old_nl, const NeighborList& new_nl, std::size_t n_particles,

@@ -16,14 +16,16 @@ namespace {
 struct UpdateView {
   const double *x0, *v0, *f0, *fk, *inv_mass, *radius;
   const double* x_prev;  // the previous iterate (x0 for the first)
-  double *x_new, *v_new, *err_num, *err_den;
+  double *x_new, *v_new;
   double h, phi, travel_cap, max_travel;
 };
 
 // (26)-(27) for particles [begin, end), with each particle's share of eps_K (numerator and
-// denominator) and its travel check; returns how many moved beyond min(travel_cap, max_travel R).
+// denominator, written to err_num/err_den[i - begin]: one block's scratch) and its travel check;
+// returns how many moved beyond min(travel_cap, max_travel R).
 // A flat SIMD loop (see dynamics/contact_loops.h for why LaneVec3 and not Eigen).
-DEPOSTRESS_SIMD_CLONES int phi_update(const UpdateView u, int begin, int end) {
+DEPOSTRESS_SIMD_CLONES int phi_update(const UpdateView u, int begin, int end, double* __restrict err_num,
+                                      double* __restrict err_den) {
   const double* __restrict x0 = u.x0;
   const double* __restrict v0 = u.v0;
   const double* __restrict f0 = u.f0;
@@ -33,8 +35,6 @@ DEPOSTRESS_SIMD_CLONES int phi_update(const UpdateView u, int begin, int end) {
   const double* x_prev = u.x_prev;  // may be x_new itself (updated in place, same index)
   double* x_new = u.x_new;
   double* __restrict v_new = u.v_new;
-  double* __restrict err_num = u.err_num;
-  double* __restrict err_den = u.err_den;
   const double h = u.h, phi = u.phi;
   int too_far = 0;
 #pragma GCC ivdep
@@ -49,9 +49,9 @@ DEPOSTRESS_SIMD_CLONES int phi_update(const UpdateView u, int begin, int end) {
                      x0[c3 + 2] + h * (phi * v.z() + (1.0 - phi) * v0[c3 + 2]));  // (27)
     const LaneVec3 prev(x_prev[c3], x_prev[c3 + 1], x_prev[c3 + 2]);
     const LaneVec3 start(x0[c3], x0[c3 + 1], x0[c3 + 2]);
-    err_num[i] = (x - prev).norm();
+    err_num[i - begin] = (x - prev).norm();
     const double moved = (x - start).norm();
-    err_den[i] = moved;
+    err_den[i - begin] = moved;
     too_far += moved > std::min(u.travel_cap, u.max_travel * radius[i]) ? 1 : 0;
     x_new[c3] = x.x(), x_new[c3 + 1] = x.y(), x_new[c3 + 2] = x.z();
     v_new[c3] = v.x(), v_new[c3 + 1] = v.y(), v_new[c3 + 2] = v.z();
@@ -96,7 +96,7 @@ StepResult PhiIntegrator::step(ParticleSet& p, double t, double dt, double dt_ca
   buf.force.resize(n);
   if (rotation_) m0_.swap(buf.moment), buf.moment.resize(n);
   xk_.resize(n), vk_.resize(n), wk_.resize(n);
-  err_num_.resize(n), err_den_.resize(n);
+  block_num_.resize(n_blocks(n)), block_den_.resize(n_blocks(n));
 
   StepResult result;
   const bool clipped = dt_cap < dt;
@@ -112,22 +112,32 @@ StepResult PhiIntegrator::step(ParticleSet& p, double t, double dt, double dt_ca
       const std::vector<Vec3>* fk = &f0_;
       const std::vector<Vec3>* mk = &m0_;
       if (k > 1) {
-        evaluate(StateRef{xk_, vk_, w_iter}, t + h, h, buf);
+        evaluate.contacts(StateRef{xk_, vk_, w_iter}, t + h, h, buf);
         ++result.evaluations;
         fk = &buf.force;
         mk = &buf.moment;
       }
-      const UpdateView view{raw(x0), raw(v0), raw(f0_), raw(*fk), p.inv_mass.data(), p.radius.data(),
-                            k == 1 ? raw(x0) : raw(xk_), raw(xk_), raw(vk_), err_num_.data(), err_den_.data(),
-                            h, phi, travel_cap, params_.max_travel};
-      const bool jumped = for_chunks(n, [&](int begin, int end) { return phi_update(view, begin, end); }) > 0;
-      if (rotation_)
-        for_chunks(n, [&](int begin, int end) {
-          spin_update(raw(w0), raw(m0_), raw(*mk), p.inv_inertia.data(), raw(wk_), h, phi, begin, end);
-          return 0;
-        });
-      // Fixed-order sums: the error (and so every decision on Dt) is identical for any thread count.
-      const double num = fixed_order_sum(err_num_.data(), n), den = fixed_order_sum(err_den_.data(), n);
+      const UpdateView view{raw(x0),   raw(v0), raw(f0_), raw(*fk), p.inv_mass.data(), p.radius.data(),
+                            k == 1 ? raw(x0) : raw(xk_), raw(xk_), raw(vk_), h, phi, travel_cap,
+                            params_.max_travel};
+      // One pass over blocks: the error terms of a block go to scratch in L1 and are summed at
+      // once (fixed order within and across blocks: the error, and so every decision on Dt, is
+      // identical for any thread count), then the block's spins, then the body forces at the new
+      // iterate (fk of this block is consumed by then).
+      const StateRef next{xk_, vk_, w_iter};
+      const bool jumped = for_blocks(n, [&](int b, int begin, int end) {
+                            double err_num[kBlock], err_den[kBlock];
+                            const int far = phi_update(view, begin, end, err_num, err_den);
+                            block_num_[b] = fixed_order_sum(err_num, end - begin);
+                            block_den_[b] = fixed_order_sum(err_den, end - begin);
+                            if (rotation_)
+                              spin_update(raw(w0), raw(m0_), raw(*mk), p.inv_inertia.data(), raw(wk_), h, phi,
+                                          begin, end);
+                            evaluate.body(next, begin, end, buf);
+                            return far;
+                          }) > 0;
+      const double num = fixed_order_sum(block_num_.data(), n_blocks(n));
+      const double den = fixed_order_sum(block_den_.data(), n_blocks(n));
       eps = den > 0.0 ? num / den : (num > 0.0 ? 1.0 : 0.0);
       if (!std::isfinite(eps)) fail_non_finite(p, t, h, buf);
       if (k == 1) eps0 = eps;

@@ -22,8 +22,14 @@ struct StepResult {
   double error = 0.0;       // eps_K at acceptance
 };
 
-// Fills `buf.force` (and `buf.moment`) at the given iterate state and time.
-using ForceEvaluator = std::function<void(const StateRef& state, double time, double dt, ForceBuffers& buf)>;
+// What the integrator asks of the force model at an iterate, in two parts: `body` sets the forces
+// of particles [begin, end) to their body forces (moments to zero), called block by block right
+// after the block's update while its state is in cache; `contacts` adds the contact loads once
+// every block is done (ForceModel::body_loads and add_contact_loads).
+struct ForceEvaluator {
+  std::function<void(const StateRef& state, int begin, int end, ForceBuffers& buf)> body;
+  std::function<void(const StateRef& state, double time, double dt, ForceBuffers& buf)> contacts;
+};
 
 // Phi_K of A3; exposed for tests. Returns +inf when eps_K == 0 (no change at all: grow to Dt_lim).
 double step_size_factor(double tol, double eps0, double eps_k, int k, int kd, double p);
@@ -33,8 +39,8 @@ class PhiIntegrator {
   PhiIntegrator(const IntegratorParams& params, bool rotation);
 
   // Advances `p` from its accepted state at time t by one accepted step of size <= min(dt, dt_cap).
-  // `buf` holds the forces at the accepted state on entry and the forces at the last iterate on
-  // exit. Throws NumericalError (with a diagnosis) when Dt falls below dt_min or the state or
+  // `buf` holds the forces at the accepted state on entry and the body forces at the new accepted
+  // state on exit (its contact loads are for the caller to add: the neighbour lists may change). Throws NumericalError (with a diagnosis) when Dt falls below dt_min or the state or
   // forces become non-finite.
   // `travel_cap` [m]: no particle may move farther than this within the step (the neighbour
   // lists stay valid); an iterate that does, or that moves a particle more than
@@ -48,7 +54,7 @@ class PhiIntegrator {
   IntegratorParams params_;
   bool rotation_;
   std::vector<Vec3> f0_, m0_, xk_, vk_, wk_;  // Psi(t), M(t) and the iterates
-  std::vector<double> err_num_, err_den_;
+  std::vector<double> block_num_, block_den_;  // per block of particles: sums of the eps_K terms
 };
 
 }  // namespace depostress

@@ -29,12 +29,13 @@ Simulation::Simulation(const Scene& scene, std::uint64_t seed)
   for (auto& nz : nozzles_) nz.emit_until(0.0, particles_);
   model_.initialize_particles(particles_, 0);
   rebuild_lists(scene.substrate.surface_at(0.0));
-  evaluate_at(StateRef{particles_.position, particles_.velocity, particles_.angular_velocity}, 0.0, dt_, true);
+  evaluate_at(StateRef{particles_.position, particles_.velocity, particles_.angular_velocity}, 0.0, dt_, true, false);
 }
 
-void Simulation::evaluate_at(const StateRef& s, double t, double dt, bool update_bonds) {
+void Simulation::evaluate_at(const StateRef& s, double t, double dt, bool update_bonds, bool body_done) {
   const WallState wall{scene_.substrate.surface_at(t), scene_.substrate.velocity_at(t)};
-  model_.evaluate(particles_, s, nl_, wall, dt, update_bonds, buf_);
+  if (body_done) model_.add_contact_loads(particles_, s, nl_, wall, dt, update_bonds, buf_);
+  else model_.evaluate(particles_, s, nl_, wall, dt, update_bonds, buf_);
   ++evaluations_;
 }
 
@@ -49,7 +50,7 @@ void Simulation::rebuild_lists(double surface_z) {
 
 void Simulation::refresh() {
   rebuild_lists(scene_.substrate.surface_at(t_));
-  evaluate_at(StateRef{particles_.position, particles_.velocity, particles_.angular_velocity}, t_, dt_, true);
+  evaluate_at(StateRef{particles_.position, particles_.velocity, particles_.angular_velocity}, t_, dt_, true, false);
 }
 
 void Simulation::after_accept() {
@@ -72,15 +73,17 @@ void Simulation::after_accept() {
   // One scan of the displacements serves this check and the next step's travel allowance.
   drift_ = particles_.size() != before ? NeighborList::Drift{} : nl_.drift(particles_.position);
   if (particles_.size() != before || nl_.needs_rebuild(particles_.size(), drift_, zs, margin)) rebuild_lists(zs);
-  evaluate_at(StateRef{particles_.position, particles_.velocity, particles_.angular_velocity}, t_, dt_, true);
+  // The integrator left the body forces at the accepted state in buf_ (not for new particles).
+  evaluate_at(StateRef{particles_.position, particles_.velocity, particles_.angular_velocity}, t_, dt_, true,
+              particles_.size() == before);
 }
 
 StepResult Simulation::advance(double t_limit) {
   // The lists stay valid through the iterates: the rebuild check after each accepted step keeps
   // a margin of the coming step's travel (see NeighborList::needs_rebuild).
-  const ForceEvaluator eval = [this](const StateRef& s, double t, double dt, ForceBuffers&) {
-    evaluate_at(s, t, dt, false);
-  };
+  const ForceEvaluator eval{
+      [this](const StateRef& s, int begin, int end, ForceBuffers& buf) { model_.body_loads(particles_, s, begin, end, buf); },
+      [this](const StateRef& s, double t, double dt, ForceBuffers&) { evaluate_at(s, t, dt, false, true); }};
   // Wall motion eats into the same allowance as particle motion.
   const double wall_travel = scene_.substrate.velocity_at(t_).norm() * dt_;
   const double allowance = nl_.travel_allowance(drift_, scene_.substrate.surface_at(t_), wall_travel);

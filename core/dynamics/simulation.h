@@ -64,7 +64,8 @@ class Simulation {
   std::int64_t neighbor_builds() const { return builds_; }
 
  private:
-  void evaluate_at(const StateRef& s, double t, double dt, bool update_bonds);
+  // body_done: buf_ already holds the body forces at `s` (left there by the integrator).
+  void evaluate_at(const StateRef& s, double t, double dt, bool update_bonds, bool body_done);
   void after_accept();  // emit from nozzles, rebuild lists when needed, forces at the new state
   void rebuild_lists(double surface_z);
 

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 
+#include <omp.h>
+
 namespace depostress {
 
 void NeighborList::build(const std::vector<Vec3>& x, const std::vector<double>& radius, double skin,
@@ -70,63 +72,97 @@ void NeighborList::build(const std::vector<Vec3>& x, const std::vector<double>& 
   // and against the 13 neighbour cells that come after its cell in memory, so every pair is
   // tested once. The hits go to (lo, hi) buffers (branch-free append: write always, advance on
   // a hit; the distance test is a coin flip, so branches here mispredict constantly), then into
-  // rows by a counting sort.
-  std::size_t found = 0;
-  if (pair_lo_.size() < 8 * n) pair_lo_.resize(8 * n), pair_hi_.resize(8 * n);
-  for (int z = 0; z < nz; ++z)
-    for (int y = 0; y < ny; ++y)
-      for (int cx = 0; cx < nx; ++cx) {
-        const int row = (z * ny + y) * nx;
-        const int c = row + cx;
-        if (cell_start_[c] == cell_start_[c + 1]) continue;
-        // Forward ranges (contiguous along x): the rest of this cell and the next one along x
-        // (filled in per particle below), the row y + 1 and the three rows of z + 1.
-        int first[5], last[5], ranges = 1;
-        last[0] = cell_start_[row + std::min(cx + 1, nx - 1) + 1];
-        std::size_t span = static_cast<std::size_t>(last[0] - cell_start_[c]);
-        auto add_row = [&](int zz, int yy) {
-          const int r = (zz * ny + yy) * nx;
-          first[ranges] = cell_start_[r + std::max(cx - 1, 0)];
-          last[ranges] = cell_start_[r + std::min(cx + 1, nx - 1) + 1];
-          span += static_cast<std::size_t>(last[ranges] - first[ranges]);
-          ++ranges;
-        };
-        if (y + 1 < ny) add_row(z, y + 1);
-        if (z + 1 < nz)
-          for (int yy = std::max(y - 1, 0); yy <= std::min(y + 1, ny - 1); ++yy) add_row(z + 1, yy);
-        const std::size_t in_cell = static_cast<std::size_t>(cell_start_[c + 1] - cell_start_[c]);
-        if (found + in_cell * span > pair_lo_.size())
-          pair_lo_.resize(2 * (found + in_cell * span)), pair_hi_.resize(2 * (found + in_cell * span));
-        int* const lo_out = pair_lo_.data();
-        int* const hi_out = pair_hi_.data();
-        for (int ma = cell_start_[c]; ma < cell_start_[c + 1]; ++ma) {
-          const int i = cell_items_[ma];
-          const Vec3 xi = cell_pos_[ma];
-          const double ri = cell_rad_[ma];
-          first[0] = ma + 1;
-          for (int r = 0; r < ranges; ++r)
-            for (int m = first[r]; m < last[r]; ++m) {
-              const int j = cell_items_[m];
-              const double reach = std::max(ri + cell_rad_[m], extra_cutoff) + skin;
-              const Vec3& xm = cell_pos_[m];
-              const double dx = xm.x() - xi.x(), dy = xm.y() - xi.y(), dz = xm.z() - xi.z();
-              lo_out[found] = std::min(i, j);
-              hi_out[found] = std::max(i, j);
-              found += dx * dx + dy * dy + dz * dz < reach * reach;
-            }
+  // rows by a counting sort. Threads sweep slabs of z-layers with about equal particle counts,
+  // each into its own buffers; the rows do not depend on the order the pairs were found in.
+  const int n_threads = n >= static_cast<std::size_t>(parallel_threshold()) ? std::max(1, omp_get_max_threads()) : 1;
+  if (static_cast<int>(pair_lo_.size()) < n_threads) pair_lo_.resize(n_threads), pair_hi_.resize(n_threads);
+  std::vector<std::size_t> found(static_cast<std::size_t>(n_threads), 0);
+  const std::size_t layer = static_cast<std::size_t>(nx) * ny;
+  auto sweep = [&](int t) {
+    // Thread q's slab starts at the first z-layer whose particles start at or beyond q n / n_threads.
+    auto first_layer = [&](int q) {
+      if (q == n_threads) return nz;
+      const std::size_t target = n * static_cast<std::size_t>(q) / n_threads;
+      int z = 0;
+      while (z < nz && static_cast<std::size_t>(cell_start_[z * layer]) < target) ++z;
+      return z;
+    };
+    const int z_begin = first_layer(t), z_end = first_layer(t + 1);
+    std::vector<int>& lo_buf = pair_lo_[t];
+    std::vector<int>& hi_buf = pair_hi_[t];
+    if (lo_buf.size() < 8 * n / n_threads) lo_buf.resize(8 * n / n_threads), hi_buf.resize(8 * n / n_threads);
+    std::size_t hits = 0;
+    for (int z = z_begin; z < z_end; ++z)
+      for (int y = 0; y < ny; ++y)
+        for (int cx = 0; cx < nx; ++cx) {
+          const int row = (z * ny + y) * nx;
+          const int c = row + cx;
+          if (cell_start_[c] == cell_start_[c + 1]) continue;
+          // Forward ranges (contiguous along x): the rest of this cell and the next one along x
+          // (filled in per particle below), the row y + 1 and the three rows of z + 1.
+          int first[5], last[5], ranges = 1;
+          last[0] = cell_start_[row + std::min(cx + 1, nx - 1) + 1];
+          std::size_t span = static_cast<std::size_t>(last[0] - cell_start_[c]);
+          auto add_row = [&](int zz, int yy) {
+            const int r = (zz * ny + yy) * nx;
+            first[ranges] = cell_start_[r + std::max(cx - 1, 0)];
+            last[ranges] = cell_start_[r + std::min(cx + 1, nx - 1) + 1];
+            span += static_cast<std::size_t>(last[ranges] - first[ranges]);
+            ++ranges;
+          };
+          if (y + 1 < ny) add_row(z, y + 1);
+          if (z + 1 < nz)
+            for (int yy = std::max(y - 1, 0); yy <= std::min(y + 1, ny - 1); ++yy) add_row(z + 1, yy);
+          const std::size_t in_cell = static_cast<std::size_t>(cell_start_[c + 1] - cell_start_[c]);
+          if (hits + in_cell * span > lo_buf.size())
+            lo_buf.resize(2 * (hits + in_cell * span)), hi_buf.resize(2 * (hits + in_cell * span));
+          int* const lo_out = lo_buf.data();
+          int* const hi_out = hi_buf.data();
+          for (int ma = cell_start_[c]; ma < cell_start_[c + 1]; ++ma) {
+            const int i = cell_items_[ma];
+            const Vec3 xi = cell_pos_[ma];
+            const double ri = cell_rad_[ma];
+            first[0] = ma + 1;
+            for (int r = 0; r < ranges; ++r)
+              for (int m = first[r]; m < last[r]; ++m) {
+                const int j = cell_items_[m];
+                const double reach = std::max(ri + cell_rad_[m], extra_cutoff) + skin;
+                const Vec3& xm = cell_pos_[m];
+                const double dx = xm.x() - xi.x(), dy = xm.y() - xi.y(), dz = xm.z() - xi.z();
+                lo_out[hits] = std::min(i, j);
+                hi_out[hits] = std::max(i, j);
+                hits += dx * dx + dy * dy + dz * dz < reach * reach;
+              }
+          }
         }
-      }
+    found[t] = hits;
+  };
+  if (n_threads == 1) {
+    sweep(0);
+  } else {
+#pragma omp parallel num_threads(n_threads)
+    sweep(omp_get_thread_num());
+  }
 
   // Rows by a counting sort on the lower index; partners sorted within each row (a layout
   // independent of the cell traversal; rows hold a few entries: insertion sort).
-  for (std::size_t e = 0; e < found; ++e) ++row_start_[pair_lo_[e] + 1];
+  std::size_t n_found = 0;
+  for (int t = 0; t < n_threads; ++t) {
+    n_found += found[t];
+    for (std::size_t e = 0; e < found[t]; ++e) ++row_start_[pair_lo_[t][e] + 1];
+  }
   for (std::size_t i = 0; i < n; ++i) row_start_[i + 1] += row_start_[i];
-  col_.resize(found);
+  col_.resize(n_found);
   {
     std::vector<int> fill(row_start_.begin(), row_start_.end() - 1);
-    for (std::size_t e = 0; e < found; ++e) col_[fill[pair_lo_[e]]++] = pair_hi_[e];
+    for (int t = 0; t < n_threads; ++t)
+      for (std::size_t e = 0; e < found[t]; ++e) col_[fill[pair_lo_[t][e]]++] = pair_hi_[t][e];
   }
-  for (std::size_t i = 0; i < n; ++i) {
+  row_of_.resize(col_.size());
+  touch2_.resize(col_.size());
+  const long n_rows = static_cast<long>(n);
+#pragma omp parallel for schedule(static) if (n_threads > 1)
+  for (long i = 0; i < n_rows; ++i) {
     int* const row_out = col_.data() + row_start_[i];
     const int hits = row_start_[i + 1] - row_start_[i];
     for (int a = 1; a < hits; ++a) {
@@ -134,6 +170,11 @@ void NeighborList::build(const std::vector<Vec3>& x, const std::vector<double>& 
       int b = a;
       for (; b > 0 && row_out[b - 1] > v; --b) row_out[b] = row_out[b - 1];
       row_out[b] = v;
+    }
+    for (int k = row_start_[i]; k < row_start_[i + 1]; ++k) {
+      row_of_[k] = static_cast<int>(i);
+      const double rsum = radius[i] + radius[col_[k]];
+      touch2_[k] = rsum * rsum;
     }
   }
   wall_gap_.resize(n);
@@ -143,14 +184,6 @@ void NeighborList::build(const std::vector<Vec3>& x, const std::vector<double>& 
     wall_gap_[i] = gap < skin ? std::numeric_limits<double>::infinity() : gap;
   }
 
-  row_of_.resize(col_.size());
-  touch2_.resize(col_.size());
-  for (std::size_t i = 0; i < n; ++i)
-    for (int k = row_start_[i]; k < row_start_[i + 1]; ++k) {
-      row_of_[k] = static_cast<int>(i);
-      const double rsum = radius[i] + radius[col_[k]];
-      touch2_[k] = rsum * rsum;
-    }
 }
 
 NeighborList::Drift NeighborList::drift(const std::vector<Vec3>& x) const {

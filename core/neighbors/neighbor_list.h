@@ -70,7 +70,7 @@ class NeighborList {
   std::vector<int> cell_start_, cell_items_, cell_of_;
   std::vector<Vec3> cell_pos_;
   std::vector<double> cell_rad_;
-  std::vector<int> pair_lo_, pair_hi_;
+  std::vector<std::vector<int>> pair_lo_, pair_hi_;  // per sweeping thread
 };
 
 }  // namespace depostress

@@ -1,6 +1,7 @@
 #include "particles/particle_set.h"
 
 #include "common/lane_vec3.h"
+#include "common/parallel.h"
 #include "common/simd_clones.h"
 
 #include <algorithm>
@@ -38,7 +39,7 @@ std::size_t ParticleSet::add(const Vec3& x, const Vec3& v, const ParticlePropert
 
 // Eight interleaved partial sums in a fixed order (as fixed_order_sum): vectorizes, and the
 // value does not depend on the ISA clone.
-DEPOSTRESS_SIMD_CLONES double ParticleSet::kinetic_energy() const {
+DEPOSTRESS_SIMD_CLONES double ParticleSet::kinetic_energy(long begin, long end) const {
   const double* __restrict v = raw(velocity);
   const double* __restrict w = raw(angular_velocity);
   const double* __restrict m = mass.data();
@@ -48,13 +49,23 @@ DEPOSTRESS_SIMD_CLONES double ParticleSet::kinetic_energy() const {
     return 0.5 * (m[i] * (v[c] * v[c] + v[c + 1] * v[c + 1] + v[c + 2] * v[c + 2]) +
                   (w[c] * w[c] + w[c + 1] * w[c + 1] + w[c + 2] * w[c + 2]) / inv_j[i]);
   };
-  const long n = static_cast<long>(size());
   double acc[8] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
-  long i = 0;
-  for (; i + 8 <= n; i += 8)
+  long i = begin;
+  for (; i + 8 <= end; i += 8)
     for (int l = 0; l < 8; ++l) acc[l] += energy(i + l);
-  for (int l = 0; i < n; ++i, ++l) acc[l] += energy(i);
+  for (int l = 0; i < end; ++i, ++l) acc[l] += energy(i);
   return ((acc[0] + acc[4]) + (acc[2] + acc[6])) + ((acc[1] + acc[5]) + (acc[3] + acc[7]));
+}
+
+// Block sums in parallel, then their fixed-order sum: the same value for any thread count.
+double ParticleSet::kinetic_energy() const {
+  const long n = static_cast<long>(size());
+  std::vector<double> block(static_cast<std::size_t>(n_blocks(n)));
+  for_blocks(n, [&](int b, int begin, int end) {
+    block[b] = kinetic_energy(begin, end);
+    return 0;
+  });
+  return fixed_order_sum(block.data(), static_cast<long>(block.size()));
 }
 
 namespace {

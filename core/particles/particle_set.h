@@ -40,6 +40,7 @@ struct ParticleSet {
   // Appends one sphere; stiffness is set later by the force model (it knows the contact law).
   std::size_t add(const Vec3& x, const Vec3& v, const ParticleProperties& p);
   double kinetic_energy() const;  // translational + rotational [J]
+  double kinetic_energy(long begin, long end) const;  // of particles [begin, end)
   // Reorders the particles along a Morton (Z-order) curve of cubes of side `cell`, so spheres that
   // touch sit close in memory and the pair loop's gathers hit the cache (2.5x per particle-step at
   // 100 000 randomly placed particles otherwise). Ids travel with their particles.

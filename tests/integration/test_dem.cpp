@@ -304,7 +304,7 @@ TEST(Rsa, ImpossibleCountIsABadInputNamingTheKey) {
   }
 }
 
-TEST(DemDeterminism, OneAndTwoThreadsGiveBitIdenticalResults) {
+TEST(DemDeterminism, OneTwoAndThreeThreadsGiveBitIdenticalResults) {
   const ds::Scene scene = ds::parse_scene(
       "[[sources]]\ncount = 300\ncylinder_radius = 0.3\nz_min = 0.1\nz_max = 1.5\n[contact.bonding]\nenabled = true\n",
       "threads.toml");
@@ -318,16 +318,19 @@ TEST(DemDeterminism, OneAndTwoThreadsGiveBitIdenticalResults) {
   };
   const auto one = run(1);
   const auto two = run(2);
+  const auto three = run(3);  // other cuts of the particles and of the list
   omp_set_num_threads(omp_get_num_procs());
   ds::parallel_threshold() = saved;
   EXPECT_EQ(one.first, two.first);
   EXPECT_EQ(one.second, two.second);
+  EXPECT_EQ(one.first, three.first);
+  EXPECT_EQ(one.second, three.second);
 }
 
 // The listed, SIMD pair passes and the per-particle sums against a plain double loop over every
 // pair (no neighbour list) with the same laws, at a pile with bonds, friction and damping: catches
 // a contact missed by the touching test, a stale entry of the list, or a sign in the sums.
-TEST(DemForces, ListedPairPassesMatchAPlainLoopOverEveryPair) {
+void expect_listed_pair_passes_match_a_plain_loop() {
   const ds::Scene scene = ds::parse_scene(
       "[[sources]]\ncount = 300\ncylinder_radius = 0.3\nz_min = 0.1\nz_max = 1.5\n[contact.bonding]\nenabled = true\n",
       "reference.toml");
@@ -399,4 +402,17 @@ TEST(DemForces, ListedPairPassesMatchAPlainLoopOverEveryPair) {
   const auto [touching, bonds] = check();
   EXPECT_GT(touching, 200);
   EXPECT_GT(bonds, 0);
+}
+
+TEST(DemForces, ListedPairPassesMatchAPlainLoopOverEveryPair) { expect_listed_pair_passes_match_a_plain_loop(); }
+
+// The same on three threads: the list and the particles cut in three, loads on partners owned by
+// a later thread handed over (ForceModel::add_contact_loads).
+TEST(DemForces, ListedPairPassesOnThreeThreadsMatchAPlainLoop) {
+  const long saved = ds::parallel_threshold();
+  ds::parallel_threshold() = 0;
+  omp_set_num_threads(3);
+  expect_listed_pair_passes_match_a_plain_loop();
+  omp_set_num_threads(omp_get_num_procs());
+  ds::parallel_threshold() = saved;
 }

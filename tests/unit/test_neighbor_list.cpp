@@ -1,9 +1,13 @@
 // Neighbour lists: candidates, the drift measures and the rebuild rule (numbers by hand).
 #include "neighbors/neighbor_list.h"
 
+#include "common/parallel.h"
+
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <cmath>
+#include <cstdint>
 
 namespace ds = depostress;
 
@@ -87,4 +91,42 @@ TEST(NeighborList, DriftOfParticlesApproachingEachOtherIsTheirRelativeMotion) {
   const std::vector<ds::Vec3> u = {ds::Vec3(0.01, 0.0, 1), ds::Vec3(0.12, 0.01, 1), ds::Vec3(0.23, 0.0, 1)};
   EXPECT_NEAR(nl.drift(u).spread, 0.02, 1e-15);
   EXPECT_TRUE(nl.needs_rebuild(2, e, 0.0, 0.0));  // a particle count change always rebuilds
+}
+
+// The threaded build (slabs of z-layers swept in parallel) gives exactly the serial rows, and
+// every pair within reach is listed once: a random cloud against a plain double loop.
+TEST(NeighborList, ThreadedBuildListsEveryPairWithinReachOnceAsTheSerialOne) {
+  std::vector<ds::Vec3> x;
+  std::vector<double> r;
+  std::uint64_t state = 12345;
+  auto uniform = [&] {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(state >> 11) * 0x1.0p-53;
+  };
+  for (int i = 0; i < 3000; ++i) {
+    x.emplace_back(uniform(), uniform(), 3.0 * uniform());
+    r.push_back(0.02 + 0.02 * uniform());
+  }
+  const double skin = 0.01;
+  auto build = [&](long threshold, int threads) {
+    const long saved = ds::parallel_threshold();
+    ds::parallel_threshold() = threshold;
+    omp_set_num_threads(threads);
+    ds::NeighborList nl;
+    nl.build(x, r, skin, 0.0, 0.0);
+    omp_set_num_threads(omp_get_num_procs());
+    ds::parallel_threshold() = saved;
+    return nl;
+  };
+  const ds::NeighborList serial = build(1L << 40, 1), threaded = build(0, 3);
+  ASSERT_EQ(serial.n_pairs(), threaded.n_pairs());
+  for (std::size_t k = 0; k < serial.n_pairs(); ++k) {
+    ASSERT_EQ(serial.rows()[k], threaded.rows()[k]) << k;
+    ASSERT_EQ(serial.cols()[k], threaded.cols()[k]) << k;
+  }
+  std::size_t expected = 0;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    for (std::size_t j = i + 1; j < x.size(); ++j) expected += (x[j] - x[i]).norm() < r[i] + r[j] + skin;
+  EXPECT_EQ(threaded.n_pairs(), expected);
+  EXPECT_GT(expected, 1000u);
 }
