@@ -7,14 +7,17 @@
 #include "contact/thermal_softening.h"
 
 #include <algorithm>
+#include <atomic>
 #include <sstream>
 
 #include <omp.h>
 
-
 namespace depostress {
 
 namespace {
+
+// Pair candidates per piece of the threaded listing (a few dozen pieces at 100 000 particles).
+constexpr int kPairPiece = 16384;
 
 // One body-force term on particles [begin, end): a SIMD loop on raw arrays for the laws written
 // over the vector type (Law::lanes), an Eigen loop for the others.
@@ -150,51 +153,53 @@ void ForceModel::add_contact_loads(const ParticleSet& p, const StateRef& s, cons
   const bool every = near_field_.has_value();
   // Positions beyond what L2 holds (1 MiB here; 24 B per particle): prefetch the partners'.
   const bool prefetch = n > 40000;
+  // The candidates in pieces claimed by the threads in turn (the cost per candidate differs
+  // between the falling stream and the pile): each piece listed, then the laws run over its
+  // listed entries while they and the piece's particles are in cache. Which thread takes a
+  // piece changes no number.
   const int max_threads = std::max(1, omp_get_max_threads());
-  out.list_chunks.resize(static_cast<std::size_t>(max_threads));
-  int n_chunks = 1;
-  // One region: each thread lists its share of the candidates; after a barrier each evaluates
-  // an equal share of the listed entries (the touching pairs gather where the stream lands,
-  // which is one end of the particle order).
+  const int n_pieces = n_pairs >= parallel_threshold() ? std::max(4 * max_threads, n_pairs / kPairPiece) : 1;
+  out.list_chunks.resize(static_cast<std::size_t>(n_pieces));
+  std::atomic<int> next_piece{0};
   out.n_pair_contacts = std::visit(
       [&](const auto& normal, const auto& damping, const auto& friction, const auto& bond) {
-        return in_parallel(n_pairs, [&](int t, int nt) {
-          const int begin = static_cast<int>(static_cast<long>(n_pairs) * t / nt);
-          const int end = static_cast<int>(static_cast<long>(n_pairs) * (t + 1) / nt);
-          const int listed = contact_loops::list_touching(view.x, nl.rows(), nl.cols(), nl.touch_distance_sq(), begin,
-                                                          end, every, prefetch, out.pair_list.data() + begin,
-                                                          pair_bonded_next);
-          out.list_chunks[t] = {begin, listed};
-          if (t == 0) n_chunks = nt;
-          if (nt > 1) {
-#pragma omp barrier
-          }
-          const contact_loops::ChunkedList l{out.pair_list.data(), out.list_chunks.data(), nt};
-          const long total = l.size();
+        return in_parallel(n_pairs, [&](int, int) {
           int touching = 0;
-          l.for_runs(static_cast<int>(total * t / nt), static_cast<int>(total * (t + 1) / nt), [&](int a0, int a1) {
+          for (int c; (c = next_piece.fetch_add(1, std::memory_order_relaxed)) < n_pieces;) {
+            const int begin = static_cast<int>(static_cast<long>(n_pairs) * c / n_pieces);
+            const int end = static_cast<int>(static_cast<long>(n_pairs) * (c + 1) / n_pieces);
+            const int listed = contact_loops::list_touching(view.x, nl.rows(), nl.cols(), nl.touch_distance_sq(),
+                                                            begin, end, every, prefetch,
+                                                            out.pair_list.data() + begin, pair_bonded_next);
+            out.list_chunks[c] = {begin, listed};
             touching += contact_loops::pair_contacts(
-                normal, damping, friction, bond, view, nl.rows(), nl.cols(), out.pair_list.data(), a0, a1, dt,
-                raw(out.list_force), pair_tangential ? raw(out.list_moment) : nullptr, out.pair_bonded.data(),
-                out.list_bonded.data());
+                normal, damping, friction, bond, view, nl.rows(), nl.cols(), out.pair_list.data(), begin,
+                begin + listed, dt, raw(out.list_force), pair_tangential ? raw(out.list_moment) : nullptr,
+                out.pair_bonded.data(), out.list_bonded.data());
             if (pair_bonding)
-              contact_loops::scatter_bonds(out.pair_list.data(), a0, a1, out.list_bonded.data(), pair_bonded_next);
-          });
+              contact_loops::scatter_bonds(out.pair_list.data(), begin, begin + listed, out.list_bonded.data(),
+                                           pair_bonded_next);
+          }
           return touching;
         });
       },
       normal_, damping_, friction_, bonding_);
-  // Every candidate not listed has a zero bond state in pair_bonded_next (see list_touching).
-  if (update_bonds && pair_bonding)
-    std::copy(out.pair_bonded_next.begin(), out.pair_bonded_next.end(), out.pair_bonded.begin());
+  const int n_chunks = n_pieces;
+  // Every candidate not listed has a zero bond state in pair_bonded_next (see list_touching), and
+  // every listed one its new state: the whole array is rewritten by each evaluation, so the
+  // accepted state can be swapped in.
+  if (update_bonds && pair_bonding) out.pair_bonded.swap(out.pair_bonded_next);
   if (near_field_) near_field_pairs(*near_field_, near_field_scaling_, p, s, nl, out);
 
   // Wall contacts, the same way over the wall candidates.
   const auto& cand = nl.wall_candidates();
   const int n_wall = static_cast<int>(cand.size());
+  // Threaded whenever the particles are (a wall contact costs as much as a pair contact).
   out.n_wall_contacts = std::visit(
       [&](const auto& normal, const auto& damping, const auto& friction, const auto& bond) {
-        return for_chunks(n_wall, [&](int begin, int end) {
+        return in_parallel(n, [&](int t, int nt) {
+          const int begin = static_cast<int>(static_cast<long>(n_wall) * t / nt);
+          const int end = static_cast<int>(static_cast<long>(n_wall) * (t + 1) / nt);
           return contact_loops::wall_contacts(normal, damping, friction, bond, view, cand.data(), begin, end,
                                               wall.surface_z, wall.velocity, dt, raw(out.wall_force),
                                               raw(out.wall_moment), out.wall_contact_radius.data(),
