@@ -38,7 +38,11 @@ set_source_files_properties(sweep/sweep_runner.cpp PROPERTIES
   COMPILE_DEFINITIONS DEPOSTRESS_PLOT_SWEEP="${PROJECT_SOURCE_DIR}/scripts/plot_sweep.py")
 depostress_target_defaults(depostress_core)
 
+# Large blocks on transparent huge pages (see the file); for the executables only.
+add_library(depostress_huge_pages OBJECT common/huge_page_allocation.cpp)
+depostress_target_defaults(depostress_huge_pages)
+
 add_executable(depostress cli/main.cpp)
-target_link_libraries(depostress PRIVATE depostress_core CLI11::CLI11)
+target_link_libraries(depostress PRIVATE depostress_core depostress_huge_pages CLI11::CLI11)
 target_compile_definitions(depostress PRIVATE DEPOSTRESS_VERSION="${PROJECT_VERSION}")
 depostress_target_defaults(depostress)

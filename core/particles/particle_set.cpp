@@ -39,9 +39,10 @@ std::size_t ParticleSet::add(const Vec3& x, const Vec3& v, const ParticlePropert
 
 // Eight interleaved partial sums in a fixed order (as fixed_order_sum): vectorizes, and the
 // value does not depend on the ISA clone.
-DEPOSTRESS_SIMD_CLONES double ParticleSet::kinetic_energy(long begin, long end) const {
-  const double* __restrict v = raw(velocity);
-  const double* __restrict w = raw(angular_velocity);
+DEPOSTRESS_SIMD_CLONES double ParticleSet::kinetic_energy(const Vec3* velocities, const Vec3* angular_velocities,
+                                                          long begin, long end) const {
+  const double* __restrict v = velocities->data();
+  const double* __restrict w = angular_velocities->data();
   const double* __restrict m = mass.data();
   const double* __restrict inv_j = inv_inertia.data();
   auto energy = [&](long i) {
@@ -62,7 +63,7 @@ double ParticleSet::kinetic_energy() const {
   const long n = static_cast<long>(size());
   std::vector<double> block(static_cast<std::size_t>(n_blocks(n)));
   for_blocks(n, [&](int b, int begin, int end) {
-    block[b] = kinetic_energy(begin, end);
+    block[b] = kinetic_energy(velocity.data(), angular_velocity.data(), begin, end);
     return 0;
   });
   return fixed_order_sum(block.data(), static_cast<long>(block.size()));

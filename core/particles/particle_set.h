@@ -40,7 +40,9 @@ struct ParticleSet {
   // Appends one sphere; stiffness is set later by the force model (it knows the contact law).
   std::size_t add(const Vec3& x, const Vec3& v, const ParticleProperties& p);
   double kinetic_energy() const;  // translational + rotational [J]
-  double kinetic_energy(long begin, long end) const;  // of particles [begin, end)
+  // Of particles [begin, end) at the given velocities (the state's or an iterate's), summed in
+  // the fixed order kinetic_energy() uses per block of kBlock (common/parallel.h).
+  double kinetic_energy(const Vec3* velocities, const Vec3* angular_velocities, long begin, long end) const;
   // Reorders the particles along a Morton (Z-order) curve of cubes of side `cell`, so spheres that
   // touch sit close in memory and the pair loop's gathers hit the cache (2.5x per particle-step at
   // 100 000 randomly placed particles otherwise). Ids travel with their particles.

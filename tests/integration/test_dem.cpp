@@ -416,3 +416,28 @@ TEST(DemForces, ListedPairPassesOnThreeThreadsMatchAPlainLoop) {
   omp_set_num_threads(omp_get_num_procs());
   ds::parallel_threshold() = saved;
 }
+
+// The recorded kinetic energy and the rebuild margin's largest speed come from the integrator's
+// last iterate (measured per block while in cache): they must be those of the accepted state,
+// also on threads and across restarts of a step.
+TEST(DemRecord, KineticEnergyIsTheAcceptedStates) {
+  const ds::Scene scene = ds::parse_scene(
+      "[[sources]]\ncount = 300\ncylinder_radius = 0.3\nz_min = 0.1\nz_max = 1.5\n", "energy.toml");
+  for (const int threads : {1, 3}) {
+    const long saved = ds::parallel_threshold();
+    ds::parallel_threshold() = threads > 1 ? 0 : saved;
+    omp_set_num_threads(threads);
+    ds::Simulation sim(scene, 3);
+    EXPECT_EQ(sim.record(nullptr).kinetic_energy, sim.particles().kinetic_energy());
+    int checked = 0;
+    run_until(sim, 0.5, [&](const ds::StepResult& r) {
+      const ds::StepRecord rec = sim.record(&r);
+      ASSERT_EQ(rec.kinetic_energy, sim.particles().kinetic_energy()) << "t = " << sim.time();
+      ++checked;
+    });
+    omp_set_num_threads(omp_get_num_procs());
+    ds::parallel_threshold() = saved;
+    EXPECT_GT(checked, 100);
+    EXPECT_GT(sim.particles().kinetic_energy(), 1.0);  // the stream is moving
+  }
+}
