@@ -104,10 +104,7 @@ StepResult Simulation::advance(double t_limit) {
   const ForceEvaluator eval{
       [this](const StateRef& s, int b, int begin, int end, ForceBuffers& buf) {
         model_.body_loads(particles_, s, begin, end, buf);
-        block_energy_[b] = particles_.kinetic_energy(s.v.data(), s.w.data(), begin, end);
-        double v_sq = 0.0;
-        for (int i = begin; i < end; ++i) v_sq = std::max(v_sq, s.v[i].squaredNorm());
-        block_speed_sq_[b] = v_sq;
+        block_energy_[b] = particles_.kinetic_energy(s.v.data(), s.w.data(), begin, end, &block_speed_sq_[b]);
       },
       [this](const StateRef& s, double t, double dt, ForceBuffers&) { evaluate_at(s, t, dt, false, true); }};
   // Wall motion eats into the same allowance as particle motion.

@@ -40,7 +40,7 @@ std::size_t ParticleSet::add(const Vec3& x, const Vec3& v, const ParticlePropert
 // Eight interleaved partial sums in a fixed order (as fixed_order_sum): vectorizes, and the
 // value does not depend on the ISA clone.
 DEPOSTRESS_SIMD_CLONES double ParticleSet::kinetic_energy(const Vec3* velocities, const Vec3* angular_velocities,
-                                                          long begin, long end) const {
+                                                          long begin, long end, double* max_speed_sq) const {
   const double* __restrict v = velocities->data();
   const double* __restrict w = angular_velocities->data();
   const double* __restrict m = mass.data();
@@ -50,11 +50,22 @@ DEPOSTRESS_SIMD_CLONES double ParticleSet::kinetic_energy(const Vec3* velocities
     return 0.5 * (m[i] * (v[c] * v[c] + v[c + 1] * v[c + 1] + v[c + 2] * v[c + 2]) +
                   (w[c] * w[c] + w[c + 1] * w[c + 1] + w[c + 2] * w[c + 2]) / inv_j[i]);
   };
+  auto speed_sq = [&](long i) {
+    const long c = 3 * i;
+    return v[c] * v[c] + v[c + 1] * v[c + 1] + v[c + 2] * v[c + 2];
+  };
   double acc[8] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
   long i = begin;
   for (; i + 8 <= end; i += 8)
     for (int l = 0; l < 8; ++l) acc[l] += energy(i + l);
   for (int l = 0; i < end; ++i, ++l) acc[l] += energy(i);
+  if (max_speed_sq) {
+    double top[8] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    for (i = begin; i + 8 <= end; i += 8)
+      for (int l = 0; l < 8; ++l) top[l] = std::max(top[l], speed_sq(i + l));
+    for (int l = 0; i < end; ++i, ++l) top[l] = std::max(top[l], speed_sq(i));
+    *max_speed_sq = *std::max_element(top, top + 8);
+  }
   return ((acc[0] + acc[4]) + (acc[2] + acc[6])) + ((acc[1] + acc[5]) + (acc[3] + acc[7]));
 }
 

@@ -41,8 +41,10 @@ struct ParticleSet {
   std::size_t add(const Vec3& x, const Vec3& v, const ParticleProperties& p);
   double kinetic_energy() const;  // translational + rotational [J]
   // Of particles [begin, end) at the given velocities (the state's or an iterate's), summed in
-  // the fixed order kinetic_energy() uses per block of kBlock (common/parallel.h).
-  double kinetic_energy(const Vec3* velocities, const Vec3* angular_velocities, long begin, long end) const;
+  // the fixed order kinetic_energy() uses per block of kBlock (common/parallel.h); with
+  // max_speed_sq, also the largest |v|^2 there.
+  double kinetic_energy(const Vec3* velocities, const Vec3* angular_velocities, long begin, long end,
+                        double* max_speed_sq = nullptr) const;
   // Reorders the particles along a Morton (Z-order) curve of cubes of side `cell`, so spheres that
   // touch sit close in memory and the pair loop's gathers hit the cache (2.5x per particle-step at
   // 100 000 randomly placed particles otherwise). Ids travel with their particles.
