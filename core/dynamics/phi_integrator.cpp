@@ -133,7 +133,7 @@ StepResult PhiIntegrator::step(ParticleSet& p, double t, double dt, double dt_ca
                             if (rotation_)
                               spin_update(raw(w0), raw(m0_), raw(*mk), p.inv_inertia.data(), raw(wk_), h, phi,
                                           begin, end);
-                            evaluate.after_update(next, b, begin, end, buf);
+                            evaluate.body(next, begin, end, buf);
                             return far;
                           }) > 0;
       const double num = fixed_order_sum(block_num_.data(), n_blocks(n));

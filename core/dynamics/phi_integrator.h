@@ -22,13 +22,12 @@ struct StepResult {
   double error = 0.0;       // eps_K at acceptance
 };
 
-// What the integrator asks of the force model at an iterate, in two parts: `after_update` sets
-// the forces of block b = particles [begin, end) to their body forces (moments to zero), called
-// right after the block's update while its state is in cache (the caller may take other
-// per-block measures of the iterate there); `contacts` adds the contact loads once every block
-// is done (ForceModel::body_loads and add_contact_loads).
+// What the integrator asks of the force model at an iterate, in two parts: `body` sets the forces
+// of particles [begin, end) to their body forces (moments to zero), called block by block right
+// after the block's update while its state is in cache; `contacts` adds the contact loads once
+// every block is done (ForceModel::body_loads and add_contact_loads).
 struct ForceEvaluator {
-  std::function<void(const StateRef& state, int block, int begin, int end, ForceBuffers& buf)> after_update;
+  std::function<void(const StateRef& state, int begin, int end, ForceBuffers& buf)> body;
   std::function<void(const StateRef& state, double time, double dt, ForceBuffers& buf)> contacts;
 };
 

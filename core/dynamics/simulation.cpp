@@ -29,7 +29,7 @@ Simulation::Simulation(const Scene& scene, std::uint64_t seed)
   for (auto& nz : nozzles_) nz.emit_until(0.0, particles_);
   model_.initialize_particles(particles_, 0);
   rebuild_lists(scene.substrate.surface_at(0.0));
-  kinetic_energy_ = particles_.kinetic_energy();
+  measure_state();
   evaluate_at(StateRef{particles_.position, particles_.velocity, particles_.angular_velocity}, 0.0, dt_, true, false);
 }
 
@@ -51,16 +51,24 @@ void Simulation::rebuild_lists(double surface_z) {
 
 void Simulation::refresh() {
   rebuild_lists(scene_.substrate.surface_at(t_));
-  kinetic_energy_ = particles_.kinetic_energy();
+  measure_state();
   evaluate_at(StateRef{particles_.position, particles_.velocity, particles_.angular_velocity}, t_, dt_, true, false);
 }
 
-double Simulation::max_speed_sq() const {
+// One pass over the accepted state: the kinetic energy (block sums in a fixed order, as
+// ParticleSet::kinetic_energy) and the largest speed.
+double Simulation::measure_state() {
   const long n = static_cast<long>(particles_.size());
-  const Vec3* velocity = particles_.velocity.data();
+  block_energy_.resize(static_cast<std::size_t>(n_blocks(n)));
+  block_speed_sq_.resize(block_energy_.size());
+  for_blocks(n, [&](int b, int begin, int end) {
+    block_energy_[b] = particles_.kinetic_energy(particles_.velocity.data(), particles_.angular_velocity.data(), begin,
+                                                 end, &block_speed_sq_[b]);
+    return 0;
+  });
+  kinetic_energy_ = fixed_order_sum(block_energy_.data(), static_cast<long>(block_energy_.size()));
   double v_max_sq = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : v_max_sq) if (n >= parallel_threshold())
-  for (long i = 0; i < n; ++i) v_max_sq = std::max(v_max_sq, velocity[i].squaredNorm());
+  for (const double v_sq : block_speed_sq_) v_max_sq = std::max(v_max_sq, v_sq);
   return v_max_sq;
 }
 
@@ -69,16 +77,7 @@ void Simulation::after_accept() {
   for (auto& nz : nozzles_) nz.emit_until(t_, particles_);
   if (particles_.size() != before) model_.initialize_particles(particles_, before);
   const double zs = scene_.substrate.surface_at(t_);
-  double v_max_sq = scene_.substrate.velocity_at(t_).squaredNorm();
-  if (particles_.size() == before) {
-    // The integrator's last iterate is the accepted state: its block measures hold.
-    for (const double v_sq : block_speed_sq_) v_max_sq = std::max(v_max_sq, v_sq);
-    kinetic_energy_ = fixed_order_sum(block_energy_.data(), static_cast<long>(block_energy_.size()));
-  } else {
-    v_max_sq = std::max(v_max_sq, max_speed_sq());
-    kinetic_energy_ = particles_.kinetic_energy();
-  }
-  const double v_max = std::sqrt(v_max_sq);
+  const double v_max = std::sqrt(std::max(measure_state(), scene_.substrate.velocity_at(t_).squaredNorm()));
   const double reach = scene_.integrator.dt_lim;
   // The coming step moves a particle about |v|max dt; 1.5x leaves room for impacts speeding a
   // particle up within the step (an iterate beyond the allowance restarts the step, see
@@ -96,16 +95,8 @@ void Simulation::after_accept() {
 StepResult Simulation::advance(double t_limit) {
   // The lists stay valid through the iterates: the rebuild check after each accepted step keeps
   // a margin of the coming step's travel (see NeighborList::needs_rebuild).
-  // Per block of the iterate, while it is in cache: its body forces, kinetic energy and largest
-  // speed (those of the last iterate are the accepted state's: after_accept and record use them).
-  const long n = static_cast<long>(particles_.size());
-  block_energy_.resize(static_cast<std::size_t>(n_blocks(n)));
-  block_speed_sq_.resize(static_cast<std::size_t>(n_blocks(n)));
   const ForceEvaluator eval{
-      [this](const StateRef& s, int b, int begin, int end, ForceBuffers& buf) {
-        model_.body_loads(particles_, s, begin, end, buf);
-        block_energy_[b] = particles_.kinetic_energy(s.v.data(), s.w.data(), begin, end, &block_speed_sq_[b]);
-      },
+      [this](const StateRef& s, int begin, int end, ForceBuffers& buf) { model_.body_loads(particles_, s, begin, end, buf); },
       [this](const StateRef& s, double t, double dt, ForceBuffers&) { evaluate_at(s, t, dt, false, true); }};
   // Wall motion eats into the same allowance as particle motion.
   const double wall_travel = scene_.substrate.velocity_at(t_).norm() * dt_;

@@ -68,7 +68,8 @@ class Simulation {
   void evaluate_at(const StateRef& s, double t, double dt, bool update_bonds, bool body_done);
   void after_accept();  // emit from nozzles, rebuild lists when needed, forces at the new state
   void rebuild_lists(double surface_z);
-  double max_speed_sq() const;  // [m^2/s^2] over the particles
+  // Kinetic energy (kept for record) and largest |v|^2 [m^2/s^2] of the accepted state.
+  double measure_state();
 
   const Scene& scene_;
   ParticleSet particles_;
@@ -82,7 +83,7 @@ class Simulation {
   std::int64_t evaluations_ = 0, steps_ = 0, restarts_ = 0, builds_ = 0;
   NeighborList::Drift drift_;  // since the last build, at the accepted state
   double kinetic_energy_ = 0.0;  // [J] at the accepted state
-  std::vector<double> block_energy_, block_speed_sq_;  // per block of the last iterate
+  std::vector<double> block_energy_, block_speed_sq_;  // per block of particles
 };
 
 }  // namespace depostress
