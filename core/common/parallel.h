@@ -17,44 +17,10 @@ inline long& parallel_threshold() {
   return threshold;
 }
 
-// Splits [0, n) into one contiguous chunk per thread and runs body(begin, end) -> int on each;
-// below the threshold it is one plain call (no OpenMP runtime at all). Loops written so each item
-// is computed by one iteration give the same numbers for any split; the ints come back summed.
-template <class Body>
-int for_chunks(long n, const Body& body) {
-  if (n < parallel_threshold()) return body(0, static_cast<int>(n));
-  int total = 0;
-#pragma omp parallel reduction(+ : total)
-  {
-    const long nt = omp_get_num_threads(), t = omp_get_thread_num();
-    total += body(static_cast<int>(n * t / nt), static_cast<int>(n * (t + 1) / nt));
-  }
-  return total;
-}
-
-// As for_chunks, with body(chunk, begin, end) told its chunk's number (chunks are numbered in
-// the order of their ranges); `n_chunks` receives how many there were.
-template <class Body>
-int for_numbered_chunks(long n, int& n_chunks, const Body& body) {
-  if (n < parallel_threshold()) {
-    n_chunks = 1;
-    return body(0, 0, static_cast<int>(n));
-  }
-  int total = 0, used = 1;
-#pragma omp parallel reduction(+ : total)
-  {
-    const long nt = omp_get_num_threads(), t = omp_get_thread_num();
-    if (t == 0) used = static_cast<int>(nt);
-    total += body(static_cast<int>(t), static_cast<int>(n * t / nt), static_cast<int>(n * (t + 1) / nt));
-  }
-  n_chunks = used;
-  return total;
-}
-
 // Runs body(thread, n_threads) -> int once on every thread of one parallel region, or once as
-// (0, 1) on the calling thread below the threshold. The body may hold `#pragma omp barrier`s
-// under `if (n_threads > 1)` (so none runs when called serially, even inside some other
-// region). The ints come back summed.
+// (0, 1) on the calling thread below the threshold (no OpenMP runtime at all). The body may hold
+// `#pragma omp barrier`s under `if (n_threads > 1)` (so none runs when called serially, even
+// inside some other region). The ints come back summed.
 template <class Body>
 int in_parallel(long n, const Body& body) {
   if (n < parallel_threshold()) return body(0, 1);
@@ -62,6 +28,16 @@ int in_parallel(long n, const Body& body) {
 #pragma omp parallel reduction(+ : total)
   total += body(omp_get_thread_num(), omp_get_num_threads());
   return total;
+}
+
+// Splits [0, n) into one contiguous chunk per thread and runs body(begin, end) -> int on each
+// (one plain call below the threshold). Loops written so each item is computed by one iteration
+// give the same numbers for any split; the ints come back summed.
+template <class Body>
+int for_chunks(long n, const Body& body) {
+  return in_parallel(n, [&](int t, int nt) {
+    return body(static_cast<int>(n * t / nt), static_cast<int>(n * (t + 1) / nt));
+  });
 }
 
 // Items per block of the blocked passes: a block's scratch and outputs stay in L1 (256 Vec3 are
@@ -75,21 +51,12 @@ inline long n_blocks(long n) { return (n + kBlock - 1) / kBlock; }
 template <class Body>
 int for_blocks(long n, const Body& body) {
   const long nb = n_blocks(n);
-  auto run = [&](int b_begin, int b_end) {
+  return in_parallel(n, [&](int t, int nt) {
     int total = 0;
-    for (int b = b_begin; b < b_end; ++b)
-      total += body(b, static_cast<int>(static_cast<long>(b) * kBlock),
-                    static_cast<int>(std::min(n, (static_cast<long>(b) + 1) * kBlock)));
+    for (long b = nb * t / nt; b < nb * (t + 1) / nt; ++b)
+      total += body(static_cast<int>(b), static_cast<int>(b * kBlock), static_cast<int>(std::min(n, (b + 1) * kBlock)));
     return total;
-  };
-  if (n < parallel_threshold()) return run(0, static_cast<int>(nb));
-  int total = 0;
-#pragma omp parallel reduction(+ : total)
-  {
-    const long nt = omp_get_num_threads(), t = omp_get_thread_num();
-    total += run(static_cast<int>(nb * t / nt), static_cast<int>(nb * (t + 1) / nt));
-  }
-  return total;
+  });
 }
 
 // Sum of a[0..n) in a fixed order independent of the ISA and the thread count (eight interleaved

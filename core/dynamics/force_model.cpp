@@ -184,7 +184,6 @@ void ForceModel::add_contact_loads(const ParticleSet& p, const StateRef& s, cons
         });
       },
       normal_, damping_, friction_, bonding_);
-  const int n_chunks = n_pieces;
   // Every candidate not listed has a zero bond state in pair_bonded_next (see list_touching), and
   // every listed one its new state: the whole array is rewritten by each evaluation, so the
   // accepted state can be swapped in.
@@ -214,7 +213,7 @@ void ForceModel::add_contact_loads(const ParticleSet& p, const StateRef& s, cons
   // thread owns a range of particles, so every sum has one order for any thread count; the
   // ranges are cut so each holds about as many listed entries (see add_pair_loads).
   const double* pair_moment_c = rotation_ && pair_tangential ? raw(out.list_moment) : nullptr;
-  const contact_loops::ChunkedList l{out.pair_list.data(), out.list_chunks.data(), n_chunks};
+  const contact_loops::ChunkedList l{out.pair_list.data(), out.list_chunks.data(), n_pieces};
   out.spills.resize(static_cast<std::size_t>(max_threads));
   in_parallel(n, [&](int t, int nt) {
     const int n_listed = l.size();

@@ -46,8 +46,8 @@ struct ForceBuffers {
   // touching candidates
   std::vector<BondFlag> pair_bonded;       // persistent bond state (see contact/bonding.h)
   std::vector<BondFlag> pair_bonded_next;  // the state the last evaluation would accept
-  std::vector<int> pair_list;  // chunk c lists its candidates at [first, first + count)
-  std::vector<std::pair<int, int>> list_chunks;  // (first, count) per chunk of the last evaluation
+  std::vector<int> pair_list;  // piece c of the candidates lists its touching ones at [first, first + count)
+  std::vector<std::pair<int, int>> list_chunks;  // (first, count) per piece, last evaluation
   // per list entry: force on the row particle i, and n_ij x F_tangential (the moment on either
   // body is its radius times this), the bond state
   std::vector<Vec3> list_force, list_moment;
