@@ -117,9 +117,8 @@ StepResult PhiIntegrator::step(ParticleSet& p, double t, double dt, double dt_ca
         fk = &buf.force;
         mk = &buf.moment;
       }
-      const UpdateView view{raw(x0),   raw(v0), raw(f0_), raw(*fk), p.inv_mass.data(), p.radius.data(),
-                            k == 1 ? raw(x0) : raw(xk_), raw(xk_), raw(vk_), h, phi, travel_cap,
-                            params_.max_travel};
+      const UpdateView view{raw(x0), raw(v0), raw(f0_), raw(*fk), p.inv_mass.data(), p.radius.data(),
+                            k == 1 ? raw(x0) : raw(xk_), raw(xk_), raw(vk_), h, phi, travel_cap, params_.max_travel};
       // One pass over blocks: the error terms of a block go to scratch in L1 and are summed at
       // once (fixed order within and across blocks: the error, and so every decision on Dt, is
       // identical for any thread count), then the block's spins, then the body forces at the new

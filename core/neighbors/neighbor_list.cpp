@@ -140,8 +140,9 @@ void NeighborList::build(const std::vector<Vec3>& x, const std::vector<double>& 
   if (n_threads == 1) {
     sweep(0);
   } else {
+    // Every slab is swept even if the runtime grants fewer threads than asked for.
 #pragma omp parallel num_threads(n_threads)
-    sweep(omp_get_thread_num());
+    for (int t = omp_get_thread_num(); t < n_threads; t += omp_get_num_threads()) sweep(t);
   }
 
   // Rows by a counting sort on the lower index; partners sorted within each row (a layout
