@@ -123,8 +123,8 @@ void ForceModel::initialize_particles(ParticleSet& p, std::size_t first) const {
 void ForceModel::evaluate(const ParticleSet& p, const StateRef& s, const NeighborList& nl, const WallState& wall,
                           double dt, bool update_bonds, ForceBuffers& out) const {
   // Block by block: each block's forces stay in L1 across the body terms.
-  for_chunks(static_cast<long>(p.size()), [&](int begin, int end) {
-    for (int b = begin; b < end; b += kBlock) body_loads(p, s, b, std::min(end, b + kBlock), out);
+  for_blocks(static_cast<long>(p.size()), [&](int, int begin, int end) {
+    body_loads(p, s, begin, end, out);
     return 0;
   });
   add_contact_loads(p, s, nl, wall, dt, update_bonds, out);
