@@ -24,6 +24,7 @@ add_library(depostress_core
   io/run_writer.cpp
   io/run_reader.cpp
   io/output_path.cpp
+  io/checkpoint_file.cpp
   pipeline/validity.cpp
   pipeline/evaluation_sets.cpp
   pipeline/frame_stress.cpp

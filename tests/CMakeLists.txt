@@ -41,6 +41,8 @@ depostress_test(test_validity unit unit/test_validity.cpp)
 depostress_test(test_dem integration integration/test_dem.cpp)
 depostress_test(test_cli integration integration/test_cli.cpp)
 add_dependencies(test_cli depostress)
+depostress_test(test_resume integration integration/test_resume.cpp)
+add_dependencies(test_resume depostress)
 # The sweep initializes MPI, whose dlopen'ed components keep allocations to the end, with stacks
 # LeakSanitizer cannot attribute (so suppressions by module do not match): under the sanitizers
 # these tests keep ASan's memory-error checks and drop the leak check.

@@ -6,6 +6,7 @@
 // Exit codes: 0 ok, 2 bad input, 3 numerical failure, 1 internal error.
 #include "common/interrupt.h"
 #include "common/types.h"
+#include "io/checkpoint_file.h"
 #include "io/csv.h"
 #include "io/output_path.h"
 #include "io/run_reader.h"
@@ -84,12 +85,29 @@ void print_validity(const ds::Scene& scene, const ds::RunSummary& s) {
   }
 }
 
+int print_run(const std::string& scene_path, const ds::Scene& scene, const ds::RunSummary& s);
+
 int cmd_run(const std::string& scene_path, const std::vector<std::string>& sets, std::string out_dir, bool quiet,
             bool no_stress, bool overwrite) {
   const ds::Scene scene = ds::load_scene(scene_path, sets);  // validates before anything is created
   if (out_dir.empty()) out_dir = (std::filesystem::path("results") / std::filesystem::path(scene_path).stem()).string();
   ds::RunOptions opt{out_dir, quiet, !no_stress, overwrite};
+  return print_run(scene_path, scene, ds::run_scene(scene, opt));
+}
+
+// Continues the run in `dir` from its checkpoint, with the scene stored there.
+int cmd_resume(const std::string& dir, bool quiet) {
+  const ds::StoredCheckpoint c = ds::read_checkpoint_file(dir);
+  const ds::Scene scene = ds::parse_scene(c.scene_text, c.scene_file);
+  ds::RunOptions opt{dir, quiet, true, false};
+  opt.resume = true;
+  std::cout << "depostress run: resuming " << dir << " from its checkpoint at t = " << c.info.time
+              << " s (realization " << c.info.realization + 1 << ", frame " << c.info.frame << ")\n";
   const ds::RunSummary s = ds::run_scene(scene, opt);
+  return print_run(c.scene_file, scene, s);
+}
+
+int print_run(const std::string& scene_path, const ds::Scene& scene, const ds::RunSummary& s) {
   std::cout << std::setprecision(4);
   std::cout << "depostress run: " << scene_path << "\n"
             << "  results        : " << s.h5_path << " (open " << s.xdmf_path << " in ParaView)\n"
@@ -103,7 +121,7 @@ int cmd_run(const std::string& scene_path, const std::vector<std::string>& sets,
   for (const auto& [name, peak] : s.peak_dev_norm)
     std::cout << "  peak |s'| " << std::left << std::setw(8) << name << std::right << ": " << std::setprecision(4)
               << peak << " Pa (over all frames)\n";
-  if (scene.output.volume.enabled && !no_stress)
+  if (scene.output.volume.enabled && s.stress)
     std::cout << "  peak metric(24): " << s.peak_volume_metric << " Pa\n";
   print_validity(scene, s);
   std::cout << std::setprecision(3) << "  wall time      : " << s.wall_seconds << " s (DEM " << s.dem_seconds
@@ -279,7 +297,12 @@ int main(int argc, char** argv) {
   std::vector<std::string> sets;
   bool quiet = false, no_stress = false, overwrite = false;
   CLI::App* run = app.add_subcommand("run", "Run a scene: DEM, contact loads, substrate stresses -> DIR/run.h5");
-  run->add_option("scene", scene_path, "Scene file (TOML)")->required();
+  std::string resume_dir;
+  auto* scene_opt = run->add_option("scene", scene_path, "Scene file (TOML)");
+  auto* resume_opt = run->add_option("--resume", resume_dir,
+                                     "Continue the run in DIR from its checkpoint (DIR/checkpoint.h5), with the scene "
+                                     "stored there; bit-identical to a run that never stopped");
+  resume_opt->excludes(scene_opt);
   run->add_option("-o,--output", out_dir, "Output folder (default results/<scene name>)");
   run->add_option("--set", sets, "Override a scene key: section.key=value (repeatable)");
   run->add_option("--threads", threads, "OpenMP threads (default: all cores)")->check(CLI::PositiveNumber);
@@ -367,6 +390,13 @@ int main(int argc, char** argv) {
   try {
     if (*validate) return cmd_validate(scene_path, sets);
     if (*run) ds::install_stop_handlers();
+    if (*run && !resume_dir.empty()) {
+      if (!sets.empty() || !out_dir.empty() || no_stress || overwrite)
+        throw ds::InputError("error: (command line):0: run --resume: the run continues with its own scene, folder and "
+                             "options (expected no --set, -o, --no-stress or --overwrite with --resume)");
+      return cmd_resume(resume_dir, quiet);
+    }
+    if (*run && scene_path.empty()) throw ds::InputError("error: (command line):0: run: give a scene file (or --resume DIR)");
     if (*run) return cmd_run(scene_path, sets, out_dir, quiet, no_stress, overwrite);
     if (*stress && !from_path.empty())
       return cmd_stress_from(from_path, sets, only_sets, kernel, profile, components, method, out_path, overwrite);

@@ -321,4 +321,22 @@ std::string ForceModel::describe() const {
   return s.str();
 }
 
+void save_state(const ForceBuffers& b, ArchiveWriter& a) {
+  a.section("force_buffers");
+  a.put_vector(b.force), a.put_vector(b.moment), a.put_vector(b.pair_bonded), a.put_vector(b.pair_bonded_next);
+  a.put_vector(b.pair_list), a.put_vector(b.list_chunks), a.put_vector(b.list_force), a.put_vector(b.list_moment);
+  a.put_vector(b.list_bonded), a.put_nested(b.spills), a.put_vector(b.wall_force), a.put_vector(b.wall_moment);
+  a.put_vector(b.wall_contact_radius), a.put_vector(b.wall_bonded), a.put_vector(b.wall_bonded_next);
+  a.put(b.n_pair_contacts), a.put(b.n_wall_contacts);
+}
+
+void load_state(ForceBuffers& b, ArchiveReader& a) {
+  a.section("force_buffers");
+  a.get_vector(b.force), a.get_vector(b.moment), a.get_vector(b.pair_bonded), a.get_vector(b.pair_bonded_next);
+  a.get_vector(b.pair_list), a.get_vector(b.list_chunks), a.get_vector(b.list_force), a.get_vector(b.list_moment);
+  a.get_vector(b.list_bonded), a.get_nested(b.spills), a.get_vector(b.wall_force), a.get_vector(b.wall_moment);
+  a.get_vector(b.wall_contact_radius), a.get_vector(b.wall_bonded), a.get_vector(b.wall_bonded_next);
+  a.get(b.n_pair_contacts), a.get(b.n_wall_contacts);
+}
+
 }  // namespace depostress

@@ -5,6 +5,7 @@
 // list of enabled terms, each applied in its own tight loop.
 #pragma once
 
+#include "common/archive.h"
 #include "common/contact_load.h"
 #include "contact/bonding.h"
 #include "contact/dissipation.h"
@@ -62,6 +63,11 @@ struct ForceBuffers {
   int n_pair_contacts = 0;
   int n_wall_contacts = 0;
 };
+
+// Every field, bit for bit (checkpoints): the bond state persists across steps, and the forces
+// and per-contact results of the last evaluation are those of the accepted state.
+void save_state(const ForceBuffers& b, ArchiveWriter& a);
+void load_state(ForceBuffers& b, ArchiveReader& a);
 
 class ForceModel {
  public:

@@ -13,7 +13,10 @@
 namespace depostress {
 
 Simulation::Simulation(const Scene& scene, std::uint64_t seed)
-    : scene_(scene), model_(scene), integrator_(scene.integrator, model_.rotation_active()), dt_(scene.integrator.dt0) {
+    : scene_(scene), model_(scene), integrator_(scene.integrator, model_.rotation_active()), dt_(scene.integrator.dt0),
+      stall_(scene.simulation.duration, scene.integrator.max_steps > 0
+                                            ? scene.integrator.max_steps
+                                            : default_step_budget(scene.simulation.duration, scene.integrator.dt_lim)) {
   // Each source draws from its own stream derived from the realization seed.
   for (std::size_t s = 0; s < scene.sources.size(); ++s) {
     const SourceParams& src = scene.sources[s];
@@ -196,22 +199,50 @@ void Simulation::run(SimulationObserver& observer) {
   }
   if (duration - frame_times.back() > 1e-12 * duration) frame_times.push_back(duration);
 
-  const IntegratorParams& ip = scene_.integrator;
-  StallGuard stall(duration, ip.max_steps > 0 ? ip.max_steps : default_step_budget(duration, ip.dt_lim));
-  observer.on_step(record(nullptr));
-  observer.on_frame(0, t_, particles_, contact_loads());
-  for (std::size_t f = 1; f < frame_times.size(); ++f) {
+  if (next_frame_ == 0) {
+    observer.on_step(record(nullptr));
+    observer.on_frame(0, t_, particles_, contact_loads());
+    next_frame_ = 1;
+  }
+  for (std::size_t f = static_cast<std::size_t>(next_frame_); f < frame_times.size(); ++f) {
     while (t_ < frame_times[f]) {
       if (const int sig = stop_signal().load())
         throw Interrupted(sig, "interrupted by signal " + std::to_string(sig) + " at t = " + std::to_string(t_) +
                                    " s (frames up to t = " + std::to_string(frame_times[f - 1]) + " s are kept)");
       const StepResult r = advance(frame_times[f]);
       observer.on_step(record(&r));
-      if (const auto v = stall.after_step(t_, r.dt_used, r.iterations, r.restarts, steps_)) fail_stalled(*v, stall.budget());
+      if (const auto v = stall_.after_step(t_, r.dt_used, r.iterations, r.restarts, steps_)) fail_stalled(*v, stall_.budget());
       check_energy();
     }
     observer.on_frame(static_cast<int>(f), t_, particles_, contact_loads());
+    next_frame_ = static_cast<int>(f) + 1;
+    observer.after_frame(static_cast<int>(f), *this);
   }
+}
+
+void Simulation::save_state(ArchiveWriter& a) const {
+  a.section("simulation");
+  a.put(t_), a.put(dt_), a.put(evaluations_), a.put(steps_), a.put(restarts_), a.put(builds_), a.put(next_frame_);
+  a.put(drift_), a.put(kinetic_energy_), a.put(energy_bound_);
+  particles_.save_state(a);
+  nl_.save_state(a);
+  depostress::save_state(buf_, a);
+  a.put<std::uint64_t>(nozzles_.size());
+  for (const NozzleSource& nz : nozzles_) nz.save_state(a);
+  stall_.save_state(a);
+}
+
+void Simulation::load_state(ArchiveReader& a) {
+  a.section("simulation");
+  a.get(t_), a.get(dt_), a.get(evaluations_), a.get(steps_), a.get(restarts_), a.get(builds_), a.get(next_frame_);
+  a.get(drift_), a.get(kinetic_energy_), a.get(energy_bound_);
+  particles_.load_state(a);
+  nl_.load_state(a);
+  depostress::load_state(buf_, a);
+  if (a.get<std::uint64_t>() != nozzles_.size()) a.fail("another number of nozzle sources than the scene's");
+  for (NozzleSource& nz : nozzles_) nz.load_state(a);
+  stall_.load_state(a);
+  // nl_scratch_ holds no state: the next rebuild swaps the current lists into it first.
 }
 
 }  // namespace depostress

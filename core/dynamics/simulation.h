@@ -30,19 +30,33 @@ struct StepRecord {
   std::size_t n_particles = 0;
 };
 
+class Simulation;
+
 class SimulationObserver {
  public:
   virtual ~SimulationObserver() = default;
   virtual void on_step(const StepRecord&) {}
   virtual void on_frame(int /*frame*/, double /*time*/, const ParticleSet&, const ContactLoads&) {}
+  // After frame `frame` >= 1 has been handed over: the simulation's state is complete here (no
+  // step half done), the moment a checkpoint can be taken (Simulation::save_state).
+  virtual void after_frame(int /*frame*/, const Simulation&) {}
 };
 
 class Simulation {
  public:
   Simulation(const Scene& scene, std::uint64_t seed);
 
-  // Runs to scene.simulation.duration; frames at k * output.frame_interval and at the end.
+  // Runs to scene.simulation.duration; frames at k * output.frame_interval and at the end. After
+  // load_state it continues with the frame after the checkpoint's.
   void run(SimulationObserver& observer);
+
+  // The complete state between two steps, bit for bit: particles, lists, bond state and forces,
+  // step size and counters, the sources' random streams, the stall guard's window, the next
+  // frame. load_state on a Simulation constructed from the same scene and seed continues the run
+  // exactly as if it had never stopped.
+  void save_state(ArchiveWriter& a) const;
+  void load_state(ArchiveReader& a);
+  int next_frame() const { return next_frame_; }
 
   // One accepted step that does not pass t_limit. For tests and drivers.
   StepResult advance(double t_limit);
@@ -86,6 +100,8 @@ class Simulation {
   double t_ = 0.0;
   double dt_ = 0.0;
   std::int64_t evaluations_ = 0, steps_ = 0, restarts_ = 0, builds_ = 0;
+  int next_frame_ = 0;  // the frame run() emits next
+  StallGuard stall_;
   NeighborList::Drift drift_;  // since the last build, at the accepted state
   double kinetic_energy_ = 0.0;  // [J] at the accepted state
   // [J] 1.1 x (KE + every joule gravity can release down to one radius below the surface) at

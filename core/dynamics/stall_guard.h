@@ -7,6 +7,8 @@
 // for a whole window does, whatever the cause (a stiff or ill-posed law, an unresolvable jam).
 #pragma once
 
+#include "common/archive.h"
+
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -42,6 +44,15 @@ class StallGuard {
   }
 
   std::int64_t budget() const { return budget_; }
+  // The window in progress (checkpoints).
+  void save_state(ArchiveWriter& a) const {
+    a.section("stall_guard");
+    a.put(count_), a.put(sum_dt_), a.put(min_dt_), a.put(iterations_), a.put(restarts_);
+  }
+  void load_state(ArchiveReader& a) {
+    a.section("stall_guard");
+    a.get(count_), a.get(sum_dt_), a.get(min_dt_), a.get(iterations_), a.get(restarts_);
+  }
 
  private:
   double duration_;

@@ -38,6 +38,12 @@ Handle open_file(const std::string& path) {
   return Handle(id, H5Fclose);
 }
 
+Handle open_file_rw(const std::string& path) {
+  const hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  if (id < 0) throw InputError("error: " + path + ":0: (input): cannot open as an HDF5 file for writing");
+  return Handle(id, H5Fclose);
+}
+
 Handle create_group(hid_t parent, const std::string& name) {
   return Handle(checked(H5Gcreate2(parent, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "create group " + name),
                 H5Gclose);
@@ -126,6 +132,29 @@ void write_string(hid_t parent, const std::string& name, const std::string& text
   const std::string padded = text.empty() ? std::string(1, '\0') : text;
   check(H5Dwrite(dset.id(), type.id(), H5S_ALL, H5S_ALL, H5P_DEFAULT, padded.data()), "write " + name);
 }
+
+void write_bytes(hid_t parent, const std::string& name, const std::string& bytes) {
+  const hsize_t dims[1] = {bytes.size()};
+  Handle space(checked(H5Screate_simple(1, dims, nullptr), "dataspace"), H5Sclose);
+  Handle dset(checked(H5Dcreate2(parent, name.c_str(), H5T_STD_U8LE, space.id(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                      "create dataset " + name),
+              H5Dclose);
+  if (!bytes.empty())
+    check(H5Dwrite(dset.id(), H5T_NATIVE_UCHAR, H5S_ALL, H5S_ALL, H5P_DEFAULT, bytes.data()), "write " + name);
+}
+
+std::string read_bytes(hid_t parent, const std::string& name) {
+  Handle dset(checked(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), "open dataset " + name), H5Dclose);
+  Handle space(checked(H5Dget_space(dset.id()), "dataspace of " + name), H5Sclose);
+  if (H5Sget_simple_extent_ndims(space.id()) != 1) throw std::runtime_error("HDF5: " + name + " is not a byte array");
+  hsize_t n = 0;
+  H5Sget_simple_extent_dims(space.id(), &n, nullptr);
+  std::string bytes(n, '\0');
+  if (n) check(H5Dread(dset.id(), H5T_NATIVE_UCHAR, H5S_ALL, H5S_ALL, H5P_DEFAULT, bytes.data()), "read " + name);
+  return bytes;
+}
+
+void remove(hid_t parent, const std::string& path) { check(H5Ldelete(parent, path.c_str(), H5P_DEFAULT), "unlink " + path); }
 
 void set_attribute(hid_t object, const std::string& name, double value) {
   Handle space(checked(H5Screate(H5S_SCALAR), "scalar space"), H5Sclose);

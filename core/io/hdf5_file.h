@@ -36,6 +36,7 @@ class Handle {
 
 Handle create_file(const std::string& path);  // truncates
 Handle open_file(const std::string& path);    // read-only
+Handle open_file_rw(const std::string& path); // read-write (a run continued from a checkpoint)
 Handle create_group(hid_t parent, const std::string& name);
 Handle open_group(hid_t parent, const std::string& name);
 bool exists(hid_t parent, const std::string& path);
@@ -51,6 +52,11 @@ void append_doubles(hid_t parent, const std::string& name, const std::vector<dou
 void write_int64(hid_t parent, const std::string& name, const std::vector<std::int64_t>& data,
                  const std::string& units = "1");
 void write_string(hid_t parent, const std::string& name, const std::string& text);
+// Raw bytes as a 1-D uint8 dataset (a checkpoint's state).
+void write_bytes(hid_t parent, const std::string& name, const std::string& bytes);
+std::string read_bytes(hid_t parent, const std::string& name);
+// Unlinks `path` (a group or dataset) from the file.
+void remove(hid_t parent, const std::string& path);
 void set_attribute(hid_t object, const std::string& name, double value);
 void set_attribute(hid_t object, const std::string& name, const std::string& value);
 

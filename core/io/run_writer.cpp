@@ -66,6 +66,30 @@ RunWriter::RunWriter(const std::string& h5_path, const std::string& resolved_sce
   flush();
 }
 
+RunWriter::RunWriter(ContinueExisting, const std::string& h5_path, const std::vector<EvaluationSet>& sets,
+                     bool write_particles)
+    : h5_path_(h5_path), file_(h5::open_file_rw(h5_path)), sets_(sets), write_particles_(write_particles) {}
+
+void RunWriter::save_state(ArchiveWriter& a) const {
+  a.section("run_writer");
+  a.put<std::uint64_t>(frames0_.size());
+  for (const FrameInfo& f : frames0_) a.put(f.frame), a.put(f.time), a.put<std::uint64_t>(f.n_particles);
+  a.put<std::uint64_t>(series_written_.size());
+  for (const auto& [r, rows] : series_written_) a.put(r), a.put<std::uint64_t>(rows.first), a.put<std::uint64_t>(rows.second);
+}
+
+void RunWriter::load_state(ArchiveReader& a) {
+  a.section("run_writer");
+  frames0_.resize(a.get<std::uint64_t>());
+  for (FrameInfo& f : frames0_) a.get(f.frame), a.get(f.time), f.n_particles = a.get<std::uint64_t>();
+  series_written_.clear();
+  for (auto n = a.get<std::uint64_t>(); n > 0; --n) {
+    const int r = a.get<int>();
+    const auto steps = a.get<std::uint64_t>();
+    series_written_[r] = {steps, a.get<std::uint64_t>()};
+  }
+}
+
 void RunWriter::write_set_validity(const std::string& set, double point_kernel_error, double halfspace_error) {
   h5::Handle g = h5::open_group(file_.id(), "sets/" + set);
   h5::set_attribute(g.id(), "validity_point_kernel_error", point_kernel_error);

@@ -3,6 +3,7 @@
 // an interrupt), so an interrupted run keeps every completed frame readable.
 #pragma once
 
+#include "common/archive.h"
 #include "common/contact_load.h"
 #include "io/hdf5_file.h"
 #include "particles/particle_set.h"
@@ -36,6 +37,11 @@ class RunWriter {
   RunWriter(const std::string& h5_path, const std::string& resolved_scene, const std::string& scene_file,
             const std::vector<EvaluationSet>& sets, bool write_particles);
 
+  // Continues the run.h5 at h5_path (restored from a checkpoint); load_state then restores what
+  // the writer knew of it.
+  struct ContinueExisting {};
+  RunWriter(ContinueExisting, const std::string& h5_path, const std::vector<EvaluationSet>& sets, bool write_particles);
+
   // Attributes validity_point_kernel_error and validity_halfspace_error (fractions; < 0: not
   // estimated) on /sets/<name> (pipeline/validity.h).
   void write_set_validity(const std::string& set, double point_kernel_error, double halfspace_error);
@@ -58,6 +64,13 @@ class RunWriter {
   // The XDMF sidecar for realization 0 (particles as points, planes as structured grids).
   void write_xdmf(const std::string& xdmf_path) const;
   void flush() { h5::flush(file_.id()); }
+  const std::string& path() const { return h5_path_; }
+  // Closes the file (complete and consistent on disk: it may be copied) and opens it again.
+  void close() { file_.reset(); }
+  void reopen() { file_ = h5::open_file_rw(h5_path_); }
+  // The frames of realization 0 (for the XDMF sidecar) and the series rows written (checkpoints).
+  void save_state(ArchiveWriter& a) const;
+  void load_state(ArchiveReader& a);
 
  private:
   std::string base(int realization) const;

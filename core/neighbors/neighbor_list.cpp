@@ -215,4 +215,19 @@ double NeighborList::travel_allowance(const Drift& d, double surface_z, double w
   return std::min(0.5 * (skin_ - d.spread), d.wall_clearance - std::abs(surface_z - surface_build_) - wall_travel);
 }
 
+void NeighborList::save_state(ArchiveWriter& a) const {
+  a.section("neighbor_list");
+  a.put_vector(row_start_), a.put_vector(col_), a.put_vector(row_of_), a.put_vector(touch2_);
+  a.put_vector(wall_gap_), a.put_vector(wall_), a.put_vector(x_build_);
+  a.put(surface_build_), a.put(skin_);
+}
+
+void NeighborList::load_state(ArchiveReader& a) {
+  a.section("neighbor_list");
+  a.get_vector(row_start_), a.get_vector(col_), a.get_vector(row_of_), a.get_vector(touch2_);
+  a.get_vector(wall_gap_), a.get_vector(wall_), a.get_vector(x_build_);
+  a.get(surface_build_), a.get(skin_);
+  if (row_of_.size() != col_.size() || touch2_.size() != col_.size()) a.fail("neighbour lists of different lengths");
+}
+
 }  // namespace depostress

@@ -5,6 +5,7 @@
 // coming a skin closer to the other).
 #pragma once
 
+#include "common/archive.h"
 #include "common/types.h"
 
 #include <cstdint>
@@ -57,6 +58,10 @@ class NeighborList {
   const double* touch_distance_sq() const { return touch2_.data(); }
 
   const std::vector<int>& wall_candidates() const { return wall_; }
+
+  // The lists and their build reference (not the scratch), bit for bit (checkpoints).
+  void save_state(ArchiveWriter& a) const;
+  void load_state(ArchiveReader& a);
 
  private:
   std::vector<int> row_start_, col_, row_of_;

@@ -123,4 +123,25 @@ void ParticleSet::sort_spatially(double cell) {
   permute(source, order);
 }
 
+void ParticleSet::save_state(ArchiveWriter& a) const {
+  a.section("particles");
+  a.put_vector(position), a.put_vector(velocity), a.put_vector(angular_velocity), a.put_vector(id);
+  a.put_vector(radius), a.put_vector(mass), a.put_vector(inv_mass), a.put_vector(inv_inertia);
+  a.put_vector(temperature), a.put_vector(charge), a.put_vector(magnetic_gamma), a.put_vector(identifier);
+  a.put_vector(stiffness), a.put_vector(source);
+}
+
+void ParticleSet::load_state(ArchiveReader& a) {
+  a.section("particles");
+  a.get_vector(position), a.get_vector(velocity), a.get_vector(angular_velocity), a.get_vector(id);
+  a.get_vector(radius), a.get_vector(mass), a.get_vector(inv_mass), a.get_vector(inv_inertia);
+  a.get_vector(temperature), a.get_vector(charge), a.get_vector(magnetic_gamma), a.get_vector(identifier);
+  a.get_vector(stiffness), a.get_vector(source);
+  const std::size_t n = position.size();
+  for (const std::size_t m : {velocity.size(), angular_velocity.size(), id.size(), radius.size(), mass.size(),
+                              inv_mass.size(), inv_inertia.size(), temperature.size(), charge.size(),
+                              magnetic_gamma.size(), identifier.size(), stiffness.size(), source.size()})
+    if (m != n) a.fail("particle arrays of different lengths");
+}
+
 }  // namespace depostress

@@ -2,6 +2,7 @@
 // Sphere inertia I = 2/5 m R^2 (docs/MODEL.md section 1).
 #pragma once
 
+#include "common/archive.h"
 #include "common/types.h"
 
 #include <cstdint>
@@ -51,6 +52,10 @@ struct ParticleSet {
   // touch sit close in memory and the pair loop's gathers hit the cache (2.5x per particle-step at
   // 100 000 randomly placed particles otherwise). Ids travel with their particles.
   void sort_spatially(double cell);
+
+  // Every array, bit for bit (checkpoints).
+  void save_state(ArchiveWriter& a) const;
+  void load_state(ArchiveReader& a);
 };
 
 }  // namespace depostress

@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <numbers>
 #include <random>
+#include <sstream>
+#include <string>
 
 namespace depostress {
 
@@ -20,6 +22,18 @@ class Random {
     const double u1 = 1.0 - uniform();  // (0, 1]
     const double u2 = uniform();
     return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
+  }
+
+  // The engine's full state as text (the standard's exact, portable form), for checkpoints.
+  std::string state() const {
+    std::ostringstream s;
+    s << engine_;
+    return s.str();
+  }
+  bool restore(const std::string& state) {
+    std::istringstream s(state);
+    s >> engine_;
+    return !s.fail();
   }
 
  private:

@@ -145,4 +145,16 @@ int NozzleSource::emit_until(double t, ParticleSet& particles) {
   return added;
 }
 
+void NozzleSource::save_state(ArchiveWriter& a) const {
+  a.section("nozzle");
+  a.put(index_), a.put(emitted_), a.put_string(rng_.state());
+}
+
+void NozzleSource::load_state(ArchiveReader& a) {
+  a.section("nozzle");
+  if (a.get<int>() != index_) a.fail("nozzle sources in another order than the scene's");
+  a.get(emitted_);
+  if (!rng_.restore(a.get_string())) a.fail("a nozzle's random state does not parse");
+}
+
 }  // namespace depostress

@@ -29,6 +29,9 @@ class NozzleSource {
   // Emits every particle due at times <= t. Returns how many were added.
   int emit_until(double t, ParticleSet& particles);
   int emitted() const { return emitted_; }
+  // The random stream and the emission count (the rest comes from the scene), for checkpoints.
+  void save_state(ArchiveWriter& a) const;
+  void load_state(ArchiveReader& a);
 
  private:
   SourceParams s_;

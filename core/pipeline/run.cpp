@@ -1,6 +1,8 @@
 #include "pipeline/run.h"
 
+#include "common/archive.h"
 #include "dynamics/simulation.h"
+#include "io/checkpoint_file.h"
 #include "io/output_path.h"
 #include "io/run_writer.h"
 #include "pipeline/evaluation_sets.h"
@@ -24,7 +26,34 @@
 
 namespace depostress {
 
+// Plain doubles, ints and an Eigen vector without padding: stored as its bytes.
+template <>
+struct ArchiveBytewise<TimeseriesRow> : std::true_type {};
+static_assert(sizeof(TimeseriesRow) == 9 * 8, "padding would be archived");
+
 namespace {
+
+// Column by column: ContactLoad has padding (Vec2 is 16-byte aligned).
+void put_loads(ArchiveWriter& a, const ContactLoads& loads) {
+  std::vector<std::int64_t> id;
+  std::vector<Vec2> position;
+  std::vector<Vec3> force;
+  std::vector<double> radius;
+  for (const ContactLoad& l : loads)
+    id.push_back(l.particle_id), position.push_back(l.position), force.push_back(l.force), radius.push_back(l.contact_radius);
+  a.put_vector(id), a.put_vector(position), a.put_vector(force), a.put_vector(radius);
+}
+void get_loads(ArchiveReader& a, ContactLoads& loads) {
+  std::vector<std::int64_t> id;
+  std::vector<Vec2> position;
+  std::vector<Vec3> force;
+  std::vector<double> radius;
+  a.get_vector(id), a.get_vector(position), a.get_vector(force), a.get_vector(radius);
+  if (position.size() != id.size() || force.size() != id.size() || radius.size() != id.size())
+    a.fail("contact-load columns of different lengths");
+  loads.resize(id.size());
+  for (std::size_t k = 0; k < id.size(); ++k) loads[k] = {id[k], position[k], force[k], radius[k]};
+}
 
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
@@ -85,10 +114,13 @@ class OrderedWorker {
 // the stress is evaluated inline.
 class RealizationObserver : public SimulationObserver {
  public:
+  // `checkpoint` writes a checkpoint of the whole run (run_scene's part, then this observer's and
+  // the simulation's); it is called after a frame once the frames in flight are on disk.
+  using CheckpointFn = std::function<void(const Simulation&, const RealizationObserver&)>;
   RealizationObserver(const Scene& scene, int realization, RunWriter& writer, const std::vector<EvaluationSet>& sets,
-                      bool stress, Progress& progress, const Simulation*& sim)
+                      bool stress, Progress& progress, const Simulation*& sim, CheckpointFn checkpoint)
       : scene_(scene), realization_(realization), writer_(writer), sets_(sets), stress_(stress),
-        progress_(progress), sim_(sim),
+        progress_(progress), sim_(sim), checkpoint_(std::move(checkpoint)),
         evaluator_(sets, scene.output.volume.enabled ? std::optional<BoxZone>(volume_zone(scene.output.volume)) : std::nullopt,
                    scene.substrate.poisson, plane_method_of(scene.output), scene.output.fft_correction_radius,
                    patch_options_of(scene.output), scene.output.load_components),
@@ -124,6 +156,47 @@ class RealizationObserver : public SimulationObserver {
       evaluate(job);
       return std::move(job);
     }));
+  }
+
+  // A checkpoint at the first frame after output.checkpoint_interval of simulated time or
+  // output.checkpoint_wall_interval of wall time since the last one (or the start).
+  void after_frame(int frame, const Simulation& sim) override {
+    const OutputParams& o = scene_.output;
+    const double t = sim.time();
+    const bool by_time = o.checkpoint_interval > 0.0 && t >= last_checkpoint_time_ + o.checkpoint_interval * (1.0 - 1e-9);
+    const bool by_wall = o.checkpoint_wall_interval > 0.0 && seconds_since(last_checkpoint_wall_) >= o.checkpoint_wall_interval;
+    if (!checkpoint_ || !(by_time || by_wall)) return;
+    flush();
+    writer_.write_timeseries(realization_, steps, frames);
+    last_checkpoint_time_ = t;
+    checkpoint_(sim, *this);
+    last_checkpoint_wall_ = Clock::now();
+    (void)frame;
+  }
+
+  // Everything collected so far (checkpoints; called with no frame in flight).
+  void save_state(ArchiveWriter& a) const {
+    a.section("realization_observer");
+    a.put_vector(steps);
+    a.put<std::uint64_t>(frames.size());
+    for (const FrameSeriesRow& f : frames) a.put(f.time), a.put(f.volume_metric), a.put_vector(f.peak_dev_norm), a.put(f.n_loads);
+    a.put(max_contact_radius), a.put(max_total_load), put_loads(a, heaviest_loads);
+    a.put<std::uint64_t>(dev_norm_frames.size());
+    for (const auto& f : dev_norm_frames) a.put_nested(f);
+    a.put(stress_seconds), a.put(wait_seconds), a.put(output_seconds), a.put<std::uint64_t>(steps_at_last_frame_);
+    a.put(last_checkpoint_time_);
+  }
+  void load_state(ArchiveReader& a) {
+    a.section("realization_observer");
+    a.get_vector(steps);
+    frames.resize(a.get<std::uint64_t>());
+    for (FrameSeriesRow& f : frames) a.get(f.time), a.get(f.volume_metric), a.get_vector(f.peak_dev_norm), a.get(f.n_loads);
+    a.get(max_contact_radius), a.get(max_total_load), get_loads(a, heaviest_loads);
+    dev_norm_frames.resize(a.get<std::uint64_t>());
+    for (auto& f : dev_norm_frames) a.get_nested(f);
+    a.get(stress_seconds), a.get(wait_seconds), a.get(output_seconds);
+    steps_at_last_frame_ = a.get<std::uint64_t>();
+    a.get(last_checkpoint_time_);
   }
 
   // Waits for every frame in flight (rethrowing the first error) and writes them in order.
@@ -218,6 +291,9 @@ class RealizationObserver : public SimulationObserver {
   bool stress_;
   Progress& progress_;
   const Simulation*& sim_;
+  CheckpointFn checkpoint_;  // empty: no checkpoints
+  double last_checkpoint_time_ = 0.0;  // [s] simulated
+  Clock::time_point last_checkpoint_wall_ = Clock::now();
   StressEvaluator evaluator_;
   int worker_threads_;  // 0: evaluate inline
   std::size_t steps_at_last_frame_ = 0;
@@ -240,35 +316,122 @@ void flush_quietly(RealizationObserver& obs) {
 
 }  // namespace
 
-RunSummary run_scene(const Scene& scene, const RunOptions& options) {
-  const auto t_start = Clock::now();
-  // Realization 0 is set up before anything is written, so a source that cannot be placed (bad
-  // input) leaves no output folder behind.
-  auto first = std::make_unique<Simulation>(scene, scene.realizations.seed_of(0, scene.simulation.seed));
-  prepare_output_dir(options.output_dir, {"run.h5", "run.xdmf"}, options.overwrite);
-  RunSummary summary;
-  summary.h5_path = (std::filesystem::path(options.output_dir) / "run.h5").string();
-  summary.xdmf_path = (std::filesystem::path(options.output_dir) / "run.xdmf").string();
-  const std::vector<EvaluationSet> sets = options.stress ? build_evaluation_sets(scene.output) : std::vector<EvaluationSet>{};
-  RunWriter writer(summary.h5_path, scene.resolved_toml, scene.file, sets, scene.output.particles);
-  writer.write_load_model(load_model_of(scene.output, scene.substrate));  // also without maps: stress --from reads it
+namespace {
 
-  const int m = scene.realizations.count;
+// What run_scene carries from one realization to the next, and into a checkpoint: the
+// realization in progress and everything the finished ones contributed.
+struct RunState {
+  int realization = 0;
+  bool stress = true;
   ContactLoads heaviest_loads;  // realization 0's frame of the largest total load
   std::vector<FieldStatistics> stats;  // per (frame, set), flattened
   std::vector<std::vector<double>> metric_samples;
   std::vector<double> frame_times;
-  std::vector<double> peak(sets.size(), 0.0);
+  std::vector<double> peak;
+  RunSummary summary;
 
-  for (int r = 0; r < m; ++r) {
+  void save_state(ArchiveWriter& a) const {
+    a.section("run");
+    a.put(realization), a.put(stress), put_loads(a, heaviest_loads);
+    a.put<std::uint64_t>(stats.size());
+    for (const FieldStatistics& st : stats) st.save_state(a);
+    a.put_nested(metric_samples), a.put_vector(frame_times), a.put_vector(peak);
+    const RunSummary& m = summary;
+    a.put<std::uint64_t>(m.n_particles), a.put(m.n_settled), a.put(m.n_substrate_contacts), a.put(m.peak_volume_metric);
+    a.put(m.dem_seconds), a.put(m.stress_seconds), a.put(m.output_seconds), a.put(m.stress_wait_seconds);
+    a.put(m.stress_on_worker), a.put(m.steps), a.put(m.evaluations), a.put(m.restarts), a.put(m.neighbor_builds);
+    a.put(m.final_time), a.put(m.max_contact_radius);
+  }
+  void load_state(ArchiveReader& a) {
+    a.section("run");
+    a.get(realization), a.get(stress), get_loads(a, heaviest_loads);
+    stats.resize(a.get<std::uint64_t>());
+    for (FieldStatistics& st : stats) st.load_state(a);
+    a.get_nested(metric_samples), a.get_vector(frame_times), a.get_vector(peak);
+    RunSummary& m = summary;
+    m.n_particles = a.get<std::uint64_t>(), a.get(m.n_settled), a.get(m.n_substrate_contacts), a.get(m.peak_volume_metric);
+    a.get(m.dem_seconds), a.get(m.stress_seconds), a.get(m.output_seconds), a.get(m.stress_wait_seconds);
+    a.get(m.stress_on_worker), a.get(m.steps), a.get(m.evaluations), a.get(m.restarts), a.get(m.neighbor_builds);
+    a.get(m.final_time), a.get(m.max_contact_radius);
+  }
+};
+
+constexpr const char* kCheckpointFormat = "depostress checkpoint v1";
+
+}  // namespace
+
+RunSummary run_scene(const Scene& scene, const RunOptions& options) {
+  const auto t_start = Clock::now();
+  const std::string h5_path = (std::filesystem::path(options.output_dir) / "run.h5").string();
+  RunState state;
+  state.stress = options.stress;
+  std::unique_ptr<Simulation> first;
+  std::unique_ptr<RunWriter> writer_owned;
+  std::optional<ArchiveReader> resumed;  // the checkpoint's state, read part by part below
+  if (options.resume) {
+    const StoredCheckpoint c = read_checkpoint_file(options.output_dir);
+    resumed.emplace(c.state, c.path);
+    resumed->section(kCheckpointFormat);
+    state.load_state(*resumed);
+    restore_run_file(options.output_dir);
+  } else {
+    // Realization 0 is set up before anything is written, so a source that cannot be placed (bad
+    // input) leaves no output folder behind.
+    first = std::make_unique<Simulation>(scene, scene.realizations.seed_of(0, scene.simulation.seed));
+    if (!options.overwrite && std::filesystem::exists(std::filesystem::path(options.output_dir) / kCheckpointFile))
+      throw InputError("error: " + options.output_dir + ":0: -o: holds a checkpoint of an unfinished run (" +
+                       kCheckpointFile + "); continue it with depostress run --resume " + options.output_dir +
+                       ", or give --overwrite to start again");
+    prepare_output_dir(options.output_dir, {"run.h5", "run.xdmf", kCheckpointFile}, options.overwrite);
+    std::error_code ec;
+    std::filesystem::remove(std::filesystem::path(options.output_dir) / kCheckpointFile, ec);  // an older run's
+  }
+  const bool stress = state.stress;
+  RunSummary& summary = state.summary;
+  summary.h5_path = h5_path;
+  summary.xdmf_path = (std::filesystem::path(options.output_dir) / "run.xdmf").string();
+  const std::vector<EvaluationSet> sets = stress ? build_evaluation_sets(scene.output) : std::vector<EvaluationSet>{};
+  if (resumed) {
+    writer_owned = std::make_unique<RunWriter>(RunWriter::ContinueExisting{}, h5_path, sets, scene.output.particles);
+    writer_owned->load_state(*resumed);
+  } else {
+    writer_owned = std::make_unique<RunWriter>(h5_path, scene.resolved_toml, scene.file, sets, scene.output.particles);
+    writer_owned->write_load_model(load_model_of(scene.output, scene.substrate));  // also without maps: stress --from reads it
+  }
+  RunWriter& writer = *writer_owned;
+  if (state.peak.empty()) state.peak.assign(sets.size(), 0.0);
+
+  const int m = scene.realizations.count;
+  const auto write_checkpoint = [&](const Simulation& sim, const RealizationObserver& obs) {
+    ArchiveWriter a;
+    a.section(kCheckpointFormat);
+    state.save_state(a);
+    writer.save_state(a);
+    sim.save_state(a);
+    obs.save_state(a);
+    writer.close();  // complete on disk, so the copy is a valid file
+    write_checkpoint_file(h5_path, options.output_dir, a.finish(), {sim.time(), state.realization, sim.next_frame() - 1});
+    writer.reopen();
+  };
+  const bool checkpoints = scene.output.checkpoint_interval > 0.0 || scene.output.checkpoint_wall_interval > 0.0;
+
+  for (int r = state.realization; r < m; ++r) {
+    state.realization = r;
     const std::uint64_t seed = scene.realizations.seed_of(r, scene.simulation.seed);
     Progress progress(!options.quiet, scene.simulation.duration,
                       m > 1 ? "[" + std::to_string(r + 1) + "/" + std::to_string(m) + "]" : std::string("run"));
     const Simulation* sim_ptr = nullptr;
-    RealizationObserver obs(scene, r, writer, sets, options.stress, progress, sim_ptr);
+    RealizationObserver obs(scene, r, writer, sets, stress, progress, sim_ptr,
+                            checkpoints ? RealizationObserver::CheckpointFn(write_checkpoint) : nullptr);
     const auto t0 = Clock::now();
-    std::unique_ptr<Simulation> owned = r == 0 ? std::move(first) : std::make_unique<Simulation>(scene, seed);
+    std::unique_ptr<Simulation> owned = first ? std::move(first) : std::make_unique<Simulation>(scene, seed);
     Simulation& sim = *owned;
+    if (resumed) {
+      sim.load_state(*resumed);
+      obs.load_state(*resumed);
+      if (!resumed->at_end()) resumed->fail("holds more than one run's state");
+      resumed.reset();
+    }
     sim_ptr = &sim;
     try {
       sim.run(obs);
@@ -299,50 +462,56 @@ RunSummary run_scene(const Scene& scene, const RunOptions& options) {
     summary.neighbor_builds += sim.neighbor_builds();
 
     std::vector<double> metric;
-    frame_times.clear();
+    state.frame_times.clear();
     for (const FrameSeriesRow& f : obs.frames) {
-      metric.push_back(f.volume_metric), frame_times.push_back(f.time);
+      metric.push_back(f.volume_metric), state.frame_times.push_back(f.time);
       summary.peak_volume_metric = std::max(summary.peak_volume_metric, f.volume_metric);
-      for (std::size_t k = 0; k < f.peak_dev_norm.size(); ++k) peak[k] = std::max(peak[k], f.peak_dev_norm[k]);
+      for (std::size_t k = 0; k < f.peak_dev_norm.size(); ++k) state.peak[k] = std::max(state.peak[k], f.peak_dev_norm[k]);
     }
-    metric_samples.push_back(metric);
-    if (m > 1 && options.stress) {
-      if (stats.empty()) stats.resize(obs.dev_norm_frames.size() * sets.size());
-      for (std::size_t f = 0; f < obs.dev_norm_frames.size() && f * sets.size() < stats.size(); ++f)
-        for (std::size_t k = 0; k < sets.size(); ++k) stats[f * sets.size() + k].add(obs.dev_norm_frames[f][k]);
+    state.metric_samples.push_back(metric);
+    if (m > 1 && stress) {
+      if (state.stats.empty()) state.stats.resize(obs.dev_norm_frames.size() * sets.size());
+      for (std::size_t f = 0; f < obs.dev_norm_frames.size() && f * sets.size() < state.stats.size(); ++f)
+        for (std::size_t k = 0; k < sets.size(); ++k) state.stats[f * sets.size() + k].add(obs.dev_norm_frames[f][k]);
     }
     summary.max_contact_radius = std::max(summary.max_contact_radius, obs.max_contact_radius);
-    if (r == 0) heaviest_loads = std::move(obs.heaviest_loads);
+    if (r == 0) state.heaviest_loads = std::move(obs.heaviest_loads);
     if (r == 0) {
       const ParticleSet& p = sim.particles();
       summary.n_particles = p.size();
       summary.n_substrate_contacts = sim.forces().n_wall_contacts;
+      summary.n_settled = 0;
       for (std::size_t i = 0; i < p.size(); ++i) summary.n_settled += p.velocity[i].norm() < 0.05 ? 1 : 0;
       summary.final_time = sim.time();
     }
   }
+  const std::vector<double>& frame_times = state.frame_times;
   if (m > 1) {
     const std::size_t nf = frame_times.size(), ns = sets.size();
     std::vector<std::vector<std::vector<double>>> mean(nf), sd(nf), mx(nf);
-    if (options.stress)
+    if (stress)
       for (std::size_t f = 0; f < nf; ++f)
         for (std::size_t k = 0; k < ns; ++k) {
-          const FieldStatistics& st = stats[f * ns + k];
+          const FieldStatistics& st = state.stats[f * ns + k];
           mean[f].push_back(st.mean()), sd[f].push_back(st.stddev()), mx[f].push_back(st.max());
         }
-    if (!options.stress) mean.clear(), sd.clear(), mx.clear();
-    writer.write_statistics(frame_times, mean, sd, mx, metric_samples);
+    if (!stress) mean.clear(), sd.clear(), mx.clear();
+    writer.write_statistics(frame_times, mean, sd, mx, state.metric_samples);
   }
-  if (options.stress) {
-    const ContactLoads used = scene.output.load_components == LoadComponents::Normal ? normal_part(heaviest_loads)
-                                                                                     : heaviest_loads;
+  if (stress) {
+    const ContactLoads used = scene.output.load_components == LoadComponents::Normal ? normal_part(state.heaviest_loads)
+                                                                                     : state.heaviest_loads;
     summary.validity = assess_sets(sets, scene.output.kernel == KernelKind::Point, summary.max_contact_radius, used,
                                    scene.substrate.thickness, scene.substrate.poisson, patch_options_of(scene.output));
     for (const SetValidity& v : summary.validity) writer.write_set_validity(v.name, v.point_kernel_error, v.halfspace_error);
   }
   writer.write_xdmf(summary.xdmf_path);
+  // The run is complete: its checkpoint has nothing left to continue.
+  std::error_code ec;
+  std::filesystem::remove(std::filesystem::path(options.output_dir) / kCheckpointFile, ec);
   summary.realizations = m;
-  for (std::size_t k = 0; k < sets.size(); ++k) summary.peak_dev_norm.emplace_back(sets[k].name, peak[k]);
+  summary.stress = stress;
+  for (std::size_t k = 0; k < sets.size(); ++k) summary.peak_dev_norm.emplace_back(sets[k].name, state.peak[k]);
   summary.wall_seconds = seconds_since(t_start);
   return summary;
 }

@@ -15,11 +15,15 @@ struct RunOptions {
   bool quiet = false;
   bool stress = true;  // false: skip stress evaluation (--no-stress)
   bool overwrite = false;  // replace the results of an earlier run in output_dir (--overwrite)
+  // Continue the run in output_dir from its checkpoint (--resume); `stress` is then the run's.
+  // The scene must be the one stored in the checkpoint (read_checkpoint_file).
+  bool resume = false;
 };
 
 struct RunSummary {
   std::string h5_path, xdmf_path;
   int realizations = 0;
+  bool stress = true;  // stresses were evaluated (not --no-stress)
   std::size_t n_particles = 0;
   int n_settled = 0;          // particles touching the substrate or resting on others at the end
   int n_substrate_contacts = 0;

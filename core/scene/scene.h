@@ -202,6 +202,11 @@ struct OutputParams {
   std::string patch_profile = "uniform";  // uniform | hertz (kernel = patch)
   std::string plane_method = "auto";     // auto | direct | fft
   double fft_correction_radius = 6.0;    // [grid spacings] exact near field within this rho
+  // Checkpoints (README "Checkpoints and resume"): at the first frame after this much simulated
+  // time [s] (0: not by simulated time), or after this much wall time [s] (0: not by wall time;
+  // the default keeps runs shorter than ten minutes free of checkpoints).
+  double checkpoint_interval = 0.0;
+  double checkpoint_wall_interval = 600.0;
   std::vector<PlaneSet> planes;
   std::vector<LineSet> lines;
   std::vector<ProbeSet> probes;

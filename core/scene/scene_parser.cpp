@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -365,6 +366,8 @@ void read_output(TableReader r, OutputParams& o, ErrorSink& errors) {
   o.patch_profile = r.choice("patch_profile", o.patch_profile, {"uniform", "hertz"});
   o.plane_method = r.choice("plane_method", o.plane_method, {"auto", "direct", "fft"});
   o.fft_correction_radius = r.number("fft_correction_radius", o.fft_correction_radius, Range::closed(0.0, 100.0));
+  o.checkpoint_interval = r.number("checkpoint_interval", o.checkpoint_interval, Range::non_negative());
+  o.checkpoint_wall_interval = r.number("checkpoint_wall_interval", o.checkpoint_wall_interval, Range::non_negative());
   // Depth 0 (the surface itself) has exact patch stresses for normal loads only
   // (substrate/patch_surface.h); the point kernel is singular there.
   const bool surface_allowed = o.kernel == KernelKind::Patch && o.load_components == LoadComponents::Normal;
@@ -495,6 +498,10 @@ Scene parse_scene(std::string_view text, const std::string& file, const std::vec
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(std::vector<std::string>{"error: " + path + ":0: (file): cannot open the scene file"});
+  // A folder opens like a file but reads as nothing, which would be reported as a scene without sources.
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError(std::vector<std::string>{"error: " + path + ":0: (file): cannot read the scene file (it is a folder)"});
   std::stringstream buf;
   buf << in.rdbuf();
   return parse_scene(buf.str(), path, overrides);

@@ -2,6 +2,8 @@
 // scalar or of a field, by Welford's update (stable, one pass, realizations added one by one).
 #pragma once
 
+#include "common/archive.h"
+
 #include <cmath>
 #include <cstddef>
 #include <limits>
@@ -49,6 +51,14 @@ class FieldStatistics {
     if (count_ < 2) return s;
     for (std::size_t i = 0; i < s.size(); ++i) s[i] = std::sqrt(m2_[i] / static_cast<double>(count_ - 1));
     return s;
+  }
+
+  // The running sums, bit for bit (checkpoints).
+  void save_state(ArchiveWriter& a) const {
+    a.put<std::uint64_t>(count_), a.put_vector(mean_), a.put_vector(m2_), a.put_vector(max_);
+  }
+  void load_state(ArchiveReader& a) {
+    count_ = a.get<std::uint64_t>(), a.get_vector(mean_), a.get_vector(m2_), a.get_vector(max_);
   }
 
  private:
