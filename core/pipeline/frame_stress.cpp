@@ -50,7 +50,8 @@ std::vector<Stress> StressEvaluator::direct(const ContactLoads& loads, const std
   return patch_ ? superpose_patch_loads(loads, points, nu_, *patch_) : superpose_point_loads(loads, points, nu_);
 }
 
-std::vector<Stress> StressEvaluator::layer_direct(const ContactLoads& loads, const std::vector<Vec3>& points) const {
+std::vector<Stress> StressEvaluator::layer_direct(const ContactLoads& loads, const std::vector<Vec3>& points) {
+  if (!patch_) return superpose_layer_loads_tabulated(loads, points, layer_table());
   if (patch_) return superpose_layer_loads(loads, points, patch_->profile, *layer_);
   ContactLoads point_loads = loads;  // the point kernel: contact radii play no part
   for (ContactLoad& l : point_loads) l.contact_radius = 0.0;
@@ -62,6 +63,45 @@ void StressEvaluator::use_layer(const LayerSpec& layer) {
   layer_correction_.clear();
   layer_correction_.resize(sets_.size());
   volume_corrections_.clear();
+  layer_table_.reset();
+  layer_grids_.clear();
+  layer_grids_.resize(sets_.size());
+  volume_grids_.clear();
+}
+
+double StressEvaluator::layer_table_seconds() const { return layer_table_ ? layer_table_->build_seconds() : 0.0; }
+
+const LayerCorrectionTable& StressEvaluator::layer_table() {
+  if (!layer_table_) layer_table_ = std::make_unique<LayerCorrectionTable>(*layer_, components_ == LoadComponents::All);
+  return *layer_table_;
+}
+
+PlaneGrid StressEvaluator::volume_grid(int k) const {
+  const BoxZone& b = *volume_;
+  const double hx = (b.x_max - b.x_min) / b.nx, hy = (b.y_max - b.y_min) / b.ny, hz = (b.depth_max - b.depth_min) / b.nz;
+  return PlaneGrid{b.x_min + 0.5 * hx, b.y_min + 0.5 * hy, hx, hy, b.nx, b.ny, b.depth_min + (k + 0.5) * hz};
+}
+
+std::vector<Stress> StressEvaluator::layer_grid_correction(std::unique_ptr<LayerCorrectionGrid>& slot,
+                                                           const PlaneGrid& grid, const ContactLoads& loads) {
+  if (!slot) {
+    // Gridded loads: those over any plane set or the volume box (where the loads of interest
+    // lie), plus two of the grid's spacings; loads beyond are added by the table (exact).
+    LayerCorrectionGridOptions o;
+    o.has_load_region = true;
+    double x_lo = grid.x0, x_hi = grid.x0 + (grid.nx - 1) * grid.hx, y_lo = grid.y0, y_hi = grid.y0 + (grid.ny - 1) * grid.hy;
+    for (const EvaluationSet& s : sets_)
+      if (s.kind == SetKind::Plane)
+        for (const Vec3& p : s.points)
+          x_lo = std::min(x_lo, p.x()), x_hi = std::max(x_hi, p.x()), y_lo = std::min(y_lo, p.y()), y_hi = std::max(y_hi, p.y());
+    if (volume_)
+      x_lo = std::min(x_lo, volume_->x_min), x_hi = std::max(x_hi, volume_->x_max), y_lo = std::min(y_lo, volume_->y_min),
+      y_hi = std::max(y_hi, volume_->y_max);
+    const double mx = 2.0 * grid.hx, my = 2.0 * grid.hy;
+    o.load_x_min = x_lo - mx, o.load_x_max = x_hi + mx, o.load_y_min = y_lo - my, o.load_y_max = y_hi + my;
+    slot = std::make_unique<LayerCorrectionGrid>(grid, layer_table(), o);
+  }
+  return slot->evaluate(loads);
 }
 
 std::vector<Stress> StressEvaluator::layer_correction(std::unique_ptr<LayerFftPlane>& plane, const PlaneGrid& grid,
@@ -121,7 +161,8 @@ FrameStress StressEvaluator::evaluate_loads(const ContactLoads& loads) {
         s.tensor = direct(loads, set.points);
       }
       if (layer_) {  // the half-space plane plus the layer's correction plane
-        correction = layer_correction(layer_correction_[k], grid_of(set), loads);
+        correction = patch_ ? layer_correction(layer_correction_[k], grid_of(set), loads)
+                            : layer_grid_correction(layer_grids_[k], grid_of(set), loads);
         for (std::size_t i = 0; i < s.tensor.size(); ++i) s.tensor[i] += correction[i];
       }
     }
@@ -139,7 +180,18 @@ FrameStress StressEvaluator::evaluate_loads(const ContactLoads& loads) {
     if (fft) {
       fs.volume_metric = volume_metric_fft(loads);
     } else {
-      const auto stress = layer_ ? layer_direct(loads, midpoints(*volume_)) : direct(loads, midpoints(*volume_));
+      std::vector<Stress> stress;
+      if (layer_ && !patch_) {  // the half-space sums plus the correction grid of each cell layer
+        stress = direct(loads, midpoints(*volume_));
+        if (volume_grids_.empty()) volume_grids_.resize(static_cast<std::size_t>(volume_->nz));
+        const std::size_t per = static_cast<std::size_t>(volume_->nx) * volume_->ny;
+        for (int m = 0; m < volume_->nz; ++m) {
+          const std::vector<Stress> c = layer_grid_correction(volume_grids_[m], volume_grid(m), loads);
+          for (std::size_t i = 0; i < per; ++i) stress[m * per + i] += c[i];
+        }
+      } else {
+        stress = layer_ ? layer_direct(loads, midpoints(*volume_)) : direct(loads, midpoints(*volume_));
+      }
       std::vector<double> e(stress.size());
       for (std::size_t i = 0; i < e.size(); ++i) e[i] = deviatoric_energy(stress[i]);
       fs.volume_metric = volume_metric_from_energy(e);
@@ -210,16 +262,22 @@ double StressEvaluator::volume_metric_fft(const ContactLoads& loads) {
       volume_layers_.push_back(std::make_unique<FftPlane>(g, nu_, correction_radius_, patch_ ? &*patch_ : nullptr));
     }
   }
-  if (layer_ && volume_corrections_.empty()) volume_corrections_.resize(volume_layers_.size());
+  if (layer_ && patch_ && volume_corrections_.empty()) volume_corrections_.resize(volume_layers_.size());
+  if (layer_ && !patch_ && volume_grids_.empty()) volume_grids_.resize(volume_layers_.size());
   double sum = 0.0;
   for (std::size_t m = 0; m < volume_layers_.size(); ++m) {
     auto& layer = volume_layers_[m];
     std::vector<Stress> s = layer->evaluate(loads);
-    if (layer_) {  // plus the layer's correction plane on the same grid
+    const int nx = layer->grid().nx;
+    if (layer_ && patch_) {  // plus the layer's correction plane on the same grid
       const std::vector<Stress> c = layer_correction(volume_corrections_[m], layer->grid(), loads);
       for (std::size_t i = 0; i < s.size(); ++i) s[i] += c[i];
+    } else if (layer_) {  // plus the correction grid on the box's cells
+      const std::vector<Stress> c = layer_grid_correction(volume_grids_[m], volume_grid(static_cast<int>(m)), loads);
+      for (int j = 0; j < b.ny; ++j)
+        for (int i = 0; i < b.nx; ++i)
+          s[static_cast<std::size_t>(j + volume_offset_y_) * nx + (i + volume_offset_x_)] += c[static_cast<std::size_t>(j) * b.nx + i];
     }
-    const int nx = layer->grid().nx;
     for (int j = 0; j < b.ny; ++j)
       for (int i = 0; i < b.nx; ++i)
         sum += deviatoric_energy(s[static_cast<std::size_t>(j + volume_offset_y_) * nx + (i + volume_offset_x_)]);

@@ -37,6 +37,8 @@ LoadModel load_model_of(const OutputParams& o, const SubstrateParams& s);
 std::optional<LayerSpec> layer_of(const SubstrateParams& s);
 
 class LayerFftPlane;
+class LayerCorrectionGrid;
+class LayerCorrectionTable;
 std::optional<PatchKernelOptions> patch_options_of(const OutputParams& o);
 
 class StressEvaluator {
@@ -49,9 +51,14 @@ class StressEvaluator {
   ~StressEvaluator();
   FrameStress evaluate(const ContactLoads& loads);
   // Superpose on an elastic layer instead of the half-space: planes and the volume metric as the
-  // half-space path plus a (layer - half-space) correction plane by FFT (substrate/layer_plane.h),
-  // lines and probes by the layer's Hankel integrals (~100 us per load and point).
+  // half-space path plus the (layer - half-space) correction. Point kernel: the correction from
+  // one LayerCorrectionTable per run (substrate/layer_kernels.h, built on first use), by
+  // LayerCorrectionGrid convolutions on planes and volume layers and by table look-ups on lines
+  // and probes (docs/layer_model.md, "Tabulated correction"). Patch kernel: correction planes by
+  // LayerFftPlane, lines, probes and the volume by the Hankel integrals (~100 us per load and point).
   void use_layer(const LayerSpec& layer);
+  // Seconds spent building the layer table (0 before its first use or off the layer).
+  double layer_table_seconds() const;
   // Which path a plane of `n_points` takes for `n_loads` loads under Auto.
   static bool auto_uses_fft(std::size_t n_loads, std::size_t n_points);
 
@@ -71,10 +78,18 @@ class StressEvaluator {
   std::optional<LayerSpec> layer_;
   std::vector<std::unique_ptr<LayerFftPlane>> layer_correction_;  // per set (planes), lazily
   std::vector<std::unique_ptr<LayerFftPlane>> volume_corrections_;  // per volume layer
+  // Point kernel on the layer: the shared table, and correction grids per set / volume layer.
+  std::unique_ptr<LayerCorrectionTable> layer_table_;
+  std::vector<std::unique_ptr<LayerCorrectionGrid>> layer_grids_, volume_grids_;
+  const LayerCorrectionTable& layer_table();
+  std::vector<Stress> layer_grid_correction(std::unique_ptr<LayerCorrectionGrid>& slot, const PlaneGrid& grid,
+                                            const ContactLoads& loads);
+  // The volume box's cell midpoints of layer k as a plane grid.
+  PlaneGrid volume_grid(int k) const;
   // The correction plane in `slot` (made on first use) evaluated for `loads`.
   std::vector<Stress> layer_correction(std::unique_ptr<LayerFftPlane>& slot, const PlaneGrid& grid,
                                        const ContactLoads& loads);
-  std::vector<Stress> layer_direct(const ContactLoads& loads, const std::vector<Vec3>& points) const;
+  std::vector<Stress> layer_direct(const ContactLoads& loads, const std::vector<Vec3>& points);
   // The volume metric by FFT, one plane per layer of cell midpoints, each grid extended (same
   // spacing) over the planes' extent so that the loads there are gridded, not summed directly.
   std::vector<std::unique_ptr<FftPlane>> volume_layers_;

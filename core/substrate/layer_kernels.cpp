@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -383,6 +384,161 @@ std::vector<Stress> superpose_layer_loads(const ContactLoads& loads, const std::
     for (const ContactLoad& l : loads)
       s += layer_point_load(l.force, l.contact_radius, profile, points[i].x() - l.position.x(),
                             points[i].y() - l.position.y(), points[i].z(), layer, o);
+    out[i] = s;
+  }
+  return out;
+}
+
+namespace {
+
+// Bessel order of each of the 13 Hankel sums, in HankelSums' order (I0, I2, It, Iz, K1xx, K3xx,
+// K1yy, K3yy, K1xy, K3xy, L0, L2, Kzz), and their radial-function combinations (HankelSums::add).
+constexpr int kSumOrder[13] = {0, 2, 1, 0, 1, 3, 1, 3, 1, 3, 0, 2, 1};
+void sum_weights(const LayerRadial& d, double out[13]) {
+  out[0] = 0.5 * (d.nxi + d.neta), out[1] = 0.5 * (d.nxi - d.neta), out[2] = d.nt, out[3] = d.nzz;
+  out[4] = 0.25 * (3.0 * d.txi + d.teta + 2.0 * d.hs), out[5] = 0.25 * (d.txi - d.teta - 2.0 * d.hs);
+  out[6] = 0.25 * (d.txi + 3.0 * d.teta - 2.0 * d.hs), out[7] = 0.25 * (d.teta - d.txi + 2.0 * d.hs);
+  out[8] = 0.25 * (d.txi - d.teta) + 0.5 * d.hs, out[9] = 0.25 * (d.txi - d.teta) - 0.5 * d.hs;
+  out[10] = 0.5 * (d.tt + d.ht), out[11] = 0.5 * (d.ht - d.tt), out[12] = d.tzz;
+}
+HankelSums sums_of(const double v[13], int ns) {
+  HankelSums h;
+  h.I0 = v[0], h.I2 = v[1], h.It = v[2], h.Iz = v[3];
+  if (ns == 13)
+    h.K1xx = v[4], h.K3xx = v[5], h.K1yy = v[6], h.K3yy = v[7], h.K1xy = v[8], h.K3xy = v[9], h.L0 = v[10],
+    h.L2 = v[11], h.Kzz = v[12];
+  return h;
+}
+// 4-point Lagrange weights on nodes 0..3 at t in [0, 3].
+inline void lagrange4(double t, double w[4]) {
+  const double a = t, b = t - 1.0, c = t - 2.0, d = t - 3.0;
+  w[0] = -b * c * d / 6.0, w[1] = a * c * d / 2.0, w[2] = -a * b * d / 2.0, w[3] = a * b * c / 6.0;
+}
+// First node of the 4-point stencil around u (in nodes) on n nodes, and the weights.
+inline int stencil(double u, int n, double w[4]) {
+  const int i0 = std::clamp(static_cast<int>(std::floor(u)) - 1, 0, n - 4);
+  lagrange4(u - i0, w);
+  return i0;
+}
+
+}  // namespace
+
+LayerCorrectionTable::LayerCorrectionTable(const LayerSpec& layer, bool tangential, const LayerTableOptions& o)
+    : layer_(layer), ns_(tangential ? 13 : 4) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const double H = layer.thickness;
+  if (!std::isfinite(H) || !(H > 0.0))
+    throw std::invalid_argument("LayerCorrectionTable: a finite layer thickness > 0 is needed");
+  nz_ = std::max(3, static_cast<int>(std::ceil(1.0 / o.dz))) + 1;
+  dz_ = H / (nz_ - 1);
+  nr_ = std::max(3, static_cast<int>(std::ceil(o.r_max / o.dr))) + 1;
+  dr_ = o.dr * H;
+  r_max_ = (nr_ - 1) * dr_;
+  // One kappa rule for every node: panels of width panel_scale min(1/H, pi/r_max), 16 nodes.
+  const GaussLegendre& gl = gauss_legendre(16);
+  const double width = o.panel_scale * std::min(1.0 / H, std::numbers::pi / r_max_);
+  const int panels = static_cast<int>(std::ceil(46.0 / H / width));
+  std::vector<double> k, w;
+  for (int p = 0; p < panels; ++p)
+    for (int i = 0; i < 16; ++i) {
+      const double kk = (p + 0.5 * (1.0 + gl.x[i])) * width;
+      k.push_back(kk), w.push_back(0.5 * width * gl.w[i] * kk / (2.0 * std::numbers::pi));
+    }
+  const std::size_t nk = k.size();
+  // Radial-function differences times the weights, per depth: R[j][s][n]; n < used[j] only
+  // (the correction decays like e^{-kappa (2H - z)}: 46 / ((2 - z/H) H) leaves < 1e-15).
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<double> R(static_cast<std::size_t>(nz_) * ns_ * nk, 0.0);
+  std::vector<std::size_t> used(nz_);
+#pragma omp parallel for schedule(dynamic)
+  for (int j = 0; j < nz_; ++j) {
+    const double z = std::min(j * dz_, H), zh = z / H;
+    const double kmax = 46.0 / ((2.0 - zh) * H);
+    used[j] = std::min(nk, static_cast<std::size_t>(std::ceil(kmax / width)) * 16);
+    double c[13];
+    for (std::size_t n = 0; n < used[j]; ++n) {
+      sum_weights(difference(layer_radial(k[n] * z, k[n] * H, layer.base, layer.nu),
+                             layer_radial(k[n] * z, inf, layer.base, layer.nu)),
+                  c);
+      for (int s = 0; s < ns_; ++s) R[(static_cast<std::size_t>(j) * ns_ + s) * nk + n] = w[n] * c[s];
+    }
+  }
+  v_.assign(static_cast<std::size_t>(nz_) * nr_ * ns_, 0.0);
+#pragma omp parallel
+  {
+    std::vector<double> J[4];
+    for (auto& v : J) v.resize(nk);
+#pragma omp for schedule(dynamic, 8)
+    for (int i = 0; i < nr_; ++i) {
+      const double r = i * dr_;
+      double jj[4];
+      for (std::size_t n = 0; n < nk; ++n) {
+        bessel_0123(k[n] * r, jj);
+        J[0][n] = jj[0], J[1][n] = jj[1], J[2][n] = jj[2], J[3][n] = jj[3];
+      }
+      for (int j = 0; j < nz_; ++j)
+        for (int s = 0; s < ns_; ++s) {
+          const double* Rs = &R[(static_cast<std::size_t>(j) * ns_ + s) * nk];
+          const double* Js = J[kSumOrder[s]].data();
+          double acc = 0.0;
+          for (std::size_t n = 0; n < used[j]; ++n) acc += Rs[n] * Js[n];
+          v_[(static_cast<std::size_t>(j) * nr_ + i) * ns_ + s] = acc;
+        }
+    }
+  }
+  build_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+Stress LayerCorrectionTable::correction(const Vec3& f, double x, double y, double z) const {
+  const double r = std::hypot(x, y);
+  if (r > r_max_) {
+    if (layer_.base == LayerSpec::Base::Bonded) return point_load(f, x, y, z, layer_.nu) * -1.0;
+    check_depth(z, layer_);
+    Stress c = layer_point_load(f, 0.0, PatchProfile::Uniform, x, y, z, layer_);
+    c += point_load(f, x, y, z, layer_.nu) * -1.0;
+    return c;
+  }
+  // In r the stencil may reach below r = 0: nodes -i by parity (J0, J2 sums even in r, J1, J3
+  // odd), so the interpolant stays smooth through the axis.
+  double wr[4], wz[4];
+  const int i0 = std::min(static_cast<int>(std::floor(r / dr_)) - 1, nr_ - 4);
+  lagrange4(r / dr_ - i0, wr);
+  const int j0 = stencil(std::min(z, layer_.thickness) / dz_, nz_, wz);
+  double v[13] = {};
+  for (int b = 0; b < 4; ++b)
+    for (int a = 0; a < 4; ++a) {
+      const double wab = wz[b] * wr[a];
+      const int i = i0 + a;
+      const double* p = &v_[(static_cast<std::size_t>(j0 + b) * nr_ + std::abs(i)) * ns_];
+      if (i >= 0) {
+        for (int s = 0; s < ns_; ++s) v[s] += wab * p[s];
+      } else {
+        for (int s = 0; s < ns_; ++s) v[s] += (kSumOrder[s] % 2 ? -wab : wab) * p[s];
+      }
+    }
+  return sums_of(v, ns_).stress(f, x, y);
+}
+
+Stress LayerCorrectionTable::stress(const Vec3& f, double x, double y, double z) const {
+  Stress s = point_load(f, x, y, z, layer_.nu);
+  s += correction(f, x, y, z);
+  return s;
+}
+
+std::vector<Stress> superpose_layer_loads_tabulated(const ContactLoads& loads, const std::vector<Vec3>& points,
+                                                    const LayerCorrectionTable& table) {
+  for (const Vec3& p : points) check_depth(p.z(), table.layer());
+  if (!table.tangential())
+    for (const ContactLoad& l : loads)
+      if (l.force.x() != 0.0 || l.force.y() != 0.0)
+        throw std::invalid_argument("superpose_layer_loads_tabulated: tangential load on a normal-load table");
+  std::vector<Stress> out(points.size());
+  const long n = static_cast<long>(points.size());
+#pragma omp parallel for schedule(static)
+  for (long i = 0; i < n; ++i) {
+    Stress s;
+    for (const ContactLoad& l : loads)
+      s += table.stress(l.force, points[i].x() - l.position.x(), points[i].y() - l.position.y(), points[i].z());
     out[i] = s;
   }
   return out;

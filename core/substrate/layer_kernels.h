@@ -97,6 +97,54 @@ std::vector<Stress> superpose_layer_loads(const ContactLoads& loads, const std::
                                           PatchProfile profile, const LayerSpec& layer,
                                           const LayerPointOptions& o = {});
 
+// The (layer - half-space) correction of a POINT load, tabulated once per layer on a uniform
+// (r, z) grid and read back by bicubic (4 x 4 Lagrange) interpolation: ~30-60 ns per load and
+// point instead of the ~100 us of the Hankel quadrature (docs/layer_model.md, "Tabulated
+// correction"). The table depends only on H, nu, the base and the options, not on the loads, so
+// one table serves every frame, plane, line, probe and volume layer of a run.
+//  * The 13 Hankel sums of layer_point_load's correction (4 for normal loads only) at
+//    r_i = i dr (0 <= r <= r_max), z_j = j dz (0 <= z <= H), by one Gauss-Legendre rule in kappa
+//    shared by all nodes (16 nodes per panel of width panel_scale min(1/H, pi/r_max), up to
+//    46 / ((2 - z/H) H)); the correction is smooth at any depth (spectrum ~e^{-kappa (2H - z)}).
+//  * Beyond r_max: bonded base, the layer field itself is below e^{-0.91 r_max / H}
+//    (layer_decay_rate), so the correction is minus the half-space's (the point_load closed form);
+//    smooth base (1/r^2 membrane tail), the Hankel quadrature (layer_point_load).
+//  * Measured (tests/unit/test_layer_kernels.cpp): 1e-5 F/H^2 bonded, 1.3e-6 smooth.
+struct LayerTableOptions {
+  double r_max = 16.0;         // in units of H
+  double dr = 1.0 / 32.0;      // in units of H
+  double dz = 1.0 / 32.0;      // in units of H
+  double panel_scale = 2.0;    // kappa panel width factor (see above)
+};
+
+class LayerCorrectionTable {
+ public:
+  // tangential = false tabulates the normal-load sums only (4 instead of 13; a load with a
+  // tangential part is then refused by the callers).
+  LayerCorrectionTable(const LayerSpec& layer, bool tangential, const LayerTableOptions& o = {});
+  // (layer - half-space) of point force f at offset (x, y), depth z in [0, H].
+  Stress correction(const Vec3& f, double x, double y, double z) const;
+  // The layer's point-load stress: point_load (Boussinesq + Cerruti) + correction.
+  Stress stress(const Vec3& f, double x, double y, double z) const;
+  const LayerSpec& layer() const { return layer_; }
+  bool tangential() const { return ns_ == 13; }
+  double r_max() const { return r_max_; }  // [m]
+  double build_seconds() const { return build_seconds_; }
+  std::size_t memory_bytes() const { return v_.size() * sizeof(double); }
+
+ private:
+  LayerSpec layer_;
+  int ns_ = 4, nr_ = 0, nz_ = 0;
+  double dr_ = 0, dz_ = 0, r_max_ = 0, build_seconds_ = 0;
+  std::vector<double> v_;  // [z node][r node][sum]
+};
+
+// Point loads on the layer at points (x, y, depth) by the table: point_load + correction (contact
+// radii ignored: the point kernel). Throws std::invalid_argument for a depth outside [0, H], or a
+// tangential load on a normal-only table. OpenMP over points.
+std::vector<Stress> superpose_layer_loads_tabulated(const ContactLoads& loads, const std::vector<Vec3>& points,
+                                                    const LayerCorrectionTable& table);
+
 // Decay rate gamma (in 1/H) of the layer kernels' far field, sigma ~ e^{-gamma r / H}: the
 // smallest |Im t| of the zeros of the denominator, bonded (3 - 4 nu) cosh 2t + 5 - 12 nu + 8 nu^2
 // + 2 t^2 (purely imaginary t, 0.913 i at nu = 0.3), smooth sinh 2t + 2t (t = 1.125 + 2.106 i;

@@ -5,6 +5,7 @@
 #include <fftw3.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <complex>
 #include <limits>
@@ -336,6 +337,213 @@ std::vector<Stress> LayerFftPlane::evaluate(const ContactLoads& loads) {
     const std::vector<Stress> hs = m.halfspace->evaluate(loads);
     for (std::size_t k = 0; k < out.size(); ++k) out[k] += hs[k];
   }
+  return out;
+}
+
+namespace {
+// Lagrange weights on the n nodes 1 - n/2, ..., n/2 (n even) at t in [0, 1) past node 0.
+void lagrange_weights(int n, double t, double* w) {
+  const int lo = 1 - n / 2;
+  for (int a = 0; a < n; ++a) {
+    double v = 1.0;
+    for (int b = 0; b < n; ++b)
+      if (b != a) v *= (t - (lo + b)) / static_cast<double>(a - b);
+    w[a] = v;
+  }
+}
+}  // namespace
+
+struct LayerCorrectionGrid::Impl {
+  int order = 6, half = 3;     // Lagrange nodes per direction (spreading and interpolation)
+  const LayerCorrectionTable* table = nullptr;
+  int mx = 1, my = 1;          // coarsening
+  double hcx = 0, hcy = 0;     // coarse spacing
+  double xc0 = 0, yc0 = 0;     // coarse output node (0, 0)
+  int nox = 0, noy = 0;        // coarse output nodes
+  double xl0 = 0, yl0 = 0;     // load grid node (0, 0)
+  int nlx = 0, nly = 0;        // load grid nodes
+  int px = 0, py = 0, pxc = 0; // FFT size
+  int forces[3] = {2, 0, 1};
+  int n_forces = 1;
+  double* real = nullptr;
+  fftw_complex* spec = nullptr;
+  fftw_plan forward = nullptr, inverse = nullptr;
+  std::vector<std::complex<double>> kernel[kComponents * kForces];  // spectra / (px py)
+  std::vector<std::complex<double>> load_hat[kForces];
+};
+
+LayerCorrectionGrid::LayerCorrectionGrid(const PlaneGrid& g, const LayerCorrectionTable& table,
+                                         const LayerCorrectionGridOptions& o)
+    : impl_(std::make_unique<Impl>()), grid_(g) {
+  Impl& m = *impl_;
+  m.table = &table;
+  const double H = table.layer().thickness;
+  if (!(g.depth >= 0.0) || g.depth > H * (1.0 + 1e-12))
+    throw std::invalid_argument("LayerCorrectionGrid: depth " + std::to_string(g.depth) + " outside the layer [0, " +
+                                std::to_string(H) + "]");
+  m.n_forces = table.tangential() ? 3 : 1;
+  if (o.order < 2 || o.order > 12 || o.order % 2 != 0)
+    throw std::invalid_argument("LayerCorrectionGrid: order must be even, 2..12");
+  m.order = o.order, m.half = o.order / 2;
+  const int hw = m.half;
+  m.mx = std::max(1, static_cast<int>(std::floor(o.coarse_spacing * H / g.hx + 1e-9)));
+  m.my = std::max(1, static_cast<int>(std::floor(o.coarse_spacing * H / g.hy + 1e-9)));
+  m.hcx = m.mx * g.hx, m.hcy = m.my * g.hy;
+  // Coarse output nodes from hw - 1 coarse spacings before node 0 to hw past the last fine node:
+  // every fine node has its `order`-node stencil (fine node i sits at coarse u = i / m + hw - 1).
+  m.xc0 = g.x0 - (hw - 1) * m.hcx, m.yc0 = g.y0 - (hw - 1) * m.hcy;
+  m.nox = (g.nx - 1) / m.mx + 2 * hw, m.noy = (g.ny - 1) / m.my + 2 * hw;
+  const double lx0 = o.has_load_region ? o.load_x_min : g.x0, lx1 = o.has_load_region ? o.load_x_max : g.x0 + (g.nx - 1) * g.hx;
+  const double ly0 = o.has_load_region ? o.load_y_min : g.y0, ly1 = o.has_load_region ? o.load_y_max : g.y0 + (g.ny - 1) * g.hy;
+  const int ax = std::max(0, static_cast<int>(std::ceil((m.xc0 - lx0) / m.hcx))) + hw - 1;
+  const int ay = std::max(0, static_cast<int>(std::ceil((m.yc0 - ly0) / m.hcy))) + hw - 1;
+  m.xl0 = m.xc0 - ax * m.hcx, m.yl0 = m.yc0 - ay * m.hcy;
+  m.nlx = std::max(2 * hw, static_cast<int>(std::ceil((std::max(lx1, m.xc0) - m.xl0) / m.hcx)) + hw + 1);
+  m.nly = std::max(2 * hw, static_cast<int>(std::ceil((std::max(ly1, m.yc0) - m.yl0) / m.hcy)) + hw + 1);
+  m.px = fast_size(m.nox + m.nlx - 1), m.py = fast_size(m.noy + m.nly - 1);
+  m.pxc = m.px / 2 + 1;
+  const std::size_t n_real = static_cast<std::size_t>(m.px) * m.py, n_spec = static_cast<std::size_t>(m.pxc) * m.py;
+  m.real = fftw_alloc_real(n_real);
+  m.spec = fftw_alloc_complex(n_spec);
+  m.forward = fftw_plan_dft_r2c_2d(m.py, m.px, m.real, m.spec, FFTW_ESTIMATE);
+  m.inverse = fftw_plan_dft_c2r_2d(m.py, m.px, m.spec, m.real, FFTW_ESTIMATE);
+  // The kernel at offset (n_x + ax) hcx, (n_y + ay) hcy for n in [-(nl - 1), no - 1], stored
+  // circularly (px >= no + nl - 1: no wrap-around reaches an output node).
+  std::vector<Stress> samples[kForces];
+  for (int fi = 0; fi < m.n_forces; ++fi) samples[fi].resize(n_real);
+#pragma omp parallel for schedule(static)
+  for (int jy = 0; jy < m.py; ++jy) {
+    const int ny = jy < m.noy ? jy : jy - m.py;
+    if (ny < -(m.nly - 1)) continue;  // never reaches an output node
+    for (int jx = 0; jx < m.px; ++jx) {
+      const int nx = jx < m.nox ? jx : jx - m.px;
+      if (nx < -(m.nlx - 1)) continue;
+      const double dx = (nx + ax) * m.hcx, dy = (ny + ay) * m.hcy;
+      for (int fi = 0; fi < m.n_forces; ++fi) {
+        Vec3 f(0, 0, 0);
+        f[m.forces[fi]] = 1.0;
+        samples[fi][static_cast<std::size_t>(jy) * m.px + jx] = table.correction(f, dx, dy, g.depth);
+      }
+    }
+  }
+  auto* spec = reinterpret_cast<std::complex<double>*>(m.spec);
+  const double scale = 1.0 / static_cast<double>(n_real);
+  for (int fi = 0; fi < m.n_forces; ++fi)
+    for (int c = 0; c < kComponents; ++c) {
+      for (std::size_t q = 0; q < n_real; ++q) m.real[q] = samples[fi][q].data()[c];
+      fftw_execute(m.forward);
+      auto& k = m.kernel[c * kForces + m.forces[fi]];
+      k.resize(n_spec);
+      for (std::size_t q = 0; q < n_spec; ++q) k[q] = scale * spec[q];
+    }
+  for (int fi = 0; fi < m.n_forces; ++fi) m.load_hat[m.forces[fi]].resize(n_spec);
+}
+
+LayerCorrectionGrid::~LayerCorrectionGrid() {
+  if (!impl_) return;
+  fftw_destroy_plan(impl_->forward);
+  fftw_destroy_plan(impl_->inverse);
+  fftw_free(impl_->real);
+  fftw_free(impl_->spec);
+}
+
+int LayerCorrectionGrid::coarsening_x() const { return impl_->mx; }
+int LayerCorrectionGrid::coarsening_y() const { return impl_->my; }
+int LayerCorrectionGrid::fft_nx() const { return impl_->px; }
+int LayerCorrectionGrid::fft_ny() const { return impl_->py; }
+
+std::vector<Stress> LayerCorrectionGrid::evaluate(const ContactLoads& loads) {
+  Impl& m = *impl_;
+  const PlaneGrid& g = grid_;
+  const std::size_t n_real = static_cast<std::size_t>(m.px) * m.py, n_spec = static_cast<std::size_t>(m.pxc) * m.py;
+  if (!m.table->tangential())
+    for (const ContactLoad& l : loads)
+      if (l.force.x() != 0.0 || l.force.y() != 0.0)
+        throw std::invalid_argument("LayerCorrectionGrid: tangential load on a normal-load table");
+  // Spread the loads inside the load grid (Lagrange, nodes 1 - hw..hw); the rest directly.
+  const int hw = m.half, n = m.order;
+  bool active[kForces] = {false, false, false};
+  std::vector<double> grids[kForces];
+  std::vector<const ContactLoad*> outside;
+  for (int fi = 0; fi < m.n_forces; ++fi) grids[m.forces[fi]].assign(n_real, 0.0);
+  for (const ContactLoad& l : loads) {
+    const double u = (l.position.x() - m.xl0) / m.hcx, v = (l.position.y() - m.yl0) / m.hcy;
+    const double fu = std::floor(u), fv = std::floor(v);
+    if (!(fu >= hw - 1 && fu + hw <= m.nlx - 1 && fv >= hw - 1 && fv + hw <= m.nly - 1)) {
+      outside.push_back(&l);
+      continue;
+    }
+    double wx[12], wy[12];
+    lagrange_weights(n, u - fu, wx);
+    lagrange_weights(n, v - fv, wy);
+    const int iu = static_cast<int>(fu), iv = static_cast<int>(fv);
+    for (int fi = 0; fi < m.n_forces; ++fi) {
+      const int f = m.forces[fi];
+      const double F = l.force[f];
+      if (F == 0.0) continue;
+      active[f] = true;
+      double* gr = grids[f].data();
+      for (int b = 0; b < n; ++b) {
+        double* row = gr + static_cast<std::size_t>(iv - hw + 1 + b) * m.px + (iu - hw + 1);
+        for (int a = 0; a < n; ++a) row[a] += F * wy[b] * wx[a];
+      }
+    }
+  }
+  auto* spec = reinterpret_cast<std::complex<double>*>(m.spec);
+  for (int f = 0; f < kForces; ++f) {
+    if (!active[f]) continue;
+    std::copy(grids[f].begin(), grids[f].end(), m.real);
+    fftw_execute(m.forward);
+    std::copy(spec, spec + n_spec, m.load_hat[f].begin());
+  }
+  const std::size_t n_coarse = static_cast<std::size_t>(m.nox) * m.noy;
+  std::vector<Stress> coarse(n_coarse);
+  const bool any = active[0] || active[1] || active[2];
+  for (int c = 0; c < kComponents && any; ++c) {
+    std::fill(spec, spec + n_spec, std::complex<double>(0.0, 0.0));
+    for (int f = 0; f < kForces; ++f) {
+      if (!active[f]) continue;
+      const std::complex<double>* k = m.kernel[c * kForces + f].data();
+      const std::complex<double>* lh = m.load_hat[f].data();
+      for (std::size_t q = 0; q < n_spec; ++q) spec[q] += k[q] * lh[q];
+    }
+    fftw_execute(m.inverse);
+    for (int j = 0; j < m.noy; ++j)
+      for (int i = 0; i < m.nox; ++i)
+        coarse[static_cast<std::size_t>(j) * m.nox + i].data()[c] = m.real[static_cast<std::size_t>(j) * m.px + i];
+  }
+  if (!outside.empty()) {
+#pragma omp parallel for schedule(static)
+    for (long q = 0; q < static_cast<long>(n_coarse); ++q) {
+      const double x = m.xc0 + static_cast<double>(q % m.nox) * m.hcx, y = m.yc0 + static_cast<double>(q / m.nox) * m.hcy;
+      for (const ContactLoad* l : outside)
+        coarse[q] += m.table->correction(l->force, x - l->position.x(), y - l->position.y(), g.depth);
+    }
+  }
+  // Fine node i at coarse u = i / m + hw - 1: tensor Lagrange (exact copies when m = 1).
+  std::vector<Stress> out(static_cast<std::size_t>(g.nx) * g.ny);
+  std::vector<int> ix(g.nx), iy(g.ny);
+  std::vector<std::array<double, 12>> wx(g.nx), wy(g.ny);
+  for (int i = 0; i < g.nx; ++i) {
+    ix[i] = i / m.mx;  // stencil start: floor(u) - hw + 1
+    lagrange_weights(n, static_cast<double>(i % m.mx) / m.mx, wx[i].data());
+  }
+  for (int j = 0; j < g.ny; ++j) {
+    iy[j] = j / m.my;
+    lagrange_weights(n, static_cast<double>(j % m.my) / m.my, wy[j].data());
+  }
+  for (int j = 0; j < g.ny; ++j)
+    for (int i = 0; i < g.nx; ++i) {
+      Stress s;
+      for (int b = 0; b < n; ++b) {
+        if (wy[j][b] == 0.0) continue;
+        for (int a = 0; a < n; ++a) {
+          if (wx[i][a] == 0.0) continue;
+          s += coarse[static_cast<std::size_t>(iy[j] + b) * m.nox + (ix[i] + a)] * (wy[j][b] * wx[i][a]);
+        }
+      }
+      out[static_cast<std::size_t>(j) * g.nx + i] = s;
+    }
   return out;
 }
 

@@ -101,6 +101,48 @@ class LayerFftPlane {
   PlaneGrid grid_;
 };
 
+// The (layer - half-space) correction of POINT loads on a plane grid by a zero-padded (linear, not
+// periodic) FFT convolution with the correction kernel sampled from a LayerCorrectionTable
+// (docs/layer_model.md, "Correction grids"). No periodic images (so no period set by the
+// correction's ~1/r^2 tail, which is minus the half-space's: that tail made the correction_only
+// LayerFftPlane of deep planes 480^2-960^2 FFTs on the paper scene), and no near-field
+// correction (the correction is smooth: its spectrum decays like e^{-kappa (2H - z)}).
+//  * The convolution runs on a grid m times coarser than the plane's (m = floor(coarse_spacing
+//    H / h), at least 1) and is brought to the plane's nodes by tensor cubic Lagrange
+//    interpolation; loads are spread onto the coarse load grid with cubic Lagrange weights
+//    (fft_plane.h). Errors: tests/unit/test_layer_plane.cpp (LayerCorrectionGrid).
+//  * Loads inside `load_region` (default: the plane's extent) are gridded; the others are added
+//    by the table at each coarse node (exact, N_coarse per load).
+//  * Per evaluation: one forward FFT per active force component, six inverse FFTs.
+struct LayerCorrectionGridOptions {
+  double coarse_spacing = 0.2;   // target spacing of the convolution grid, in units of H
+  int order = 8;                 // Lagrange nodes per direction, spreading and interpolation (even)
+  bool has_load_region = false;  // else the plane's extent
+  double load_x_min = 0, load_x_max = 0, load_y_min = 0, load_y_max = 0;  // [m]
+};
+
+class LayerCorrectionGrid {
+ public:
+  // grid.depth in [0, H]. The table is shared (one per run) and must outlive the grid.
+  LayerCorrectionGrid(const PlaneGrid& grid, const LayerCorrectionTable& table, const LayerCorrectionGridOptions& o = {});
+  ~LayerCorrectionGrid();
+  LayerCorrectionGrid(const LayerCorrectionGrid&) = delete;
+  LayerCorrectionGrid& operator=(const LayerCorrectionGrid&) = delete;
+  // Correction at the plane's nodes (x fastest) for point loads (contact radii ignored).
+  // Throws std::invalid_argument for a tangential load on a normal-load table.
+  std::vector<Stress> evaluate(const ContactLoads& loads);
+  const PlaneGrid& grid() const { return grid_; }
+  int coarsening_x() const;
+  int coarsening_y() const;
+  int fft_nx() const;
+  int fft_ny() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  PlaneGrid grid_;
+};
+
 // One-shot convenience: builds a LayerFftPlane and evaluates it once.
 std::vector<Stress> layer_plane_fft(const ContactLoads& loads, const PlaneGrid& grid, const LayerSpec& layer,
                                     const LayerPlaneOptions& o = {});

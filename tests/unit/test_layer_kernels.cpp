@@ -307,3 +307,68 @@ TEST(LayerPointLoad, CostPerEvaluation) {
   }
   EXPECT_TRUE(std::isfinite(sink));
 }
+
+// The tabulated correction (LayerCorrectionTable) against the Hankel quadrature of
+// layer_point_load, over depths 0..H and offsets 0..15.8 H, both bases (bonded with tangential
+// loads, smooth with normal ones). Measured at the defaults (dr = dz = H/32): 9.9e-6 F/H^2
+// (bonded), 1.3e-6 F/H^2 (smooth); halving dr and dz gives 4e-7, so the error is the bicubic
+// interpolation's (fourth order), not the quadrature's.
+TEST(LayerCorrectionTable, MatchesTheHankelQuadrature) {
+  for (const auto base : {ds::LayerSpec::Base::Bonded, ds::LayerSpec::Base::Smooth}) {
+    const ds::LayerSpec layer{0.5, 0.3, base};
+    const bool tangential = base == ds::LayerSpec::Base::Bonded;
+    const ds::LayerCorrectionTable table(layer, tangential);
+    EXPECT_NEAR(table.r_max(), 16.0 * 0.5, 1e-12);
+    double err = 0.0;
+    for (double z : {0.0, 0.013, 0.05, 0.17, 0.333, 0.49, 0.5})
+      for (double r : {0.0, 0.021, 0.1, 0.37, 0.8, 1.55, 3.1, 5.7, 7.9}) {
+        const double x = 0.8 * r, y = 0.6 * r;
+        for (const ds::Vec3& f : {ds::Vec3(0, 0, 1), ds::Vec3(1, 0, 0), ds::Vec3(0, 1, 0)}) {
+          if (!tangential && f.z() == 0.0) continue;
+          ds::Stress exact = ds::layer_point_load(f, 0.0, ds::PatchProfile::Uniform, x, y, z, layer);
+          exact += ds::point_load(f, x, y, z, layer.nu) * -1.0;
+          const ds::Stress c = table.correction(f, x, y, z);
+          for (int k = 0; k < 6; ++k) err = std::max(err, std::abs(exact.data()[k] - c.data()[k]));
+        }
+      }
+    const double unit = 1.0 / (0.5 * 0.5);  // F / H^2
+    EXPECT_LT(err / unit, tangential ? 2e-5 : 3e-6) << "base " << static_cast<int>(base);
+  }
+}
+
+// Beyond r_max = 16 H the bonded layer's own field is negligible (the table returns minus the
+// half-space): the layer kernel there is below 1e-6 F/H^2 (e^{-0.913 * 16} = 4.5e-7).
+TEST(LayerCorrectionTable, BondedFieldVanishesBeyondTheTable) {
+  const ds::LayerSpec layer{0.5, 0.3, ds::LayerSpec::Base::Bonded};
+  const ds::LayerCorrectionTable table(layer, true);
+  double m = 0.0;
+  for (double z : {0.0, 0.25, 0.5})
+    for (const ds::Vec3& f : {ds::Vec3(0, 0, 1), ds::Vec3(1, 0, 0)}) {
+      const ds::Stress s = ds::layer_point_load(f, 0.0, ds::PatchProfile::Uniform, 8.0, 0.3, z, layer);
+      for (int k = 0; k < 6; ++k) m = std::max(m, std::abs(s.data()[k]));
+      const ds::Stress t = table.stress(f, 8.2, 0.3, z);  // beyond r_max: exactly zero
+      for (int k = 0; k < 6; ++k) EXPECT_NEAR(t.data()[k], 0.0, 1e-15);
+    }
+  EXPECT_LT(m * 0.25, 1e-6);
+}
+
+// superpose_layer_loads_tabulated against superpose_layer_loads (Hankel) for a few loads.
+TEST(LayerCorrectionTable, SuperpositionMatchesHankelPoints) {
+  const ds::LayerSpec layer{1.0, 0.3, ds::LayerSpec::Base::Bonded};
+  const ds::LayerCorrectionTable table(layer, true);
+  ds::ContactLoads loads(5);
+  for (int i = 0; i < 5; ++i) {
+    loads[i].position = ds::Vec2(0.3 * i - 0.6, 0.2 * i - 0.3);
+    loads[i].force = ds::Vec3(0.1 * i, -0.05 * i, 1.0 + 0.2 * i);
+  }
+  const std::vector<ds::Vec3> pts = {{0.1, 0.2, 0.05}, {-0.7, 0.4, 0.5}, {1.5, -1.0, 1.0}, {0.0, 0.0, 0.3}};
+  const auto a = ds::superpose_layer_loads_tabulated(loads, pts, table);
+  const auto b = ds::superpose_layer_loads(loads, pts, ds::PatchProfile::Uniform, layer);
+  for (std::size_t i = 0; i < pts.size(); ++i)
+    for (int k = 0; k < 6; ++k) EXPECT_NEAR(a[i].data()[k], b[i].data()[k], 1e-4) << i << " " << k;
+  ds::ContactLoads tangential(1);
+  tangential[0].force = ds::Vec3(1, 0, 1);
+  const ds::LayerCorrectionTable normal(layer, false);
+  EXPECT_THROW(ds::superpose_layer_loads_tabulated(tangential, pts, normal), std::invalid_argument);
+  EXPECT_THROW(ds::superpose_layer_loads_tabulated(loads, {{0, 0, 1.5}}, table), std::invalid_argument);
+}

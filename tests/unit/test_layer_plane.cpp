@@ -277,3 +277,59 @@ TEST(LayerFftPlane, CostOf256SquaredPlane) {
               plane.spreading_passes(), ms);
   EXPECT_EQ(s.size(), static_cast<std::size_t>(256 * 256));
 }
+
+// LayerCorrectionGrid (zero-padded convolution with the tabulated correction kernel, loads spread
+// by 8-point Lagrange weights, the coarse grid interpolated to the plane's nodes) against the
+// direct sum of the same table at every node, H = 0.5 and a plane of spacing H/10 (so the
+// default coarse spacing 0.2 H coarsens by m = 2), 300 loads with tangential parts, some beyond
+// the load region (added by the table). Measured relative to the largest correction component:
+// 5.0e-6 at z = 0.1 H, 9.5e-5 at H/2, 8.9e-4 at the base (the correction is least smooth there: its
+// spectrum decays like e^{-kappa (2H - z)}); order 6 at m = 1 (spacing
+// 0.1 H): 1.5e-5 at the base. Half-space FftPlane + grid vs Hankel at the base: 1.8e-4 of the peak.
+TEST(LayerCorrectionGrid, MatchesTheTableSums) {
+  const ds::LayerSpec layer{0.5, 0.3, Base::Bonded};
+  const ds::LayerCorrectionTable table(layer, true);
+  for (const double depth : {0.05, 0.25, 0.5}) {
+    const ds::PlaneGrid g{-1.5, -1.0, 0.05, 0.05, 61, 41, depth};
+    ds::ContactLoads loads = random_loads(300, ds::PlaneGrid{-1.8, -1.3, 0.1, 0.1, 37, 27, depth}, true, 7);
+    ds::LayerCorrectionGridOptions o;  // load region: the plane's extent; the rest directly
+    ds::LayerCorrectionGrid grid(g, table, o);
+    EXPECT_EQ(grid.coarsening_x(), 2);
+    const std::vector<ds::Stress> c = grid.evaluate(loads);
+    std::vector<ds::Stress> ref(c.size());
+    const std::vector<ds::Vec3> p = nodes(g);
+    for (std::size_t k = 0; k < p.size(); ++k)
+      for (const auto& l : loads) ref[k] += table.correction(l.force, p[k].x() - l.position.x(), p[k].y() - l.position.y(), depth);
+    const double d = relative_difference(c, ref);
+    std::printf("correction grid z = %.2f H: %.2e of the correction's peak\n", depth / 0.5, d);
+    EXPECT_LT(d, depth < 0.1 ? 2e-5 : depth < 0.3 ? 2e-4 : 1.5e-3);
+  }
+}
+
+// Halfspace FftPlane + LayerCorrectionGrid against the Hankel evaluation (layer_point_load) at
+// sampled nodes, 40 loads: the whole chain of the point-kernel layer planes in StressEvaluator.
+TEST(LayerCorrectionGrid, PlusHalfspacePlaneMatchesHankelPoints) {
+  const ds::LayerSpec layer{0.5, 0.3, Base::Bonded};
+  const ds::LayerCorrectionTable table(layer, true);
+  const ds::PlaneGrid g{-1.0, -1.0, 0.05, 0.05, 41, 41, 0.5};
+  const ds::ContactLoads loads = random_loads(40, g, true, 3);
+  ds::FftPlane hs(g, layer.nu, 10.0);
+  std::vector<ds::Stress> s = hs.evaluate(loads);
+  ds::LayerCorrectionGrid grid(g, table);
+  const std::vector<ds::Stress> c = grid.evaluate(loads);
+  for (std::size_t k = 0; k < s.size(); ++k) s[k] += c[k];
+  std::vector<ds::Vec3> sample;
+  std::vector<ds::Stress> got;
+  const std::vector<ds::Vec3> p = nodes(g);
+  for (std::size_t k = 0; k < p.size(); k += 37) sample.push_back(p[k]), got.push_back(s[k]);
+  const auto ref = ds::superpose_layer_loads(loads, sample, ds::PatchProfile::Uniform, layer);
+  const double d = relative_difference(got, ref);
+  std::printf("half-space plane + correction grid vs Hankel (base): %.2e of the peak\n", d);
+  EXPECT_LT(d, 2e-3);
+  ds::ContactLoads tangential(1);
+  tangential[0].force = ds::Vec3(1, 0, 1);
+  const ds::LayerCorrectionTable normal(layer, false);
+  ds::LayerCorrectionGrid normal_grid(g, normal);
+  EXPECT_THROW(normal_grid.evaluate(tangential), std::invalid_argument);
+  EXPECT_THROW(ds::LayerCorrectionGrid(ds::PlaneGrid{0, 0, 0.1, 0.1, 8, 8, 0.6}, table), std::invalid_argument);
+}

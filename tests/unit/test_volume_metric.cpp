@@ -1,10 +1,14 @@
 // Volume metric (24) and realization statistics.
+#include "pipeline/frame_stress.h"
+#include "substrate/layer_kernels.h"
 #include "substrate/point_kernels.h"
 #include "substrate/statistics.h"
 #include "substrate/volume_metric.h"
 #include "test_util.h"
 
 #include <gtest/gtest.h>
+
+#include <cstdio>
 
 namespace ds = depostress;
 
@@ -59,4 +63,64 @@ TEST(Statistics, StudentQuantileByTableAndExpansion) {
   EXPECT_NEAR(ds::student_t_975(120), 1.980, 1e-3);
   EXPECT_NEAR(ds::student_t_975(100000), 1.960, 1e-3);
   for (int n = 1; n < 200; ++n) EXPECT_GT(ds::student_t_975(n), ds::student_t_975(n + 1)) << n;  // decreasing
+}
+
+// The volume metric (24) on the elastic layer (point kernel), through StressEvaluator: the
+// half-space sums (or FFT planes) plus the layer's correction grid per cell layer.
+namespace {
+ds::BoxZone layer_box() { return ds::BoxZone{-0.4, 0.4, -0.4, 0.4, 0.05, 0.45, 8, 8, 4}; }
+ds::ContactLoads layer_loads() {
+  ds::ContactLoads loads(30);
+  for (int i = 0; i < 30; ++i) {
+    loads[i].position = ds::Vec2(0.6 * std::sin(1.3 * i), 0.6 * std::cos(2.1 * i + 0.4));
+    loads[i].force = ds::Vec3(0.0, 0.0, 1.0 + 0.03 * i);
+  }
+  return loads;
+}
+double metric_of(const std::vector<ds::Stress>& s) {
+  std::vector<double> e(s.size());
+  for (std::size_t i = 0; i < e.size(); ++i) e[i] = ds::deviatoric_energy(s[i]);
+  return ds::volume_metric_from_energy(e);
+}
+}  // namespace
+
+// Against the brute force: the Hankel quadrature (superpose_layer_loads) at every midpoint,
+// H = 0.5, bonded and smooth, direct and FFT half-space paths. Measured: 3.1e-6 (bonded),
+// 2.6e-6 (smooth) relative; the box's spacing is 0.2 H (no coarsening of the correction grid).
+TEST(VolumeMetric, LayerMatchesHankelAtTheMidpoints) {
+  const ds::BoxZone box = layer_box();
+  const ds::ContactLoads loads = layer_loads();
+  for (const auto base : {ds::LayerSpec::Base::Bonded, ds::LayerSpec::Base::Smooth}) {
+    const ds::LayerSpec layer{0.5, 0.3, base};
+    const double ref = metric_of(ds::superpose_layer_loads(loads, ds::midpoints(box), ds::PatchProfile::Uniform, layer));
+    for (const auto method : {ds::PlaneMethod::Direct, ds::PlaneMethod::Fft}) {
+      ds::StressEvaluator ev({}, box, 0.3, method, 10.0, std::nullopt, ds::LoadComponents::Normal);
+      ev.use_layer(layer);
+      const double m = ev.evaluate(loads).volume_metric;
+      std::printf("layer metric vs Hankel brute force (base %d, method %d): %.2e relative\n", static_cast<int>(base),
+                  static_cast<int>(method), m / ref - 1.0);
+      EXPECT_NEAR(m / ref, 1.0, 5e-5) << "base " << static_cast<int>(base) << " method " << static_cast<int>(method);
+      EXPECT_GT(ev.layer_table_seconds(), 0.0);
+    }
+    // The half-space metric differs by far more than the tolerance (the layer matters here).
+    EXPECT_GT(std::abs(ds::volume_metric(loads, box, 0.3) / ref - 1.0), 1e-2);
+  }
+}
+
+// H -> infinity: the layer's metric tends to the half-space's; the correction falls like
+// (depth / H)^2 or faster, so H = 500 (1000 x the box's depth) leaves < 1e-5 relative.
+TEST(VolumeMetric, LayerTendsToHalfspaceAsThicknessGrows) {
+  const ds::BoxZone box = layer_box();
+  const ds::ContactLoads loads = layer_loads();
+  const double hs = ds::volume_metric(loads, box, 0.3);
+  double previous = 1.0;
+  for (const double H : {5.0, 50.0, 500.0}) {
+    ds::StressEvaluator ev({}, box, 0.3, ds::PlaneMethod::Direct, 10.0, std::nullopt, ds::LoadComponents::Normal);
+    ev.use_layer(ds::LayerSpec{H, 0.3, ds::LayerSpec::Base::Bonded});
+    const double d = std::abs(ev.evaluate(loads).volume_metric / hs - 1.0);
+    std::printf("H = %g: layer metric / half-space metric - 1 = %.2e\n", H, d);
+    EXPECT_LT(d, previous);
+    previous = d;
+  }
+  EXPECT_LT(previous, 1e-5);
 }
