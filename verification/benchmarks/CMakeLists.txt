@@ -17,3 +17,9 @@ endif()
 add_test(NAME bench_peer_lammps COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/peers/run_peer.sh
          ${CMAKE_BINARY_DIR}/peer_work ${CMAKE_BINARY_DIR})
 set_tests_properties(bench_peer_lammps PROPERTIES LABELS bench SKIP_RETURN_CODE 77 TIMEOUT 600)
+# Issue 14: the layer model's speed targets (kernel table, and the paper scene end to end).
+add_executable(depostress_bench_layer bench_layer.cpp)
+target_link_libraries(depostress_bench_layer PRIVATE depostress_core)
+depostress_target_defaults(depostress_bench_layer)
+add_test(NAME bench_layer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_layer.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(bench_layer PROPERTIES LABELS bench TIMEOUT 1800)
