@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -35,6 +36,10 @@ CsvTable read_csv(const std::string& path, const std::vector<std::string>& requi
                   const std::vector<std::string>& optional) {
   std::ifstream in(path);
   if (!in) throw InputError("error: " + path + ":0: (file): cannot open the CSV file");
+  // A folder opens like a file but reads as nothing: say so rather than "missing header line".
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError("error: " + path + ":0: (file): cannot read the CSV file (it is a folder)");
   auto fail = [&](int line, const std::string& key, const std::string& what) {
     throw InputError("error: " + path + ":" + std::to_string(line) + ": " + key + ": " + what);
   };
@@ -52,6 +57,10 @@ CsvTable read_csv(const std::string& path, const std::vector<std::string>& requi
     for (const auto& r : required) s += (s.empty() ? "" : ",") + r;
     return s;
   }() + ")");
+  for (std::size_t c = 0; c < t.header.size(); ++c)  // a second fz would be read silently as the first
+    if (std::find(t.header.begin(), t.header.begin() + static_cast<std::ptrdiff_t>(c), t.header[c]) !=
+        t.header.begin() + static_cast<std::ptrdiff_t>(c))
+      fail(n, t.header[c], "column named twice");
   for (const auto& name : t.header)
     if (std::find(required.begin(), required.end(), name) == required.end() &&
         std::find(optional.begin(), optional.end(), name) == optional.end())

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <stdexcept>
 
 namespace depostress {
 
@@ -13,101 +14,240 @@ std::string frame_group(int frame) {
 }
 
 namespace {
-std::vector<std::string> child_names(hid_t group) {
+
+// A run.h5 is input: whatever it holds is checked before it is read, and every defect is an
+// InputError naming the file and the object ("error: FILE:0: object: what is wrong").
+[[noreturn]] void bad(const std::string& file, const std::string& object, const std::string& what) {
+  throw InputError("error: " + file + ":0: " + object + ": " + what);
+}
+
+// HDF5 failures the checks below do not foresee (a damaged object header, say) are still bad
+// input, not internal errors.
+template <class F>
+auto guarded(const std::string& file, F&& read) -> decltype(read()) {
+  try {
+    return read();
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::runtime_error& e) {
+    bad(file, "(input)", std::string("not a readable depostress run file (") + e.what() + ")");
+  }
+}
+
+std::vector<std::string> child_names(const std::string& file, hid_t group, const std::string& where) {
   hsize_t n = 0;
-  H5Gget_num_objs(group, &n);
+  if (H5Gget_num_objs(group, &n) < 0) bad(file, where, "cannot list the group");
   std::vector<std::string> names;
   for (hsize_t k = 0; k < n; ++k) {
     char name[256];
-    H5Gget_objname_by_idx(group, k, name, sizeof name);
+    if (H5Gget_objname_by_idx(group, k, name, sizeof name) < 0) bad(file, where, "cannot list the group");
     names.emplace_back(name);
   }
   return names;
 }
+
+bool is_dataset(hid_t root, const std::string& path) {
+  h5::Handle o(H5Oopen(root, path.c_str(), H5P_DEFAULT), H5Oclose);
+  return o && H5Iget_type(o.id()) == H5I_DATASET;
+}
+
+// The number of values of dataset `path` after checking that it is there, holds `cls` values in
+// at most two dimensions (what h5::read_doubles / read_int64 can take), and that every value is
+// stored: an unfiltered dataset with less storage than its shape would be read as fill values.
+hsize_t dataset_values(const std::string& file, hid_t root, const std::string& path, H5T_class_t cls,
+                       const std::string& expected) {
+  if (!h5::exists(root, path)) bad(file, path, "missing (expected " + expected + ")");
+  if (!is_dataset(root, path)) bad(file, path, "not a dataset (expected " + expected + ")");
+  h5::Handle d(H5Dopen2(root, path.c_str(), H5P_DEFAULT), H5Dclose);
+  if (!d) bad(file, path, "cannot open the dataset");
+  h5::Handle type(H5Dget_type(d.id()), H5Tclose), space(H5Dget_space(d.id()), H5Sclose);
+  if (!type || !space || H5Tget_class(type.id()) != cls) bad(file, path, "holds values of another type (expected " + expected + ")");
+  const int rank = H5Sget_simple_extent_ndims(space.id());
+  if (rank < 0 || rank > 2) bad(file, path, "has " + std::to_string(rank) + " dimensions (expected at most 2)");
+  const hssize_t n = H5Sget_simple_extent_npoints(space.id());
+  if (n < 0) bad(file, path, "has no readable shape");
+  h5::Handle plist(H5Dget_create_plist(d.id()), H5Pclose);
+  const std::size_t size = H5Tget_size(type.id());
+  if (n > 0 && plist && H5Pget_nfilters(plist.id()) == 0 &&
+      (size == 0 || H5Dget_storage_size(d.id()) / size < static_cast<hsize_t>(n)))
+    bad(file, path, "holds fewer values than its shape says (a truncated or damaged file)");
+  return static_cast<hsize_t>(n);
+}
+
+void require_count(const std::string& file, const std::string& path, hsize_t n, hsize_t expected, const std::string& per) {
+  if (n != expected)
+    bad(file, path, "holds " + std::to_string(n) + " values (expected " + std::to_string(expected) + " for " + per + ")");
+}
+
+// One fixed-length string (a scalar dataset or attribute of HDF5 class string): what
+// h5::read_string / read_attribute_string read into a buffer of the type's size.
+void require_text(const std::string& file, const std::string& what, hid_t type, hid_t space, const std::string& expected) {
+  if (type < 0 || space < 0 || H5Tget_class(type) != H5T_STRING || H5Tis_variable_str(type) != 0 ||
+      H5Sget_simple_extent_npoints(space) != 1)
+    bad(file, what, "not a text dataset (expected " + expected + ")");
+}
+
+// Attribute `name` of `object` (written `where`) is one number (`number`) or one string.
+void require_attribute(const std::string& file, hid_t object, const std::string& where, const std::string& name, bool number,
+                       const std::string& expected) {
+  if (H5Aexists(object, name.c_str()) <= 0) bad(file, where, name + ": missing attribute (expected " + expected + ")");
+  h5::Handle a(H5Aopen(object, name.c_str(), H5P_DEFAULT), H5Aclose);
+  if (!a) bad(file, where, name + ": cannot open the attribute");
+  h5::Handle type(H5Aget_type(a.id()), H5Tclose), space(H5Aget_space(a.id()), H5Sclose);
+  if (!number) return require_text(file, where + ": " + name, type.id(), space.id(), expected);
+  const H5T_class_t cls = type ? H5Tget_class(type.id()) : H5T_NO_CLASS;
+  if ((cls != H5T_FLOAT && cls != H5T_INTEGER) || !space || H5Sget_simple_extent_npoints(space.id()) != 1)
+    bad(file, where, name + ": not a single number (expected " + expected + ")");
+}
+
+// Frame names are frame_group's: the number in six digits (more past 999999).
+int frame_number(const std::string& file, const std::string& name) {
+  const bool digits = !name.empty() && name.size() <= 9 && std::all_of(name.begin(), name.end(), [](char c) { return c >= '0' && c <= '9'; });
+  if (!digits || frame_group(std::atoi(name.c_str())) != "frames/" + name)
+    bad(file, "frames/" + name, "not a frame number (expected the frame's number in six digits, e.g. frames/000042)");
+  return std::atoi(name.c_str());
+}
+
 }  // namespace
 
 RunReader::RunReader(const std::string& path) : path_(path), file_(h5::open_file(path)) {
-  if (!h5::exists(file_.id(), "scene") || !h5::exists(file_.id(), "frames"))
-    throw InputError("error: " + path + ":0: (input): not a depostress run file (no /scene or /frames)");
+  guarded(path_, [&] {
+    if (!h5::exists(file_.id(), "scene") || !h5::exists(file_.id(), "frames"))
+      throw InputError("error: " + path + ":0: (input): not a depostress run file (no /scene or /frames)");
+    return 0;
+  });
 }
 
-std::string RunReader::scene_text() const { return h5::read_string(file_.id(), "scene"); }
+std::string RunReader::scene_text() const {
+  return guarded(path_, [&] {
+    if (!is_dataset(file_.id(), "scene")) bad(path_, "scene", "not a text dataset (expected the scene TOML as a string)");
+    h5::Handle d(H5Dopen2(file_.id(), "scene", H5P_DEFAULT), H5Dclose);
+    h5::Handle type(d ? H5Dget_type(d.id()) : -1, H5Tclose), space(d ? H5Dget_space(d.id()) : -1, H5Sclose);
+    require_text(path_, "scene", type.id(), space.id(), "the scene TOML as a string");
+    return h5::read_string(file_.id(), "scene");
+  });
+}
 
 LoadModel RunReader::load_model(bool* stored) const {
-  LoadModel m;
-  const bool here = h5::exists(file_.id(), "load_model");
-  if (stored) *stored = here;
-  if (!here) return m;
-  h5::Handle g = h5::open_group(file_.id(), "load_model");
-  m.kernel = h5::read_attribute_string(g.id(), "kernel");
-  m.profile = h5::read_attribute_string(g.id(), "profile");
-  m.components = h5::read_attribute_string(g.id(), "components");
-  if (H5Aexists(g.id(), "substrate") > 0) {
-    m.substrate = h5::read_attribute_string(g.id(), "substrate");
-    m.thickness = h5::read_attribute_double(g.id(), "thickness");
-    m.base = h5::read_attribute_string(g.id(), "base");
-  }
-  return m;
+  return guarded(path_, [&] {
+    LoadModel m;
+    const bool here = h5::exists(file_.id(), "load_model");
+    if (stored) *stored = here;
+    if (!here) return m;
+    h5::Handle g = h5::open_group(file_.id(), "load_model");
+    for (const char* name : {"kernel", "profile", "components"})
+      require_attribute(path_, g.id(), "load_model", name, false, "a name");
+    m.kernel = h5::read_attribute_string(g.id(), "kernel");
+    m.profile = h5::read_attribute_string(g.id(), "profile");
+    m.components = h5::read_attribute_string(g.id(), "components");
+    if (H5Aexists(g.id(), "substrate") > 0) {
+      require_attribute(path_, g.id(), "load_model", "substrate", false, "a name");
+      require_attribute(path_, g.id(), "load_model", "thickness", true, "the layer thickness in m");
+      require_attribute(path_, g.id(), "load_model", "base", false, "a name");
+      m.substrate = h5::read_attribute_string(g.id(), "substrate");
+      m.thickness = h5::read_attribute_double(g.id(), "thickness");
+      m.base = h5::read_attribute_string(g.id(), "base");
+    }
+    return m;
+  });
 }
 
+// Every frame is checked here for what frame_time and contact_loads read, so that a damaged
+// frame is refused before a command (stress --from, depostress-fem compare) creates its output.
 std::vector<int> RunReader::frames() const {
-  std::vector<int> out;
-  h5::Handle g = h5::open_group(file_.id(), "frames");
-  for (const std::string& name : child_names(g.id())) out.push_back(std::atoi(name.c_str()));
-  std::sort(out.begin(), out.end());
-  return out;
+  return guarded(path_, [&] {
+    std::vector<int> out;
+    h5::Handle g = h5::open_group(file_.id(), "frames");
+    for (const std::string& name : child_names(path_, g.id(), "frames")) out.push_back(frame_number(path_, name));
+    std::sort(out.begin(), out.end());
+    for (int f : out) {
+      (void)frame_time(f);
+      (void)contact_load_count(f);
+    }
+    return out;
+  });
 }
 
 double RunReader::frame_time(int frame) const {
-  h5::Handle g = h5::open_group(file_.id(), frame_group(frame));
-  return h5::read_attribute_double(g.id(), "time");
+  return guarded(path_, [&] {
+    h5::Handle g = h5::open_group(file_.id(), frame_group(frame));
+    require_attribute(path_, g.id(), frame_group(frame), "time", true, "the frame's time in s");
+    return h5::read_attribute_double(g.id(), "time");
+  });
+}
+
+std::size_t RunReader::contact_load_count(int frame) const {
+  const std::string g = frame_group(frame) + "/contact_loads/";
+  const hsize_t n = dataset_values(path_, file_.id(), g + "particle_id", H5T_INTEGER, "the loaded particles' ids");
+  const std::string per = std::to_string(n) + " loads";
+  require_count(path_, g + "position", dataset_values(path_, file_.id(), g + "position", H5T_FLOAT, "x, y per load"), 2 * n, per);
+  require_count(path_, g + "force", dataset_values(path_, file_.id(), g + "force", H5T_FLOAT, "fx, fy, fz per load"), 3 * n, per);
+  require_count(path_, g + "contact_radius",
+                dataset_values(path_, file_.id(), g + "contact_radius", H5T_FLOAT, "a per load"), n, per);
+  return n;
 }
 
 ContactLoads RunReader::contact_loads(int frame) const {
-  const std::string g = frame_group(frame) + "/contact_loads/";
-  if (!h5::exists(file_.id(), frame_group(frame)))
-    throw InputError("error: " + path_ + ":0: --frames: no frame " + std::to_string(frame) + " in the run");
-  const auto ids = h5::read_int64(file_.id(), g + "particle_id");
-  const auto pos = h5::read_doubles(file_.id(), g + "position");
-  const auto force = h5::read_doubles(file_.id(), g + "force");
-  const auto radius = h5::read_doubles(file_.id(), g + "contact_radius");
-  ContactLoads loads(ids.size());
-  for (std::size_t k = 0; k < ids.size(); ++k) {
-    loads[k].particle_id = ids[k];
-    loads[k].position = Vec2(pos[2 * k], pos[2 * k + 1]);
-    loads[k].force = Vec3(force[3 * k], force[3 * k + 1], force[3 * k + 2]);
-    loads[k].contact_radius = radius[k];
-  }
-  return loads;
+  return guarded(path_, [&] {
+    const std::string g = frame_group(frame) + "/contact_loads/";
+    if (!h5::exists(file_.id(), frame_group(frame)))
+      throw InputError("error: " + path_ + ":0: --frames: no frame " + std::to_string(frame) + " in the run");
+    (void)contact_load_count(frame);
+    const auto ids = h5::read_int64(file_.id(), g + "particle_id");
+    const auto pos = h5::read_doubles(file_.id(), g + "position");
+    const auto force = h5::read_doubles(file_.id(), g + "force");
+    const auto radius = h5::read_doubles(file_.id(), g + "contact_radius");
+    ContactLoads loads(ids.size());
+    for (std::size_t k = 0; k < ids.size(); ++k) {
+      loads[k].particle_id = ids[k];
+      loads[k].position = Vec2(pos[2 * k], pos[2 * k + 1]);
+      loads[k].force = Vec3(force[3 * k], force[3 * k + 1], force[3 * k + 2]);
+      loads[k].contact_radius = radius[k];
+    }
+    return loads;
+  });
 }
 
 std::vector<StoredSet> RunReader::sets() const {
-  std::vector<StoredSet> out;
-  h5::Handle g = h5::open_group(file_.id(), "sets");
-  for (const std::string& name : child_names(g.id())) {
-    StoredSet s;
-    s.name = name;
-    h5::Handle sg = h5::open_group(g.id(), s.name);
-    s.kind = h5::read_attribute_string(sg.id(), "kind");
-    s.nx = static_cast<int>(h5::read_attribute_double(sg.id(), "nx"));
-    s.ny = static_cast<int>(h5::read_attribute_double(sg.id(), "ny"));
-    const auto p = h5::read_doubles(sg.id(), "points");
-    for (std::size_t i = 0; i + 2 < p.size(); i += 3) s.points.emplace_back(p[i], p[i + 1], p[i + 2]);
-    out.push_back(std::move(s));
-  }
-  return out;
+  return guarded(path_, [&] {
+    std::vector<StoredSet> out;
+    h5::Handle g = h5::open_group(file_.id(), "sets");
+    for (const std::string& name : child_names(path_, g.id(), "sets")) {
+      StoredSet s;
+      s.name = name;
+      const std::string where = "sets/" + name;
+      h5::Handle sg = h5::open_group(g.id(), s.name);
+      require_attribute(path_, sg.id(), where, "kind", false, "plane, line or probes");
+      require_attribute(path_, sg.id(), where, "nx", true, "the points along x");
+      require_attribute(path_, sg.id(), where, "ny", true, "the points along y");
+      s.kind = h5::read_attribute_string(sg.id(), "kind");
+      s.nx = static_cast<int>(h5::read_attribute_double(sg.id(), "nx"));
+      s.ny = static_cast<int>(h5::read_attribute_double(sg.id(), "ny"));
+      const hsize_t n = dataset_values(path_, file_.id(), where + "/points", H5T_FLOAT, "x, y, depth per point");
+      if (n % 3 != 0) bad(path_, where + "/points", "holds " + std::to_string(n) + " values (expected 3 per point)");
+      const auto p = h5::read_doubles(sg.id(), "points");
+      for (std::size_t i = 0; i + 2 < p.size(); i += 3) s.points.emplace_back(p[i], p[i + 1], p[i + 2]);
+      out.push_back(std::move(s));
+    }
+    return out;
+  });
 }
 
 bool RunReader::has_stress(int frame, const std::string& set) const {
-  return h5::exists(file_.id(), frame_group(frame) + "/stress/" + set + "/tensor");
+  return guarded(path_, [&] { return h5::exists(file_.id(), frame_group(frame) + "/stress/" + set + "/tensor"); });
 }
 
 std::vector<Stress> RunReader::stress(int frame, const std::string& set) const {
-  const auto t = h5::read_doubles(file_.id(), frame_group(frame) + "/stress/" + set + "/tensor");
-  std::vector<Stress> out(t.size() / 6);
-  for (std::size_t i = 0; i < out.size(); ++i)
-    out[i] = {t[6 * i], t[6 * i + 1], t[6 * i + 2], t[6 * i + 3], t[6 * i + 4], t[6 * i + 5]};
-  return out;
+  return guarded(path_, [&] {
+    const std::string path = frame_group(frame) + "/stress/" + set + "/tensor";
+    const hsize_t n = dataset_values(path_, file_.id(), path, H5T_FLOAT, "6 stress components per point");
+    if (n % 6 != 0) bad(path_, path, "holds " + std::to_string(n) + " values (expected 6 per point)");
+    const auto t = h5::read_doubles(file_.id(), path);
+    std::vector<Stress> out(t.size() / 6);
+    for (std::size_t i = 0; i < out.size(); ++i)
+      out[i] = {t[6 * i], t[6 * i + 1], t[6 * i + 2], t[6 * i + 3], t[6 * i + 4], t[6 * i + 5]};
+    return out;
+  });
 }
 
 }  // namespace depostress

@@ -32,6 +32,7 @@ class RunReader {
   const std::string& path() const { return path_; }
 
  private:
+  std::size_t contact_load_count(int frame) const;  // InputError unless the frame's four datasets agree
   std::string path_;
   h5::Handle file_;
 };
