@@ -5,83 +5,67 @@
 // Q2 elements by default, Trilinos CG preconditioned by ML's AMG with the six rigid-body modes as
 // near-null space. The matrix and the preconditioner are built once per mesh; every frame is one
 // more right-hand side. Stresses are returned in the substrate frame (x, y, depth = -z).
-// MPI: the mesh is a p4est distributed triangulation over MPI_COMM_WORLD; every member function is
-// collective (all ranks call it with the same arguments) and returns the same answer on every rank.
+//
+// One problem class in the shape of deal.II's step-40 tutorial: make_grid, setup_system,
+// assemble_system, solve, refine_grid, output_results and run (the cycle of nested meshes that
+// gives every answer its error estimate, estimate.h), a TimerOutput with one section per step, a
+// ConditionalOStream that prints on rank 0 only, and one parameter struct (parameters.h).
+// MPI: the mesh is a p4est distributed triangulation over MPI_COMM_WORLD; every public member
+// function is collective (all ranks call it with the same arguments) and returns the same answer
+// on every rank.
 #pragma once
 
 #include "common/contact_load.h"
-#include "substrate/patch_kernels.h"
+#include "estimate.h"
+#include "parameters.h"
 #include "substrate/stress_tensor.h"
+
+#include <deal.II/base/conditional_ostream.h>
+#include <deal.II/base/index_set.h>
+#include <deal.II/base/point.h>
+#include <deal.II/base/timer.h>
+#include <deal.II/distributed/tria.h>
+#include <deal.II/dofs/dof_handler.h>
+#include <deal.II/fe/fe_system.h>
+#include <deal.II/fe/mapping_q1.h>
+#include <deal.II/lac/affine_constraints.h>
+#include <deal.II/lac/trilinos_precondition.h>
+#include <deal.II/lac/trilinos_sparse_matrix.h>
+#include <deal.II/lac/trilinos_vector.h>
 
 #include <memory>
 #include <string>
 #include <vector>
 
+class Epetra_MultiVector;
+
 namespace depostress::fem {
-
-// The load profile is core's (the patch kernels of the superposition use the same two profiles).
-using PatchProfile = depostress::PatchProfile;
-enum class BottomSupport { Clamped, Rollers };
-enum class SideSupport { Free, Rollers };
-
-struct BlockParameters {
-  double width = 1.0;       // [m] L (the block spans [-L/2, L/2]^2 around `center`)
-  double depth = 1.0;       // [m] H
-  double center_x = 0.0, center_y = 0.0;  // [m] block axis in the surface
-  double youngs = 70e9;     // [Pa]
-  double poisson = 0.3;
-  unsigned int degree = 2;
-  unsigned int base_cells = 4;         // cells per side on the coarsest mesh (depth scaled to keep cubes)
-  // Coarse cells: width s0 = min(L / base_cells, H / 2) at the block axis, growing by this factor
-  // per cell toward the sides (1: uniform); n_z = max(2, round(H / s0)) uniform layers in depth.
-  // > 1 keeps thin layers (H << L) from starting with flat cells everywhere.
-  double coarse_grading = 1.0;
-  double refine_depth = 4.0;           // the refined zone reaches this many patch radii deep
-  // Zone cells whose top lies d > a deep only need to be below target * d / a (the field under a
-  // patch varies on the scale of the depth); false: the same target all the way down.
-  bool depth_grading = false;
-  unsigned int local_refinements = 3;  // geometric refinement toward every patch
-  double refine_target = 0.0;          // [m] stop refining a cell near a patch below this size (0: patch radius/2)
-  // A gmsh mesh (.msh) of the block instead of the generated one: its top face must be z = 0 and its
-  // faces carry physical tags 0..5 = x-, x+, y-, y+, bottom, top (meshes/block.geo writes them).
-  // width/depth/center are then taken from the mesh.
-  std::string mesh_file;
-  // Kelly-estimator refinement cycles after the geometric ones: solve with the mesh loads, refine
-  // the `kelly_fraction` of cells with the largest indicator, rebuild (0: geometric only).
-  unsigned int kelly_cycles = 0;
-  double kelly_fraction = 0.3;
-  BottomSupport bottom = BottomSupport::Clamped;
-  SideSupport sides = SideSupport::Free;
-  PatchProfile profile = PatchProfile::Uniform;
-  double solver_tolerance = 1e-10;  // relative residual
-  bool rigid_body_modes = true;     // hand ML the rotations too (not only translations)
-};
-
-struct SolveInfo {
-  std::size_t n_dofs = 0, n_cells = 0;
-  unsigned int n_ranks = 1;
-  unsigned int cg_iterations = 0;
-  double matrix_seconds = 0.0;  // mesh, DoFs and matrix (part of setup)
-  double setup_seconds = 0.0, assemble_seconds = 0.0, solve_seconds = 0.0;
-  double applied_force[3] = {0, 0, 0};  // [N] integrated patch tractions, substrate frame
-};
 
 class BlockElasticity {
  public:
-  // `mesh_loads` are the loads whose patches the mesh is refined toward (usually every frame's).
-  // A patch that does not lie wholly on the block's top face is an InputError.
+  // make_grid: the coarse block (or the gmsh mesh), refined geometrically toward the patches of
+  // `mesh_loads` (usually every frame's), then `kelly_cycles` Kelly cycles. A patch that does not
+  // lie wholly on the block's top face is an InputError.
   BlockElasticity(const BlockParameters& params, const ContactLoads& mesh_loads);
   ~BlockElasticity();
 
-  // One more refinement: the zone near every mesh load down to cells of `load_target` [m] (the
-  // criterion of the constructor's geometric cycles), and every cell holding one of `points`
-  // (substrate frame) down to that point's `point_targets[i]` [m]; then the matrix and the
-  // preconditioner are rebuilt. Never coarsens, so the meshes are nested. Returns the DoFs.
-  // With `build` false only the mesh and the DoFs are made (to check a DoF budget first);
-  // solve() then needs build_system().
-  std::size_t refine(double load_target, const std::vector<Vec3>& points, const std::vector<double>& point_targets,
-                     bool build = true);
-  void build_system();
+  // The cycle of nested meshes (parameters().refinement): on mesh k the cells near the loads are
+  // refined to load_target / 2^k and those holding a query point to its point_target / 2^k
+  // (refine_grid), the system is set up and assembled, every load case solved and every query
+  // evaluated, and the GCI estimate (estimate.h) updated; it stops when the estimate of the queries
+  // that drive the refinement is below target_error (after min_levels meshes), the next mesh would
+  // exceed max_dofs, or max_levels meshes are solved. The block keeps the finest mesh and the
+  // solution of the last load case.
+  EstimateResult run(const std::vector<ContactLoads>& load_cases, const std::vector<EstimateQuery>& queries);
+
+  // One more geometric refinement: the zone near every mesh load down to cells of `load_target` [m]
+  // (the criterion of make_grid), and every cell holding one of `points` (substrate frame) down to
+  // that point's `point_targets[i]` [m]. Never coarsens, so the meshes are nested. Distributes the
+  // DoFs and returns their number (a caller can check a DoF budget before paying for the matrix);
+  // the next solve() sets up and assembles the system for the new mesh.
+  std::size_t refine_grid(double load_target, const std::vector<Vec3>& points, const std::vector<double>& point_targets);
+  // setup_system + assemble_system (matrix and AMG) for the current mesh, unless already done.
+  void assemble_system();
   // Solves for one frame's loads (each a patch of its contact_radius) and keeps the solution.
   SolveInfo solve(const ContactLoads& loads);
   // Stress of the last solution at points (x, y, depth) in the substrate frame. Points on the
@@ -91,15 +75,51 @@ class BlockElasticity {
   std::vector<Stress> stress_at(const std::vector<Vec3>& points) const;
   // ParaView output of the last solution: DIR/BASENAME_NNNN.pvtu (+ one .vtu per rank) with the
   // displacement, the substrate-frame stress components, |s'| and von Mises, and the MPI rank.
-  void write_vtu(const std::string& directory, const std::string& basename, unsigned int counter) const;
-  const SolveInfo& info() const;
+  void output_results(const std::string& directory, const std::string& basename, unsigned int counter) const;
+
+  const SolveInfo& info() const { return info_; }
+  const BlockParameters& parameters() const { return params_; }
+  // The wall time of every section so far (make grid, refine grid, setup, assemble, solve, ...).
+  void print_timing_summary() const;
   // The block's bounding box in the substrate frame (x, y, depth): from the parameters or the mesh.
   Vec3 lower_corner() const;
   Vec3 upper_corner() const;
 
  private:
-  class Impl;
-  std::unique_ptr<Impl> impl_;
+  void make_grid();
+  void make_coarse_mesh();
+  void check_mesh_tags() const;
+  // Geometric cycles toward the mesh loads and the points (see refine_grid), at most `max_cycles`.
+  void refine_grid_geometric(double load_target, const std::vector<Vec3>& points,
+                             const std::vector<double>& point_targets, unsigned int max_cycles);
+  // One Kelly cycle: solve with the mesh loads, refine the kelly_fraction of cells with the largest
+  // jump of the stress across their faces.
+  void refine_grid_kelly();
+  void setup_system();
+  void assemble_matrix();
+  void build_preconditioner();
+  void assemble_rhs(const ContactLoads& loads);
+
+  BlockParameters params_;
+  MPI_Comm mpi_communicator_;
+  dealii::ConditionalOStream pcout_;
+  mutable dealii::TimerOutput computing_timer_;
+  double lambda_ = 0, mu_ = 0;
+  dealii::parallel::distributed::Triangulation<3> triangulation_;
+  dealii::MappingQ1<3> mapping_;
+  dealii::FESystem<3> fe_;
+  dealii::DoFHandler<3> dof_handler_;
+  dealii::IndexSet locally_owned_dofs_, locally_relevant_dofs_;
+  dealii::AffineConstraints<double> constraints_;
+  dealii::TrilinosWrappers::SparseMatrix system_matrix_;
+  dealii::TrilinosWrappers::MPI::Vector locally_relevant_solution_, solution_, system_rhs_;
+  dealii::TrilinosWrappers::PreconditionAMG amg_;
+  Teuchos::ParameterList ml_parameters_;
+  std::unique_ptr<Epetra_MultiVector> constant_modes_, rigid_modes_;
+  dealii::Point<3> box_lo_, box_hi_;
+  SolveInfo info_;
+  ContactLoads mesh_loads_;
+  bool system_assembled_ = false;
 };
 
 }  // namespace depostress::fem

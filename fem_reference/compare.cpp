@@ -7,6 +7,7 @@
 #include "substrate/patch_kernels.h"
 #include "substrate/superposition.h"
 
+#include <deal.II/base/conditional_ostream.h>
 #include <deal.II/base/mpi.h>
 
 #include <algorithm>
@@ -135,9 +136,12 @@ void compare_run(const CompareOptions& o) {
   p.local_refinements = o.refinements;
   p.depth_grading = true;
   p.mesh_file = o.mesh_file, p.kelly_cycles = o.kelly_cycles, p.kelly_fraction = o.kelly_fraction;
+  // The nested meshes and their estimate (BlockElasticity::run); cells near the loads start at
+  // p.refine_target.
+  p.refinement.target_error = o.target_error, p.refinement.max_dofs = o.max_dofs, p.refinement.min_levels = o.min_levels;
+  p.refinement.verbose = true;
   const bool root = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
-  std::ofstream null_stream;  // never opened: writes to it are dropped (ranks other than 0)
-  std::ostream& log = root ? std::cout : null_stream;
+  dealii::ConditionalOStream log(std::cout, root);
 
   auto block_ptr = std::make_unique<BlockElasticity>(p, mesh_loads);
   const Vec3 lo = block_ptr->lower_corner(), hi = block_ptr->upper_corner();
@@ -194,7 +198,7 @@ void compare_run(const CompareOptions& o) {
   for (int attempt = 0;; ++attempt) {
     all_targets.clear();
     for (const EstimateQuery& q : queries) all_targets.insert(all_targets.end(), q.point_targets.begin(), q.point_targets.end());
-    const std::size_t dofs = block_ptr->refine(p.refine_target, all_points, all_targets, /*build=*/false);
+    const std::size_t dofs = block_ptr->refine_grid(p.refine_target, all_points, all_targets);
     if (dofs <= o.max_dofs / 4 || attempt == 8 || !o.mesh_file.empty()) break;
     log << "  first mesh would have " << dofs << " DoFs (> max-dofs / 4): cells near loads and points twice as wide\n";
     p.refine_target *= 2.0;
@@ -203,11 +207,8 @@ void compare_run(const CompareOptions& o) {
     block_ptr = std::make_unique<BlockElasticity>(p, mesh_loads);
   }
   BlockElasticity& block = *block_ptr;
-  EstimateOptions eo;
-  eo.target_error = o.target_error, eo.max_dofs = o.max_dofs, eo.min_levels = o.min_levels;
-  eo.load_target = p.refine_target;
-  eo.verbose = true;
-  const EstimateResult est = solve_with_estimate(block, loads, queries, eo);
+  const EstimateOptions& eo = block.parameters().refinement;
+  const EstimateResult est = block.run(loads, queries);
   log << "  FEM: " << est.levels.size() << " meshes solved, finest " << est.last_info.n_cells << " cells, "
       << est.last_info.n_dofs << " DoFs on " << est.last_info.n_ranks << " MPI rank(s); stopped: " << est.stopped_by
       << " (target " << eo.target_error << ", max-dofs " << eo.max_dofs << ")\n";
@@ -215,7 +216,7 @@ void compare_run(const CompareOptions& o) {
   if (o.write_vtu)
     for (std::size_t k = 0; k < frames.size(); ++k) {
       block.solve(loads[k]);
-      block.write_vtu(o.output_dir, "fem", static_cast<unsigned>(frames[k]));
+      block.output_results(o.output_dir, "fem", static_cast<unsigned>(frames[k]));
     }
 
   if (!root) return;
@@ -316,6 +317,7 @@ void compare_run(const CompareOptions& o) {
     h5::flush(out.id());
   }
   log << "  written: " << o.output_dir << "/compare.h5, " << o.output_dir << "/summary.csv\n";
+  block.print_timing_summary();
 }
 
 }  // namespace depostress::fem

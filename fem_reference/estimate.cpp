@@ -1,11 +1,7 @@
 #include "estimate.h"
 
-#include <deal.II/base/mpi.h>
-
 #include <algorithm>
 #include <cmath>
-#include <iomanip>
-#include <iostream>
 #include <limits>
 
 namespace depostress::fem {
@@ -74,69 +70,6 @@ EstimatedSet richardson_estimate(const std::vector<std::vector<Stress>>& v, doub
   }
   out.max_relative_error = scale > 0 ? worst / scale : worst;
   return out;
-}
-
-EstimateResult solve_with_estimate(BlockElasticity& block, const std::vector<ContactLoads>& cases,
-                                   const std::vector<EstimateQuery>& queries, const EstimateOptions& o) {
-  const bool root = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
-  EstimateResult result;
-  // values[q][level][point]
-  std::vector<std::vector<std::vector<Stress>>> values(queries.size());
-  double load_target = o.load_target;
-  if (load_target <= 0.0) {
-    load_target = 1e300;
-    for (const ContactLoads& c : cases)
-      for (const ContactLoad& l : c)
-        if (l.contact_radius > 0) load_target = std::min(load_target, l.contact_radius);
-  }
-  std::vector<Vec3> all_points;
-  std::vector<double> all_targets;
-  for (const EstimateQuery& q : queries)
-    for (std::size_t i = 0; i < q.point_targets.size(); ++i) all_points.push_back(q.points[i]), all_targets.push_back(q.point_targets[i]);
-  result.stopped_by = "level cap";
-  for (unsigned int level = 0; level < o.max_levels; ++level) {
-    const double f = std::ldexp(1.0, -static_cast<int>(level));
-    std::vector<double> targets(all_targets);
-    for (double& t : targets) t *= f;
-    // Check the budget on the DoFs alone (no matrix) before building the next system; the first
-    // mesh is always solved.
-    const std::size_t dofs = block.refine(load_target * f, all_points, targets, /*build=*/false);
-    if (dofs > o.max_dofs && level > 0) {
-      result.stopped_by = "DoF cap";
-      if (root && o.verbose)
-        std::cout << "  mesh " << level << ": " << dofs << " DoFs > max-dofs " << o.max_dofs << ": not solved\n";
-      break;
-    }
-    block.build_system();
-    MeshLevel rec;
-    for (std::size_t k = 0; k < cases.size(); ++k) {
-      const SolveInfo info = block.solve(cases[k]);
-      rec.cg_iterations = std::max(rec.cg_iterations, info.cg_iterations);
-      rec.solve_seconds += info.assemble_seconds + info.solve_seconds;
-      rec.setup_seconds = info.setup_seconds;
-      rec.n_dofs = info.n_dofs, rec.n_cells = info.n_cells;
-      result.last_info = info;
-      for (std::size_t q = 0; q < queries.size(); ++q)
-        if (queries[q].load_case == k) values[q].push_back(block.stress_at(queries[q].points));  // collective
-    }
-    result.sets.clear();
-    rec.estimate = 0.0;
-    for (std::size_t q = 0; q < queries.size(); ++q) {
-      result.sets.push_back(richardson_estimate(values[q], queries[q].scale));
-      if (queries[q].drives_refinement) rec.estimate = std::max(rec.estimate, result.sets.back().max_relative_error);
-    }
-    result.levels.push_back(rec);
-    result.max_relative_error = rec.estimate;
-    if (root && o.verbose)
-      std::cout << "  mesh " << level << ": " << rec.n_cells << " cells, " << rec.n_dofs << " DoFs, CG " << rec.cg_iterations
-                << ", setup " << std::setprecision(3) << rec.setup_seconds << " s, solve " << rec.solve_seconds
-                << " s, estimated error " << rec.estimate << "\n";
-    if (level + 1 >= o.min_levels && rec.estimate <= o.target_error) {
-      result.stopped_by = "target error reached";
-      break;
-    }
-  }
-  return result;
 }
 
 }  // namespace depostress::fem

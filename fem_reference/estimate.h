@@ -1,6 +1,8 @@
 // Every FEM answer with its discretisation error: a sequence of nested meshes, each refined once
 // more near the loads and at the evaluation points (cell targets halved), solved until the estimated
-// error is below a target or the next mesh would exceed a DoF budget.
+// error is below a target or the next mesh would exceed a DoF budget (BlockElasticity::run,
+// block_elasticity.h; its options are EstimateOptions in parameters.h). This header holds the
+// queries, the results and the estimate itself, a pure function.
 //
 // The estimate is Richardson's, in the form of Roache's grid convergence index (GCI; Roache,
 // "Quantification of uncertainty in computational fluid dynamics", Annu. Rev. Fluid Mech. 29 (1997)
@@ -16,21 +18,14 @@
 // bounds the true error against closed forms and layer solutions.
 #pragma once
 
-#include "block_elasticity.h"
+#include "common/contact_load.h"
+#include "parameters.h"
+#include "substrate/stress_tensor.h"
 
 #include <string>
 #include <vector>
 
 namespace depostress::fem {
-
-struct EstimateOptions {
-  double target_error = 1e-2;     // relative to each query's scale
-  std::size_t max_dofs = 600000;  // the next mesh is not solved if it would have more DoFs
-  unsigned int min_levels = 3;    // meshes always solved (3: an observed order)
-  unsigned int max_levels = 7;
-  double load_target = 0.0;       // [m] cell size near the loads on the first mesh (0: smallest a)
-  bool verbose = false;           // one line per mesh on rank 0
-};
 
 // One evaluated set: the load case it belongs to, its points, and the scale [Pa] its errors are
 // measured against (e.g. the peak pressure, or the set's peak |s'|).
@@ -66,10 +61,6 @@ struct EstimateResult {
   double max_relative_error = 0.0;
   SolveInfo last_info;             // of the finest solved mesh (its applied force, ...)
 };
-
-// Collective. `block` is the first mesh (as constructed); it is refined in place.
-EstimateResult solve_with_estimate(BlockElasticity& block, const std::vector<ContactLoads>& load_cases,
-                                   const std::vector<EstimateQuery>& queries, const EstimateOptions& options);
 
 // The GCI estimate for one set from its values on the last two or three meshes (pure function).
 EstimatedSet richardson_estimate(const std::vector<std::vector<Stress>>& values_by_level, double scale);

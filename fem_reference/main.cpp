@@ -1,5 +1,6 @@
 // depostress-fem: the deal.II reference for the half-space superposition.
 //   single-patch  one traction patch at the centre of the top face; stresses along the axis
+//   compare       the FEM block under a run.h5's contact loads against its half-space superpositions
 // Exit codes as depostress: 0 ok, 2 bad input, 3 numerical failure, 1 internal error.
 #include "block_elasticity.h"
 #include "compare.h"
@@ -9,6 +10,7 @@
 #include "substrate/patch_closed_forms.h"
 
 #include <CLI/CLI.hpp>
+#include <deal.II/base/conditional_ostream.h>
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/timer.h>
 
@@ -85,6 +87,11 @@ int single_patch(const SinglePatchOptions& o, const MeshOptions& mesh) {
   p.youngs = o.youngs, p.degree = o.degree, p.base_cells = o.base_cells;
   p.local_refinements = o.refinements;
   p.rigid_body_modes = o.rigid_modes;
+  // Nested meshes from cells of p.refine_target near the patch (BlockElasticity::run).
+  p.refinement = o.estimate;
+  p.refinement.verbose = true;
+  const fem::EstimateOptions& eo = p.refinement;
+  dealii::ConditionalOStream pcout(std::cout, is_root());
   ds::ContactLoads loads(1);
   loads[0].force = ds::Vec3(o.tangential, 0.0, o.force);
   loads[0].contact_radius = a;
@@ -101,17 +108,13 @@ int single_patch(const SinglePatchOptions& o, const MeshOptions& mesh) {
     q.point_targets.push_back(std::max(p.refine_target, 0.5 * z));
   }
   q.scale = std::abs(p_peak) > 0 ? std::abs(p_peak) : 1.0;
-  fem::EstimateOptions eo = o.estimate;
-  eo.load_target = p.refine_target;
-  eo.verbose = true;
-  if (is_root())
-    std::cout << "depostress-fem single-patch: a = " << a << " m, H = " << h << " m (H/a = " << h / a << "), L = "
-              << block.upper_corner().x() - block.lower_corner().x() << " m, bottom " << o.bottom << ", " << o.profile
-              << " patch, nu = " << o.nu << "\n";
-  const fem::EstimateResult r = fem::solve_with_estimate(block, {loads}, {q}, eo);
+  pcout << "depostress-fem single-patch: a = " << a << " m, H = " << h << " m (H/a = " << h / a << "), L = "
+        << block.upper_corner().x() - block.lower_corner().x() << " m, bottom " << o.bottom << ", " << o.profile
+        << " patch, nu = " << o.nu << "\n";
+  const fem::EstimateResult r = block.run({loads}, {q});
   if (!mesh.vtu_dir.empty()) {
     std::filesystem::create_directories(mesh.vtu_dir);
-    block.write_vtu(mesh.vtu_dir, "single_patch", 0);
+    block.output_results(mesh.vtu_dir, "single_patch", 0);
   }
   if (!is_root()) return 0;
   const fem::EstimatedSet& e = r.sets[0];
@@ -147,7 +150,7 @@ int single_patch(const SinglePatchOptions& o, const MeshOptions& mesh) {
   const ds::AxisStress base_hs = p.profile == fem::PatchProfile::Hertz ? ds::hertz_on_axis(p_peak, a, h, o.nu)
                                                                         : ds::uniform_disc_on_axis(p_peak, a, h, o.nu);
   const std::string peak_name = p.profile == fem::PatchProfile::Hertz ? "p0" : "p";
-  std::cout << std::setprecision(4) << "  final mesh     : " << info.n_cells << " cells, " << info.n_dofs << " DoFs (Q"
+  pcout << std::setprecision(4) << "  final mesh     : " << info.n_cells << " cells, " << info.n_dofs << " DoFs (Q"
             << o.degree << "), " << info.n_ranks << " MPI rank(s), " << r.levels.size() << " meshes solved; stopped: "
             << r.stopped_by << " (target " << eo.target_error << ", max-dofs " << eo.max_dofs << ")\n"
             << "  applied force  : " << info.applied_force[2] << " N normal, " << info.applied_force[0]
@@ -167,6 +170,7 @@ int single_patch(const SinglePatchOptions& o, const MeshOptions& mesh) {
             << e.error.back().zz / p_peak << " (layer " << base_layer.vertical / p_peak << ", half-space "
             << base_hs.vertical / p_peak << ")\n"
             << "  written        : " << o.out << "\n";
+  block.print_timing_summary();
   return 0;
 }
 

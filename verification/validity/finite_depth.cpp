@@ -79,7 +79,8 @@ int main(int argc, char** argv) {
         dealii::Timer t;
         const double h = ratio * kA;
         const fem::BottomSupport support = bottom == "rollers" ? fem::BottomSupport::Rollers : fem::BottomSupport::Clamped;
-        const fem::BlockParameters bp = fem::single_patch_parameters(kA, h, 0.0, nu, support, fem::PatchProfile::Uniform);
+        fem::BlockParameters bp = fem::single_patch_parameters(kA, h, 0.0, nu, support, fem::PatchProfile::Uniform);
+        bp.refinement.max_dofs = 300000;
         ds::ContactLoads loads(1);
         loads[0].force = ds::Vec3(0, 0, kForce), loads[0].contact_radius = kA;
         fem::BlockElasticity block(bp, loads);
@@ -96,10 +97,7 @@ int main(int argc, char** argv) {
         // The axis drives the refinement (1 % of p, as single-patch); the base plane and the surface
         // near the patch's edge are estimated and reported (fe_error) but do not stop it.
         q[1].drives_refinement = q[2].drives_refinement = false;
-        fem::EstimateOptions eo;
-        eo.load_target = bp.refine_target;
-        eo.max_dofs = 300000;
-        const fem::EstimateResult r = fem::solve_with_estimate(block, {loads}, q, eo);
+        const fem::EstimateResult r = block.run({loads}, q);
         const fem::LayerBase base = bottom == "rollers" ? fem::LayerBase::Smooth : fem::LayerBase::Bonded;
         ds::PatchKernelOptions ko;
         ko.profile = ds::PatchProfile::Uniform;

@@ -61,6 +61,7 @@ int main(int argc, char** argv) {
       const fem::BottomSupport support = bottom == "rollers" ? fem::BottomSupport::Rollers : fem::BottomSupport::Clamped;
       fem::BlockParameters bp = fem::single_patch_parameters(kA, h, std::max(3 * kW, 8 * h), kNu, support,
                                                              fem::PatchProfile::Uniform, std::max(kA, h / 8));
+      bp.refinement.max_dofs = 300000;
       fem::EstimateQuery q;
       for (int k = 1; k <= 10; ++k) q.points.emplace_back(0, 0, 0.1 * k * h);
       q.scale = q_mean;
@@ -78,13 +79,11 @@ int main(int argc, char** argv) {
         block = std::make_unique<fem::BlockElasticity>(bp, loads);
         q.point_targets = base_targets;
         for (double& t : q.point_targets) t = std::max(t, std::min(bp.refine_target, 0.25 * h));
-        const std::size_t dofs = block->refine(bp.refine_target, q.points, q.point_targets, false);
+        const std::size_t dofs = block->refine_grid(bp.refine_target, q.points, q.point_targets);
         if (dofs <= 75000 || attempt == 8) break;
         bp.refine_target *= 2.0;
       }
-      fem::EstimateOptions eo;
-      eo.load_target = bp.refine_target, eo.max_dofs = 300000;
-      const fem::EstimateResult r = fem::solve_with_estimate(*block, {loads}, {q}, eo);
+      const fem::EstimateResult r = block->run({loads}, {q});
       ds::PatchKernelOptions ko;
       const std::vector<ds::Stress> hs = ds::superpose_patch_loads(loads, q.points, kNu, ko);
       const fem::EstimatedSet& e = r.sets[0];

@@ -128,16 +128,14 @@ int main(int argc, char** argv) {
   for (int prof = 0; prof < 2; ++prof) {
     const std::string name = prof == 0 ? "uniform" : "hertz";
     const fem::PatchProfile profile = prof == 0 ? fem::PatchProfile::Uniform : fem::PatchProfile::Hertz;
-    const fem::BlockParameters bp = fem::single_patch_parameters(kA, 40 * kA, 80 * kA, kNu, fem::BottomSupport::Clamped, profile);
+    fem::BlockParameters bp = fem::single_patch_parameters(kA, 40 * kA, 80 * kA, kNu, fem::BottomSupport::Clamped, profile);
+    bp.refinement.max_dofs = 300000;
     fem::BlockElasticity block(bp, loads);
     fem::EstimateQuery q;
     for (double z : {0.25, 0.5, 1.0, 2.0, 3.0, 5.0})
       for (double r : {0.0, 0.5, 1.0, 1.5, 2.0}) q.points.emplace_back(r * kA, 0.0, z * kA), q.point_targets.push_back(kA);
     q.scale = prof == 0 ? p_mean : 1.5 * p_mean;
-    fem::EstimateOptions eo;
-    eo.load_target = bp.refine_target;
-    eo.max_dofs = 300000;
-    const fem::EstimateResult r = fem::solve_with_estimate(block, {loads}, {q}, eo);
+    const fem::EstimateResult r = block.run({loads}, {q});
     ds::PatchKernelOptions ko;
     ko.profile = prof == 0 ? ds::PatchProfile::Uniform : ds::PatchProfile::Hertz;
     const auto patch = ds::superpose_patch_loads(loads, q.points, kNu, ko);
