@@ -10,6 +10,7 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+include(GNUInstallDirs)
 
 option(DEPOSTRESS_WERROR "Treat warnings in project code as errors" ON)
 option(DEPOSTRESS_BUILD_TESTS "Build the GoogleTest suites" ON)
@@ -77,6 +78,16 @@ if(DEPOSTRESS_FEM)
   add_subdirectory(fem_reference)
   add_subdirectory(meshes)
 endif()
+
+# ---- the installed package: find_package(depostress) with depostress::core (and ::fem) --------
+include(CMakePackageConfigHelpers)
+set(DEPOSTRESS_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/depostress)
+install(EXPORT depostress-targets NAMESPACE depostress:: DESTINATION ${DEPOSTRESS_CMAKE_DIR})
+configure_package_config_file(cmake/depostress-config.cmake.in ${PROJECT_BINARY_DIR}/depostress-config.cmake
+                              INSTALL_DESTINATION ${DEPOSTRESS_CMAKE_DIR})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/depostress-config-version.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/depostress-config.cmake ${PROJECT_BINARY_DIR}/depostress-config-version.cmake
+        DESTINATION ${DEPOSTRESS_CMAKE_DIR})
 
 # Studies written in Python (Debian's /usr/bin/python3 with numpy, h5py, matplotlib): they drive the
 # depostress executable and write $DEPOSTRESS_RESULTS/verification/<name>/ (verification/common/study.py).

@@ -34,13 +34,20 @@ add_library(depostress_core
   sweep/sweep_runner.cpp
 )
 add_library(depostress::core ALIAS depostress_core)
-target_include_directories(depostress_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_include_directories(depostress_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
-target_link_libraries(depostress_core PUBLIC
-  Eigen3::Eigen tomlplusplus::tomlplusplus OpenMP::OpenMP_CXX MPI::MPI_C ${HDF5_C_LIBRARIES} PkgConfig::FFTW3)
-target_compile_definitions(depostress_core PUBLIC ${HDF5_DEFINITIONS} EIGEN_DONT_PARALLELIZE)
-set_source_files_properties(sweep/sweep_runner.cpp PROPERTIES
-  COMPILE_DEFINITIONS DEPOSTRESS_PLOT_SWEEP="${PROJECT_SOURCE_DIR}/scripts/plot_sweep.py")
+set_target_properties(depostress_core PROPERTIES EXPORT_NAME core)
+# Installed headers sit under include/depostress/ with core/'s layout, so their own includes
+# ("common/types.h") resolve there and a user writes <depostress/substrate/superposition.h>.
+target_include_directories(depostress_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+                                                  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/depostress>
+                                                  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# Public: what the headers include (Eigen, toml++, OpenMP, HDF5's C API, whose parallel flavour's
+# H5public.h includes mpi.h: hence MPI). Private: FFTW lives in .cpp files only.
+target_link_libraries(depostress_core PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus OpenMP::OpenMP_CXX hdf5::hdf5
+                                             MPI::MPI_C
+                                      PRIVATE PkgConfig::FFTW3)
+target_compile_definitions(depostress_core PUBLIC EIGEN_DONT_PARALLELIZE)
+# The sweep finds its plot script at ../share/depostress/ of the executable (sweep/sweep_runner.cpp).
+configure_file(${PROJECT_SOURCE_DIR}/scripts/plot_sweep.py ${PROJECT_BINARY_DIR}/share/depostress/plot_sweep.py COPYONLY)
 depostress_target_defaults(depostress_core)
 
 # Large blocks on transparent huge pages (see the file); for the executables only.
@@ -51,3 +58,10 @@ add_executable(depostress cli/main.cpp)
 target_link_libraries(depostress PRIVATE depostress_core depostress_huge_pages CLI11::CLI11)
 target_compile_definitions(depostress PRIVATE DEPOSTRESS_VERSION="${PROJECT_VERSION}")
 depostress_target_defaults(depostress)
+
+install(TARGETS depostress_core EXPORT depostress-targets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS depostress RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/depostress
+        FILES_MATCHING PATTERN "*.h" PATTERN "cli" EXCLUDE)
+install(FILES ${PROJECT_SOURCE_DIR}/scripts/plot_sweep.py DESTINATION ${CMAKE_INSTALL_DATADIR}/depostress)

@@ -92,3 +92,19 @@ if(TARGET depostress_fem)
   # The validity studies (label study) need the FEM: registered here, built from verification/validity.
   add_subdirectory(${PROJECT_SOURCE_DIR}/verification/validity ${PROJECT_BINARY_DIR}/verification/validity)
 endif()
+
+# The installed package: cmake --install, then examples/consumer built against it (label
+# integration; it installs whatever the build holds, so it runs after the whole build).
+add_test(NAME consumer_package COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package/consumer_test.sh ${PROJECT_BINARY_DIR}
+                                       ${PROJECT_SOURCE_DIR})
+set_tests_properties(consumer_package PROPERTIES LABELS integration TIMEOUT 600)
+# ParaView's own reader on a run's run.xdmf (only where pvpython and xvfb-run are installed; the
+# README says how): every grid and array the sidecar promises, read as ParaView reads it.
+find_program(DEPOSTRESS_PVPYTHON pvpython)
+find_program(DEPOSTRESS_XVFB_RUN xvfb-run)
+if(DEPOSTRESS_PVPYTHON AND DEPOSTRESS_XVFB_RUN)
+  add_test(NAME paraview_xdmf
+           COMMAND ${CMAKE_COMMAND} -E env OMP_NUM_THREADS=1 sh -c
+                   "$<TARGET_FILE:depostress> run ${PROJECT_SOURCE_DIR}/tests/integration/scenes/resume.toml -o $TMPDIR/depostress_paraview_xdmf --overwrite -q --set realizations.count=1 >/dev/null && ${DEPOSTRESS_XVFB_RUN} -a ${DEPOSTRESS_PVPYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/paraview/check_xdmf.py $TMPDIR/depostress_paraview_xdmf/run.xdmf plane:1089,line:8")
+  set_tests_properties(paraview_xdmf PROPERTIES LABELS integration TIMEOUT 300 ENVIRONMENT "TMPDIR=/tmp")
+endif()

@@ -73,7 +73,8 @@ RunWriter::RunWriter(ContinueExisting, const std::string& h5_path, const std::ve
 void RunWriter::save_state(ArchiveWriter& a) const {
   a.section("run_writer");
   a.put<std::uint64_t>(frames0_.size());
-  for (const FrameInfo& f : frames0_) a.put(f.frame), a.put(f.time), a.put<std::uint64_t>(f.n_particles);
+  for (const FrameInfo& f : frames0_)
+    a.put(f.frame), a.put(f.time), a.put<std::uint64_t>(f.n_particles), a.put<std::uint64_t>(f.n_loads), a.put(f.stress);
   a.put<std::uint64_t>(series_written_.size());
   for (const auto& [r, rows] : series_written_) a.put(r), a.put<std::uint64_t>(rows.first), a.put<std::uint64_t>(rows.second);
 }
@@ -81,7 +82,8 @@ void RunWriter::save_state(ArchiveWriter& a) const {
 void RunWriter::load_state(ArchiveReader& a) {
   a.section("run_writer");
   frames0_.resize(a.get<std::uint64_t>());
-  for (FrameInfo& f : frames0_) a.get(f.frame), a.get(f.time), f.n_particles = a.get<std::uint64_t>();
+  for (FrameInfo& f : frames0_)
+    a.get(f.frame), a.get(f.time), f.n_particles = a.get<std::uint64_t>(), f.n_loads = a.get<std::uint64_t>(), a.get(f.stress);
   series_written_.clear();
   for (auto n = a.get<std::uint64_t>(); n > 0; --n) {
     const int r = a.get<int>();
@@ -131,17 +133,23 @@ void RunWriter::write_frame(int realization, int frame, double time, const Parti
     h5::Handle cg = h5::create_group(fg.id(), "contact_loads");
     h5::set_attribute(cg.id(), "frame", std::string("substrate frame; force is the load ON the substrate, fz > 0 presses"));
     std::vector<std::int64_t> ids;
-    std::vector<double> pos, force, radius;
+    std::vector<double> pos, force, radius, display_pos, display_force;
     for (const ContactLoad& l : loads) {
       ids.push_back(l.particle_id);
       pos.insert(pos.end(), {l.position.x(), l.position.y()});
       force.insert(force.end(), {l.force.x(), l.force.y(), l.force.z()});
       radius.push_back(l.contact_radius);
+      // For display, as /sets/*/display_points: world-like axes, the surface at z = 0, so a load
+      // that presses points down.
+      display_pos.insert(display_pos.end(), {l.position.x(), l.position.y(), 0.0});
+      display_force.insert(display_force.end(), {l.force.x(), l.force.y(), -l.force.z()});
     }
     h5::write_int64(cg.id(), "particle_id", ids);
     h5::write_doubles(cg.id(), "position", pos, loads.size(), 2, "m");
     h5::write_doubles(cg.id(), "force", force, loads.size(), 3, "N");
     h5::write_doubles(cg.id(), "contact_radius", radius, loads.size(), 1, "m");
+    h5::write_doubles(cg.id(), "display_position", display_pos, loads.size(), 3, "m");
+    h5::write_doubles(cg.id(), "display_force", display_force, loads.size(), 3, "N");
   }
   if (stress) {
     h5::Handle sg = h5::create_group(fg.id(), "stress");
@@ -161,7 +169,7 @@ void RunWriter::write_frame(int realization, int frame, double time, const Parti
       h5::write_doubles(g.id(), "von_mises", s.derived.von_mises, s.tensor.size(), 1, "Pa");
     }
   }
-  if (realization == 0) frames0_.push_back({frame, time, p.size()});
+  if (realization == 0) frames0_.push_back({frame, time, p.size(), loads.size(), stress != nullptr});
 }
 
 void RunWriter::write_timeseries(int realization, const std::vector<TimeseriesRow>& steps,
@@ -244,44 +252,83 @@ void RunWriter::write_statistics(const std::vector<double>& frame_times,
   flush();
 }
 
+namespace {
+
+// One <DataItem> of an HDF5 dataset.
+std::string hdf_item(const std::string& dims, const std::string& path) {
+  return "<DataItem Dimensions=\"" + dims + "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" + path +
+         "</DataItem>";
+}
+
+}  // namespace
+
 void RunWriter::write_xdmf(const std::string& xdmf_path) const {
   const std::string h5 = std::filesystem::path(h5_path_).filename().string();
   std::ofstream x(xdmf_path);
   x << std::setprecision(17);
   x << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n<Domain>\n";
+  const auto attribute = [&](const std::string& name, const char* type, const std::string& item) {
+    x << "  <Attribute Name=\"" << name << "\" AttributeType=\"" << type << "\" Center=\"Node\">" << item
+      << "</Attribute>\n";
+  };
+  const auto open_grid = [&](const std::string& name, double time) {
+    x << " <Grid Name=\"" << name << "\" GridType=\"Uniform\">\n  <Time Value=\"" << time << "\"/>\n";
+  };
   if (write_particles_) {
     x << "<Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
     for (const FrameInfo& f : frames0_) {
       const std::string fp = h5 + ":/frames/" + frame_name(f.frame) + "/particles/";
-      x << " <Grid Name=\"particles_" << f.frame << "\" GridType=\"Uniform\">\n"
-        << "  <Time Value=\"" << f.time << "\"/>\n"
-        << "  <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << f.n_particles << "\"/>\n"
-        << "  <Geometry GeometryType=\"XYZ\"><DataItem Dimensions=\"" << f.n_particles
-        << " 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << fp << "position</DataItem></Geometry>\n"
-        << "  <Attribute Name=\"radius\" Center=\"Node\"><DataItem Dimensions=\"" << f.n_particles
-        << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << fp << "radius</DataItem></Attribute>\n"
-        << "  <Attribute Name=\"velocity\" AttributeType=\"Vector\" Center=\"Node\"><DataItem Dimensions=\""
-        << f.n_particles << " 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << fp
-        << "velocity</DataItem></Attribute>\n </Grid>\n";
+      const std::string n = std::to_string(f.n_particles);
+      open_grid("particles_" + std::to_string(f.frame), f.time);
+      x << "  <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\"/>\n"
+        << "  <Geometry GeometryType=\"XYZ\">" << hdf_item(n + " 3", fp + "position") << "</Geometry>\n";
+      attribute("radius", "Scalar", hdf_item(n, fp + "radius"));
+      attribute("velocity", "Vector", hdf_item(n + " 3", fp + "velocity"));
+      attribute("angular_velocity", "Vector", hdf_item(n + " 3", fp + "angular_velocity"));
+      x << " </Grid>\n";
     }
     x << "</Grid>\n";
   }
+  // The contact loads of each frame that has any (an empty grid confuses readers).
+  x << "<Grid Name=\"contact_loads\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+  for (const FrameInfo& f : frames0_) {
+    if (f.n_loads == 0) continue;
+    const std::string cp = h5 + ":/frames/" + frame_name(f.frame) + "/contact_loads/";
+    const std::string n = std::to_string(f.n_loads);
+    open_grid("contact_loads_" + std::to_string(f.frame), f.time);
+    x << "  <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\"/>\n"
+      << "  <Geometry GeometryType=\"XYZ\">" << hdf_item(n + " 3", cp + "display_position") << "</Geometry>\n";
+    attribute("force", "Vector", hdf_item(n + " 3", cp + "display_force"));
+    attribute("contact_radius", "Scalar", hdf_item(n, cp + "contact_radius"));
+    x << " </Grid>\n";
+  }
+  x << "</Grid>\n";
   for (const EvaluationSet& s : sets_) {
-    if (s.kind != SetKind::Plane) continue;
+    const std::size_t m = s.points.size();
+    const std::string ms = std::to_string(m);
     x << "<Grid Name=\"" << s.name << "\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
     for (const FrameInfo& f : frames0_) {
+      if (!f.stress) continue;
       const std::string sp = h5 + ":/frames/" + frame_name(f.frame) + "/stress/" + s.name + "/";
-      x << " <Grid Name=\"" << s.name << "_" << f.frame << "\" GridType=\"Uniform\">\n"
-        << "  <Time Value=\"" << f.time << "\"/>\n"
-        << "  <Topology TopologyType=\"3DSMesh\" Dimensions=\"1 " << s.ny << " " << s.nx << "\"/>\n"
-        << "  <Geometry GeometryType=\"XYZ\"><DataItem Dimensions=\"" << s.points.size()
-        << " 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << h5 << ":/sets/" << s.name
-        << "/display_points</DataItem></Geometry>\n"
-        << "  <Attribute Name=\"dev_norm\" Center=\"Node\"><DataItem Dimensions=\"" << s.points.size()
-        << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << sp << "dev_norm</DataItem></Attribute>\n"
-        << "  <Attribute Name=\"von_mises\" Center=\"Node\"><DataItem Dimensions=\"" << s.points.size()
-        << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << sp << "von_mises</DataItem></Attribute>\n"
-        << " </Grid>\n";
+      open_grid(s.name + "_" + std::to_string(f.frame), f.time);
+      if (s.kind == SetKind::Plane) {
+        x << "  <Topology TopologyType=\"3DSMesh\" Dimensions=\"1 " << s.ny << " " << s.nx << "\"/>\n";
+      } else if (s.kind == SetKind::Line) {
+        x << "  <Topology TopologyType=\"Polyline\" NumberOfElements=\"1\" NodesPerElement=\"" << m << "\">"
+          << "<DataItem Dimensions=\"1 " << m << "\" NumberType=\"Int\" Format=\"XML\">";
+        for (std::size_t k = 0; k < m; ++k) x << (k ? " " : "") << k;
+        x << "</DataItem></Topology>\n";
+      } else {
+        x << "  <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << m << "\"/>\n";
+      }
+      x << "  <Geometry GeometryType=\"XYZ\">" << hdf_item(ms + " 3", h5 + ":/sets/" + s.name + "/display_points")
+        << "</Geometry>\n";
+      attribute("dev_norm", "Scalar", hdf_item(ms, sp + "dev_norm"));
+      attribute("von_mises", "Scalar", hdf_item(ms, sp + "von_mises"));
+      // Substrate frame (z = depth), in the order xx, yy, zz, xy, yz, zx: VTK's symmetric-tensor
+      // order, so ParaView names the components XX, YY, ZZ, XY, YZ, XZ.
+      attribute("stress", "Tensor6", hdf_item(ms + " 6", sp + "tensor"));
+      x << " </Grid>\n";
     }
     x << "</Grid>\n";
   }

@@ -61,7 +61,10 @@ class RunWriter {
                         const std::vector<std::vector<std::vector<double>>>& set_std,
                         const std::vector<std::vector<std::vector<double>>>& set_max,
                         const std::vector<std::vector<double>>& metric_samples);  // [realization][frame]
-  // The XDMF sidecar for realization 0 (particles as points, planes as structured grids).
+  // The XDMF sidecar for realization 0, one temporal collection each: the particles (points
+  // with radius, velocity, angular velocity), every plane (structured grid), line (polyline)
+  // and probe set (points) with ||s'||, von Mises, the tensor and its six components, and the
+  // contact loads (points on the surface with the force on the substrate, for glyphs).
   void write_xdmf(const std::string& xdmf_path) const;
   void flush() { h5::flush(file_.id()); }
   const std::string& path() const { return h5_path_; }
@@ -83,6 +86,8 @@ class RunWriter {
     int frame;
     double time;
     std::size_t n_particles;
+    std::size_t n_loads;
+    bool stress;
   };
   std::vector<FrameInfo> frames0_;
   std::map<int, std::pair<std::size_t, std::size_t>> series_written_;  // realization -> (steps, frames)

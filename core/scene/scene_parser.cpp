@@ -13,8 +13,6 @@ namespace depostress {
 
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
 // ---- --set overrides -------------------------------------------------------------------------
 
 struct PathSegment {
@@ -322,10 +320,13 @@ void check_layer(const Scene& s, const toml::table& root, ErrorSink& errors) {
         errors.add(where(key), key, beyond);
         break;
       }
-  if (s.output.volume.enabled)
+  // The point kernel's layer correction is tabulated once per run (substrate/layer_kernels.h); the
+  // patch kernels on the layer still take the Hankel quadrature per point, too slow for (24).
+  if (s.output.volume.enabled && s.output.kernel == KernelKind::Patch)
     errors.add(where("output.volume.enabled"), "output.volume.enabled",
-               "the volume metric (24) is not available on the layer model yet (its correction planes per cell layer "
-               "are too slow); expected output.volume.enabled = false with substrate.model = \"layer\"");
+               "the volume metric (24) on the layer model is available with the point kernel only (the patch "
+               "kernels' layer correction is evaluated point by point, too slow for a volume); expected "
+               "output.kernel = \"point\" or output.volume.enabled = false with substrate.model = \"layer\"");
   if (s.substrate.base == "smooth" && s.output.load_components == LoadComponents::All)
     errors.add(where("substrate.base"), "substrate.base",
                "a smooth base carries no shear, so tangential loads leave a 1/r field the layer planes cannot bound "

@@ -20,15 +20,21 @@
 #include <iostream>
 #include <sstream>
 
-#ifndef DEPOSTRESS_PLOT_SWEEP
-#define DEPOSTRESS_PLOT_SWEEP ""
-#endif
-
 namespace depostress {
 
 namespace fs = std::filesystem;
 
 namespace {
+
+// The sweep's plot script, found beside the executable (no source path is baked in): a build
+// tree keeps a copy in <build>/share/depostress/ (core/CMakeLists.txt), an install in
+// <prefix>/share/depostress/; both are ../share/depostress/ of the executable's folder.
+std::string plot_script_path() {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) return {};
+  return (exe.parent_path().parent_path() / "share" / "depostress" / "plot_sweep.py").string();
+}
 
 struct Comm {
   int rank = 0, size = 1;
@@ -293,7 +299,7 @@ SweepResult run_sweep(const SweepSpec& spec, const SweepOptions& options) {
     std::cout << "  summary: " << result.summary_csv << ", " << (fs::path(root) / "summary.h5").string() << ", "
               << (fs::path(root) / "tasks.csv").string() << "\n";
     if (result.n_failed) std::cout << "  " << result.n_failed << " task(s) failed: see tasks.csv (the others finished)\n";
-    const std::string script = DEPOSTRESS_PLOT_SWEEP;
+    const std::string script = plot_script_path();
     if (options.plot && !script.empty() && fs::exists(script) && fs::exists("/usr/bin/python3")) {
       const std::string cmd = "/usr/bin/python3 '" + script + "' '" + root + "' > '" + root + "/plot.log' 2>&1";
       if (std::system(cmd.c_str()) == 0)
