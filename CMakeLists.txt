@@ -64,6 +64,7 @@ function(depostress_target_defaults target)
   endif()
 endfunction()
 
+include(cmake/sanitize.cmake)  # DEPOSTRESS_SANITIZE / DEPOSTRESS_FUZZ builds (make test-sanitize, make fuzz)
 add_subdirectory(core)
 
 # ---- FEM reference: optional, ON when deal.II is found ---------------------------------------

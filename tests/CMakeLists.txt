@@ -43,6 +43,14 @@ depostress_test(test_cli integration integration/test_cli.cpp)
 add_dependencies(test_cli depostress)
 depostress_test(test_resume integration integration/test_resume.cpp)
 add_dependencies(test_resume depostress)
+# The malformed-input catalogue (issue 17): one ctest case per row; the depostress-fem rows only
+# when that target is built.
+depostress_test(test_bad_input_catalogue integration integration/test_bad_input_catalogue.cpp)
+add_dependencies(test_bad_input_catalogue depostress)
+if(TARGET depostress-fem)
+  target_compile_definitions(test_bad_input_catalogue PRIVATE DEPOSTRESS_FEM_EXE="$<TARGET_FILE:depostress-fem>")
+  add_dependencies(test_bad_input_catalogue depostress-fem)
+endif()
 # The sweep initializes MPI, whose dlopen'ed components keep allocations to the end, with stacks
 # LeakSanitizer cannot attribute (so suppressions by module do not match): under the sanitizers
 # these tests keep ASan's memory-error checks and drop the leak check.
