@@ -20,6 +20,17 @@ struct ContactLoad {
 
 using ContactLoads = std::vector<ContactLoad>;
 
+// The one place the world frame meets the substrate frame (docs/MODEL.md section 9): the load ON
+// the substrate from the wall force ON a particle (world axes, z up). The reaction is -f; depth
+// runs along -z, so the normal component keeps its sign: Fz > 0 presses.
+inline Vec3 substrate_load_from_wall_force(const Vec3& force_on_particle) {
+  return {-force_on_particle.x(), -force_on_particle.y(), force_on_particle.z()};
+}
+// Back to the world frame for display (z up, the surface at z = 0): a pressing load points down.
+inline Vec3 display_vector_of_load(const Vec3& substrate_load) {
+  return {substrate_load.x(), substrate_load.y(), -substrate_load.z()};
+}
+
 // How a run turned its contact loads into stresses, stored with them in run.h5 (/load_model) so
 // that a later reader (stress --from, the FEM comparison) knows what the stored maps contain.
 struct LoadModel {

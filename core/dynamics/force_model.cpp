@@ -301,8 +301,7 @@ ContactLoads ForceModel::contact_loads(const ParticleSet& p, const NeighborList&
     ContactLoad l;
     l.particle_id = p.id[i];
     l.position = Vec2(p.position[i].x(), p.position[i].y());
-    // Reaction on the substrate is -f (world); in the substrate frame depth = -z, hence +f_z.
-    l.force = Vec3(-f.x(), -f.y(), f.z());
+    l.force = substrate_load_from_wall_force(f);
     l.contact_radius = buf.wall_contact_radius[m];
     loads.push_back(l);
   }

@@ -180,7 +180,7 @@ StepRecord Simulation::record(const StepResult* step) const {
   rec.kinetic_energy = kinetic_energy_;
   for (std::size_t m = 0; m < nl_.wall_candidates().size(); ++m) {
     const Vec3& f = buf_.wall_force[m];
-    rec.substrate_force += Vec3(-f.x(), -f.y(), f.z());
+    rec.substrate_force += substrate_load_from_wall_force(f);
   }
   rec.n_wall_contacts = buf_.n_wall_contacts;
   rec.n_pair_contacts = buf_.n_pair_contacts;

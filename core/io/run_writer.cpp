@@ -142,7 +142,8 @@ void RunWriter::write_frame(int realization, int frame, double time, const Parti
       // For display, as /sets/*/display_points: world-like axes, the surface at z = 0, so a load
       // that presses points down.
       display_pos.insert(display_pos.end(), {l.position.x(), l.position.y(), 0.0});
-      display_force.insert(display_force.end(), {l.force.x(), l.force.y(), -l.force.z()});
+      const Vec3 shown = display_vector_of_load(l.force);
+      display_force.insert(display_force.end(), {shown.x(), shown.y(), shown.z()});
     }
     h5::write_int64(cg.id(), "particle_id", ids);
     h5::write_doubles(cg.id(), "position", pos, loads.size(), 2, "m");
