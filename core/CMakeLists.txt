@@ -25,11 +25,13 @@ add_library(depostress_core
   io/run_reader.cpp
   io/output_path.cpp
   io/checkpoint_file.cpp
+  io/run_layout.cpp
   pipeline/validity.cpp
   pipeline/evaluation_sets.cpp
   pipeline/frame_stress.cpp
   pipeline/progress.cpp
   pipeline/run.cpp
+  pipeline/restress.cpp
   sweep/sweep_spec.cpp
   sweep/sweep_runner.cpp
 )

@@ -13,6 +13,7 @@
 #include "io/run_writer.h"
 #include "pipeline/evaluation_sets.h"
 #include "pipeline/frame_stress.h"
+#include "pipeline/restress.h"
 #include "pipeline/run.h"
 #include "scene/scene_parser.h"
 #include "substrate/layer_kernels.h"
@@ -232,28 +233,10 @@ int cmd_stress_from(const std::string& run_path, const std::vector<std::string>&
       if (std::find(only.begin(), only.end(), e.name) != only.end()) kept.push_back(std::move(e));
     eval_sets = std::move(kept);
   }
-  ds::StressEvaluator evaluator(
-      eval_sets, scene.output.volume.enabled ? std::optional<ds::BoxZone>(ds::volume_zone(scene.output.volume)) : std::nullopt,
-      scene.substrate.poisson, ds::plane_method_of(scene.output), scene.output.fft_correction_radius,
-      ds::patch_options_of(scene.output), scene.output.load_components);
-  if (const auto layer = ds::layer_of(scene.substrate)) evaluator.use_layer(*layer);
   ds::prepare_output_file(out_path, overwrite);  // before the evaluation, after every input check
-  const std::vector<int> frames = run.frames();  // read everything before creating the output
-  ds::RunWriter writer(out_path, scene.resolved_toml, run_path, eval_sets, /*write_particles=*/false);
-  const ds::LoadModel model = ds::load_model_of(scene.output, scene.substrate);
-  writer.write_load_model(model);
-  std::vector<ds::FrameSeriesRow> rows;
-  for (int f : frames) {
-    const ds::ContactLoads loads = run.contact_loads(f);
-    const ds::FrameStress fs = evaluator.evaluate(loads);
-    writer.write_frame(0, f, run.frame_time(f), ds::ParticleSet{}, loads, &fs);
-    ds::FrameSeriesRow row{run.frame_time(f), fs.volume_metric, {}, static_cast<int>(loads.size())};
-    for (const auto& s : fs.sets) row.peak_dev_norm.push_back(s.peak_dev_norm);
-    rows.push_back(row);
-  }
-  writer.write_timeseries(0, {}, rows);
-  std::cout << "depostress stress: " << frames.size() << " frames of " << run_path << " with the " << model.kernel
-            << " kernel (" << model.components << " load components) -> " << out_path << "\n";
+  const ds::RestressSummary r = ds::restress_run(run, scene, eval_sets, out_path);
+  std::cout << "depostress stress: " << r.frames << " frames of " << run_path << " with the " << r.model.kernel
+            << " kernel (" << r.model.components << " load components) -> " << out_path << "\n";
   return ds::kExitOk;
 }
 

@@ -1,17 +1,13 @@
 #include "io/run_reader.h"
 
+#include "io/run_layout.h"
+
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
 
 namespace depostress {
-
-std::string frame_group(int frame) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "frames/%06d", frame);
-  return buf;
-}
 
 namespace {
 
@@ -177,7 +173,7 @@ double RunReader::frame_time(int frame) const {
 }
 
 std::size_t RunReader::contact_load_count(int frame) const {
-  const std::string g = frame_group(frame) + "/contact_loads/";
+  const std::string g = frame_group(frame) + "/" + ContactLoadColumns::kGroup + "/";
   const hsize_t n = dataset_values(path_, file_.id(), g + "particle_id", H5T_INTEGER, "the loaded particles' ids");
   const std::string per = std::to_string(n) + " loads";
   require_count(path_, g + "position", dataset_values(path_, file_.id(), g + "position", H5T_FLOAT, "x, y per load"), 2 * n, per);
@@ -189,22 +185,16 @@ std::size_t RunReader::contact_load_count(int frame) const {
 
 ContactLoads RunReader::contact_loads(int frame) const {
   return guarded(path_, [&] {
-    const std::string g = frame_group(frame) + "/contact_loads/";
+    const std::string g = frame_group(frame) + "/" + ContactLoadColumns::kGroup + "/";
     if (!h5::exists(file_.id(), frame_group(frame)))
       throw InputError("error: " + path_ + ":0: --frames: no frame " + std::to_string(frame) + " in the run");
     (void)contact_load_count(frame);
-    const auto ids = h5::read_int64(file_.id(), g + "particle_id");
-    const auto pos = h5::read_doubles(file_.id(), g + "position");
-    const auto force = h5::read_doubles(file_.id(), g + "force");
-    const auto radius = h5::read_doubles(file_.id(), g + "contact_radius");
-    ContactLoads loads(ids.size());
-    for (std::size_t k = 0; k < ids.size(); ++k) {
-      loads[k].particle_id = ids[k];
-      loads[k].position = Vec2(pos[2 * k], pos[2 * k + 1]);
-      loads[k].force = Vec3(force[3 * k], force[3 * k + 1], force[3 * k + 2]);
-      loads[k].contact_radius = radius[k];
-    }
-    return loads;
+    ContactLoadColumns c;
+    c.particle_id = h5::read_int64(file_.id(), g + "particle_id");
+    c.position = h5::read_doubles(file_.id(), g + "position");
+    c.force = h5::read_doubles(file_.id(), g + "force");
+    c.contact_radius = h5::read_doubles(file_.id(), g + "contact_radius");
+    return c.loads();
   });
 }
 

@@ -4,6 +4,7 @@
 
 #include "common/contact_load.h"
 #include "io/hdf5_file.h"
+#include "io/run_layout.h"
 #include "substrate/stress_tensor.h"
 
 #include <string>
@@ -37,6 +38,5 @@ class RunReader {
   h5::Handle file_;
 };
 
-std::string frame_group(int frame);  // "frames/000042"
 
 }  // namespace depostress

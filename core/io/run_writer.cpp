@@ -1,5 +1,7 @@
 #include "io/run_writer.h"
 
+#include "io/run_layout.h"
+
 #include "substrate/statistics.h"
 
 #include <cstdio>
@@ -12,12 +14,6 @@
 namespace depostress {
 
 namespace {
-
-std::string frame_name(int frame) {
-  char buf[16];
-  std::snprintf(buf, sizeof buf, "%06d", frame);
-  return buf;
-}
 
 std::vector<double> flatten(const std::vector<Vec3>& v) {
   std::vector<double> out;
@@ -109,16 +105,11 @@ void RunWriter::write_load_model(const LoadModel& model) {
   h5::set_attribute(g.id(), "base", model.base);
 }
 
-std::string RunWriter::base(int realization) const {
-  if (realization == 0) return "";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "/realizations/%04d", realization);
-  return buf;
-}
+std::string RunWriter::base(int realization) const { return realization_base(realization); }
 
 void RunWriter::write_frame(int realization, int frame, double time, const ParticleSet& p, const ContactLoads& loads,
                             const FrameStress* stress) {
-  h5::Handle fg = ensure_group(file_.id(), base(realization) + "/frames/" + frame_name(frame));
+  h5::Handle fg = ensure_group(file_.id(), frame_path(realization, frame));
   h5::set_attribute(fg.id(), "time", time);
   if (write_particles_) {
     h5::Handle pg = h5::create_group(fg.id(), "particles");
@@ -129,29 +120,7 @@ void RunWriter::write_frame(int realization, int frame, double time, const Parti
     h5::write_doubles(pg.id(), "radius", p.radius, p.size(), 1, "m");
     h5::write_doubles(pg.id(), "mass", p.mass, p.size(), 1, "kg");
   }
-  {
-    h5::Handle cg = h5::create_group(fg.id(), "contact_loads");
-    h5::set_attribute(cg.id(), "frame", std::string("substrate frame; force is the load ON the substrate, fz > 0 presses"));
-    std::vector<std::int64_t> ids;
-    std::vector<double> pos, force, radius, display_pos, display_force;
-    for (const ContactLoad& l : loads) {
-      ids.push_back(l.particle_id);
-      pos.insert(pos.end(), {l.position.x(), l.position.y()});
-      force.insert(force.end(), {l.force.x(), l.force.y(), l.force.z()});
-      radius.push_back(l.contact_radius);
-      // For display, as /sets/*/display_points: world-like axes, the surface at z = 0, so a load
-      // that presses points down.
-      display_pos.insert(display_pos.end(), {l.position.x(), l.position.y(), 0.0});
-      const Vec3 shown = display_vector_of_load(l.force);
-      display_force.insert(display_force.end(), {shown.x(), shown.y(), shown.z()});
-    }
-    h5::write_int64(cg.id(), "particle_id", ids);
-    h5::write_doubles(cg.id(), "position", pos, loads.size(), 2, "m");
-    h5::write_doubles(cg.id(), "force", force, loads.size(), 3, "N");
-    h5::write_doubles(cg.id(), "contact_radius", radius, loads.size(), 1, "m");
-    h5::write_doubles(cg.id(), "display_position", display_pos, loads.size(), 3, "m");
-    h5::write_doubles(cg.id(), "display_force", display_force, loads.size(), 3, "N");
-  }
+  write_contact_loads(fg.id(), loads);
   if (stress) {
     h5::Handle sg = h5::create_group(fg.id(), "stress");
     h5::set_attribute(sg.id(), "volume_metric", stress->volume_metric);
@@ -278,7 +247,7 @@ void RunWriter::write_xdmf(const std::string& xdmf_path) const {
   if (write_particles_) {
     x << "<Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
     for (const FrameInfo& f : frames0_) {
-      const std::string fp = h5 + ":/frames/" + frame_name(f.frame) + "/particles/";
+      const std::string fp = h5 + ":/" + frame_group(f.frame) + "/particles/";
       const std::string n = std::to_string(f.n_particles);
       open_grid("particles_" + std::to_string(f.frame), f.time);
       x << "  <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\"/>\n"
@@ -294,7 +263,7 @@ void RunWriter::write_xdmf(const std::string& xdmf_path) const {
   x << "<Grid Name=\"contact_loads\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
   for (const FrameInfo& f : frames0_) {
     if (f.n_loads == 0) continue;
-    const std::string cp = h5 + ":/frames/" + frame_name(f.frame) + "/contact_loads/";
+    const std::string cp = h5 + ":/" + frame_group(f.frame) + "/" + ContactLoadColumns::kGroup + "/";
     const std::string n = std::to_string(f.n_loads);
     open_grid("contact_loads_" + std::to_string(f.frame), f.time);
     x << "  <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\"/>\n"
@@ -310,7 +279,7 @@ void RunWriter::write_xdmf(const std::string& xdmf_path) const {
     x << "<Grid Name=\"" << s.name << "\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
     for (const FrameInfo& f : frames0_) {
       if (!f.stress) continue;
-      const std::string sp = h5 + ":/frames/" + frame_name(f.frame) + "/stress/" + s.name + "/";
+      const std::string sp = h5 + ":/" + frame_group(f.frame) + "/stress/" + s.name + "/";
       open_grid(s.name + "_" + std::to_string(f.frame), f.time);
       if (s.kind == SetKind::Plane) {
         x << "  <Topology TopologyType=\"3DSMesh\" Dimensions=\"1 " << s.ny << " " << s.nx << "\"/>\n";

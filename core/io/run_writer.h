@@ -7,8 +7,8 @@
 #include "common/contact_load.h"
 #include "io/hdf5_file.h"
 #include "particles/particle_set.h"
-#include "pipeline/evaluation_sets.h"
-#include "pipeline/frame_stress.h"
+#include "substrate/evaluation_set.h"
+#include "substrate/set_stress.h"
 
 #include <map>
 #include <string>

@@ -28,13 +28,4 @@ BoxZone volume_zone(const VolumeBox& v) {
   return {v.x_min, v.x_max, v.y_min, v.y_max, v.depth_min, v.depth_max, v.nx, v.ny, v.nz};
 }
 
-const char* kind_name(SetKind k) {
-  switch (k) {
-    case SetKind::Plane: return "plane";
-    case SetKind::Line: return "line";
-    case SetKind::Probes: return "probes";
-  }
-  return "?";
-}
-
 }  // namespace depostress

@@ -285,4 +285,14 @@ double StressEvaluator::volume_metric_fft(const ContactLoads& loads) {
   return std::sqrt(sum / (static_cast<double>(b.nx) * b.ny * b.nz));  // (24), midpoint rule
 }
 
+std::unique_ptr<StressEvaluator> evaluator_for(const Scene& scene, std::vector<EvaluationSet> sets) {
+  const OutputParams& o = scene.output;
+  auto e = std::make_unique<StressEvaluator>(std::move(sets),
+                                             o.volume.enabled ? std::optional<BoxZone>(volume_zone(o.volume)) : std::nullopt,
+                                             scene.substrate.poisson, plane_method_of(o), o.fft_correction_radius,
+                                             patch_options_of(o), o.load_components);
+  if (const auto layer = layer_of(scene.substrate)) e->use_layer(*layer);
+  return e;
+}
+
 }  // namespace depostress

@@ -6,6 +6,7 @@
 #include "scene/scene.h"
 #include "substrate/fft_plane.h"
 #include "substrate/layer_kernels.h"
+#include "substrate/set_stress.h"
 #include "substrate/superposition.h"
 
 #include <memory>
@@ -14,17 +15,6 @@
 #include <vector>
 
 namespace depostress {
-
-struct SetStress {
-  std::vector<Stress> tensor;
-  DerivedFields derived;
-  double peak_dev_norm = 0.0;  // [Pa] over the nodes and, for planes, the points below the largest loads
-};
-
-struct FrameStress {
-  std::vector<SetStress> sets;   // parallel to the evaluation sets
-  double volume_metric = 0.0;    // [Pa] (24); 0 when no volume box is declared
-};
 
 enum class PlaneMethod { Auto, Direct, Fft };
 
@@ -97,5 +87,9 @@ class StressEvaluator {
   double volume_metric_fft(const ContactLoads& loads);
 };
 
+
+// The evaluator of a scene's [output] and [substrate] sections for `sets`: the one construction
+// shared by `run` and `stress --from`.
+std::unique_ptr<StressEvaluator> evaluator_for(const Scene& scene, std::vector<EvaluationSet> sets);
 
 }  // namespace depostress

@@ -4,6 +4,7 @@
 #include "dynamics/simulation.h"
 #include "io/checkpoint_file.h"
 #include "io/output_path.h"
+#include "io/run_layout.h"
 #include "io/run_writer.h"
 #include "pipeline/evaluation_sets.h"
 #include "pipeline/frame_stress.h"
@@ -33,26 +34,17 @@ static_assert(sizeof(TimeseriesRow) == 9 * 8, "padding would be archived");
 
 namespace {
 
-// Column by column: ContactLoad has padding (Vec2 is 16-byte aligned).
+// As run.h5 stores them (io/run_layout.h): ContactLoad itself has padding (Vec2 is 16-byte aligned).
 void put_loads(ArchiveWriter& a, const ContactLoads& loads) {
-  std::vector<std::int64_t> id;
-  std::vector<Vec2> position;
-  std::vector<Vec3> force;
-  std::vector<double> radius;
-  for (const ContactLoad& l : loads)
-    id.push_back(l.particle_id), position.push_back(l.position), force.push_back(l.force), radius.push_back(l.contact_radius);
-  a.put_vector(id), a.put_vector(position), a.put_vector(force), a.put_vector(radius);
+  const ContactLoadColumns c = ContactLoadColumns::of(loads);
+  a.put_vector(c.particle_id), a.put_vector(c.position), a.put_vector(c.force), a.put_vector(c.contact_radius);
 }
 void get_loads(ArchiveReader& a, ContactLoads& loads) {
-  std::vector<std::int64_t> id;
-  std::vector<Vec2> position;
-  std::vector<Vec3> force;
-  std::vector<double> radius;
-  a.get_vector(id), a.get_vector(position), a.get_vector(force), a.get_vector(radius);
-  if (position.size() != id.size() || force.size() != id.size() || radius.size() != id.size())
+  ContactLoadColumns c;
+  a.get_vector(c.particle_id), a.get_vector(c.position), a.get_vector(c.force), a.get_vector(c.contact_radius);
+  if (c.position.size() != 2 * c.size() || c.force.size() != 3 * c.size() || c.contact_radius.size() != c.size())
     a.fail("contact-load columns of different lengths");
-  loads.resize(id.size());
-  for (std::size_t k = 0; k < id.size(); ++k) loads[k] = {id[k], position[k], force[k], radius[k]};
+  loads = c.loads();
 }
 
 using Clock = std::chrono::steady_clock;
@@ -121,12 +113,8 @@ class RealizationObserver : public SimulationObserver {
                       bool stress, Progress& progress, const Simulation*& sim, CheckpointFn checkpoint)
       : scene_(scene), realization_(realization), writer_(writer), sets_(sets), stress_(stress),
         progress_(progress), sim_(sim), checkpoint_(std::move(checkpoint)),
-        evaluator_(sets, scene.output.volume.enabled ? std::optional<BoxZone>(volume_zone(scene.output.volume)) : std::nullopt,
-                   scene.substrate.poisson, plane_method_of(scene.output), scene.output.fft_correction_radius,
-                   patch_options_of(scene.output), scene.output.load_components),
-        worker_threads_(omp_get_max_threads() >= 2 ? omp_get_max_threads() - 1 : 0) {
-    if (const auto layer = layer_of(scene.substrate)) evaluator_.use_layer(*layer);
-  }
+        evaluator_(evaluator_for(scene, sets)),
+        worker_threads_(omp_get_max_threads() >= 2 ? omp_get_max_threads() - 1 : 0) {}
 
   void on_step(const StepRecord& r) override {
     steps.push_back({r.time, r.dt, r.iterations, r.restarts, r.kinetic_energy, r.substrate_force, r.n_wall_contacts,
@@ -141,7 +129,7 @@ class RealizationObserver : public SimulationObserver {
     if (!stress_ || worker_threads_ == 0) {  // inline: no copy of the frame
       std::optional<FrameStress> stress;
       const auto t0 = Clock::now();
-      if (stress_) stress = evaluator_.evaluate(loads);
+      if (stress_) stress = evaluator_->evaluate(loads);
       write({frame, time, particles, loads, stress ? &*stress : nullptr, seconds_since(t0)});
       return;
     }
@@ -246,7 +234,7 @@ class RealizationObserver : public SimulationObserver {
 
   void evaluate(FrameJob& job) {
     const auto t0 = Clock::now();
-    job.stress = evaluator_.evaluate(job.loads);
+    job.stress = evaluator_->evaluate(job.loads);
     job.seconds = seconds_since(t0);
   }
 
@@ -294,7 +282,7 @@ class RealizationObserver : public SimulationObserver {
   CheckpointFn checkpoint_;  // empty: no checkpoints
   double last_checkpoint_time_ = 0.0;  // [s] simulated
   Clock::time_point last_checkpoint_wall_ = Clock::now();
-  StressEvaluator evaluator_;
+  std::unique_ptr<StressEvaluator> evaluator_;
   int worker_threads_;  // 0: evaluate inline
   std::size_t steps_at_last_frame_ = 0;
   Clock::time_point last_series_ = Clock::now();
