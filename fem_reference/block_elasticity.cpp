@@ -563,9 +563,43 @@ void BlockElasticity::assemble_rhs(const ContactLoads& loads) {
       Utilities::MPI::sum(ArrayView<const double>(integral.data(), integral.size()), mpi_communicator_,
                           ArrayView<double>(integral.data(), integral.size()));
   }
+  // A patch much smaller than the top faces' quadrature spacing (a few-mm contact on a coarse mesh)
+  // can miss every quadrature point: its integral is zero and the loop above drops it. Such a
+  // patch is applied as a point force at its centre, N_i(x_c) F, in the face holding the centre
+  // (half-open in x and y, so that a centre on a shared edge is claimed once): the total stays the
+  // DEM force, and away from the patch (many radii) the field is the patch's.
+  std::vector<std::size_t> dropped;
+  for (std::size_t k = 0; k < loads.size(); ++k)
+    if (loads[k].contact_radius > 0 && integral[k] <= 0) dropped.push_back(k);
+  if (!dropped.empty()) {
+    for (const auto& cell : dof_handler_.active_cell_iterators()) {
+      if (!cell->is_locally_owned()) continue;
+      for (const unsigned int f : cell->face_indices()) {
+        if (!cell->face(f)->at_boundary() || cell->face(f)->boundary_id() != kTop) continue;
+        double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
+        for (const unsigned int v : cell->face(f)->vertex_indices())
+          for (int d = 0; d < 2; ++d)
+            lo[d] = std::min(lo[d], cell->face(f)->vertex(v)[d]), hi[d] = std::max(hi[d], cell->face(f)->vertex(v)[d]);
+        for (std::size_t k : dropped) {
+          const double x = loads[k].position.x(), y = loads[k].position.y();
+          if (x < lo[0] || x >= hi[0] || y < lo[1] || y >= hi[1]) continue;
+          const Point<3> unit = mapping_.transform_real_to_unit_cell(cell, Point<3>(x, y, cell->face(f)->center()[2]));
+          FEValues<3> at_centre(mapping_, fe_, Quadrature<3>(unit), update_values);
+          at_centre.reinit(cell);
+          const double t[3] = {loads[k].force.x(), loads[k].force.y(), -loads[k].force.z()};
+          for (int c = 0; c < 3; ++c) applied[c] += t[c];
+          cell_rhs = 0;
+          for (unsigned int i = 0; i < n; ++i) cell_rhs(i) = at_centre.shape_value(i, 0) * t[fe_.system_to_component_index(i).first];
+          cell->get_dof_indices(dofs);
+          constraints_.distribute_local_to_global(cell_rhs, dofs, system_rhs_);
+        }
+      }
+    }
+  }
   double total[3];
   Utilities::MPI::sum(ArrayView<const double>(applied, 3), mpi_communicator_, ArrayView<double>(total, 3));
   info_.applied_force[0] = total[0], info_.applied_force[1] = total[1], info_.applied_force[2] = -total[2];
+  info_.point_loads = static_cast<unsigned int>(dropped.size());  // the same on every rank
   system_rhs_.compress(VectorOperation::add);
 }
 

@@ -212,6 +212,11 @@ void compare_run(const CompareOptions& o) {
   log << "  FEM: " << est.levels.size() << " meshes solved, finest " << est.last_info.n_cells << " cells, "
       << est.last_info.n_dofs << " DoFs on " << est.last_info.n_ranks << " MPI rank(s); stopped: " << est.stopped_by
       << " (target " << eo.target_error << ", max-dofs " << eo.max_dofs << ")\n";
+  double total_fz = 0.0;
+  for (const ContactLoad& c : loads.back()) total_fz += c.force.z();
+  log << "  applied on the finest mesh (frame " << frames.back() << "): " << est.last_info.applied_force[2] << " N of the frame's "
+      << total_fz << " N normal; " << est.last_info.point_loads
+      << " patch(es) smaller than the top faces' quadrature spacing applied as point forces at their centres\n";
   std::filesystem::create_directories(o.output_dir);
   if (o.write_vtu)
     for (std::size_t k = 0; k < frames.size(); ++k) {

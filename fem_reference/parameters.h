@@ -75,6 +75,9 @@ struct SolveInfo {
   double matrix_seconds = 0.0;  // mesh, DoFs and matrix (part of setup)
   double setup_seconds = 0.0, assemble_seconds = 0.0, solve_seconds = 0.0;
   double applied_force[3] = {0, 0, 0};  // [N] integrated patch tractions, substrate frame
+  // Patches that missed every quadrature point of the top faces (smaller than their spacing) and
+  // were applied as point forces at their centres (block_elasticity.cpp, assemble_rhs).
+  unsigned int point_loads = 0;
 };
 
 }  // namespace depostress::fem

@@ -87,15 +87,28 @@ TEST(FemPatch, RigidBodyModesDoNotSlowTheSolver) {
   EXPECT_NEAR(s1[0].zz, s2[0].zz, 1e-6 * std::abs(s1[0].zz));
 }
 
-
-
-
-
-
-
-
-
-
+TEST(FemPatch, PatchSmallerThanTheFaceQuadratureIsAppliedAtItsCentre) {
+  // A 1 mm contact on 25 cm top faces (quadrature points ~1 cm apart) misses every quadrature
+  // point: it is applied as a point force at its centre, so the block carries the whole DEM force
+  // and, many cells below, the same field as a patch the quadrature does see (both are sub-cell).
+  fem::BlockParameters p;
+  p.width = 1.0, p.depth = 1.0, p.local_refinements = 0, p.refine_target = 0.25;
+  ds::ContactLoads tiny(1), seen(1);
+  tiny[0].position = ds::Vec2(0.013, -0.021), tiny[0].force = ds::Vec3(0.0, 0.0, 7.0), tiny[0].contact_radius = 0.001;
+  seen[0] = tiny[0], seen[0].contact_radius = 0.03;
+  fem::BlockElasticity block(p, tiny);
+  const fem::SolveInfo info = block.solve(tiny);
+  EXPECT_EQ(info.point_loads, 1u);
+  EXPECT_NEAR(info.applied_force[2], 7.0, 1e-12 * 7.0);
+  const std::vector<ds::Vec3> deep = {ds::Vec3(0.0, 0.0, 0.6), ds::Vec3(0.2, 0.1, 0.75)};
+  const auto s_tiny = block.stress_at(deep);
+  EXPECT_EQ(block.solve(seen).point_loads, 0u);
+  const auto s_seen = block.stress_at(deep);
+  for (std::size_t i = 0; i < deep.size(); ++i) {
+    EXPECT_LT(s_tiny[i].zz, 0.0) << i;
+    EXPECT_NEAR(s_tiny[i].zz, s_seen[i].zz, 0.02 * std::abs(s_seen[i].zz)) << i;
+  }
+}
 
 TEST(FemCompare, DeepBlockAgreesWithTheStoredSuperpositionAwayFromTheSurface) {
   // A synthetic run.h5: one contact load, a plane 5 contact radii below the surface.
