@@ -4,7 +4,7 @@ JOBS      ?= $(shell nproc)
 SCENE     ?= paper_figures/scenes/zohdi2016.toml
 DEMO_OUT  ?= results/demo
 
-.PHONY: deps configure build demo test study bench figures clean
+.PHONY: deps configure build demo test test-sanitize fuzz study bench figures clean
 
 deps:
 	@scripts/install-deps.sh
@@ -37,6 +37,50 @@ figures: build
 	    --surface results/figures/surface.h5 --ensemble results/figures/ensemble/run.h5 -o results/figures
 	@mkdir -p docs/figures && cp results/figures/fig8_deposit.png results/figures/volume_metric_band.png docs/figures/
 	@echo "figures: results/figures/ (README's copies in docs/figures/)"
+
+# The unit and integration tests under AddressSanitizer + UndefinedBehaviorSanitizer (GCC, Debug
+# at -O1, no FEM: cmake/sanitize.cmake) in their own folder; prints the time of build + tests.
+# Left out: study_runtime_vs_error_quick, a timing study that runs the 2000-particle paper scene
+# against tight-tolerance references (600 of the 925 s the labels take under ASan on 1 core) and
+# whose wall times mean nothing instrumented; the paths it drives (run, stress --from) are run
+# under the sanitizers by test_cli and the bad-input catalogue, and it stays in make test.
+SANITIZE_DIR ?= build-sanitize
+test-sanitize: deps
+	@start=$$(date +%s); \
+	  { cmake -S . -B $(SANITIZE_DIR) -DCMAKE_BUILD_TYPE=Debug -DDEPOSTRESS_SANITIZE=ON -DDEPOSTRESS_FEM=OFF \
+	      -DDEPOSTRESS_BUILD_BENCH=OFF >/dev/null && cmake --build $(SANITIZE_DIR) -j $(JOBS) && \
+	    cd $(SANITIZE_DIR) && UBSAN_OPTIONS=print_stacktrace=1 \
+	      ctest --output-on-failure -j $(JOBS) -L 'unit|integration' -E '^study_runtime_vs_error_quick$$'; }; rc=$$?; \
+	  echo "make test-sanitize: $$(( $$(date +%s) - start )) s (build + tests)"; exit $$rc
+
+# libFuzzer targets (tests/fuzz) built with Debian's clang-14 + ASan + UBSan in their own folder,
+# each run for FUZZ_SECONDS over its seed corpus (tests/fuzz/corpus/<target>, read only; what the
+# fuzzer adds goes to $(FUZZ_DIR)/corpus). Any crash, hang (-timeout s per input), memory blow-up
+# (-rss_limit_mb) or sanitizer report fails; the input is left in $(FUZZ_DIR)/artifacts/. Leaks inside
+# libhdf5 itself are suppressed (tests/fuzz/lsan.supp says why).
+# DEPOSTRESS_WERROR=OFF here only: clang-14 warns where GCC 12 does not, in code the GCC builds
+# keep warning-free (`#pragma GCC ivdep` unknown to clang, `omp simd` loops it leaves scalar at -O1,
+# unused private fields); the fuzz targets themselves keep -Werror (tests/fuzz/CMakeLists.txt).
+FUZZ_DIR     ?= build-fuzz
+FUZZ_SECONDS ?= 60
+FUZZ_TARGETS ?= scene csv run_reader
+fuzz: deps
+	@start=$$(date +%s); \
+	  CC=clang-14 CXX=clang++-14 cmake -S . -B $(FUZZ_DIR) -DCMAKE_BUILD_TYPE=Debug -DDEPOSTRESS_FUZZ=ON -DDEPOSTRESS_WERROR=OFF \
+	    -DDEPOSTRESS_FEM=OFF -DDEPOSTRESS_BUILD_TESTS=OFF -DDEPOSTRESS_BUILD_BENCH=OFF >/dev/null && \
+	  cmake --build $(FUZZ_DIR) -j $(JOBS) --target fuzzers || exit 1; \
+	  mkdir -p $(FUZZ_DIR)/artifacts; \
+	  for t in $(FUZZ_TARGETS); do \
+	    mkdir -p $(FUZZ_DIR)/corpus/$$t; \
+	    echo "fuzz_$$t: $(FUZZ_SECONDS) s (log $(FUZZ_DIR)/fuzz_$$t.log)"; \
+	    LSAN_OPTIONS=suppressions=$(CURDIR)/tests/fuzz/lsan.supp \
+	    $(FUZZ_DIR)/tests/fuzz/fuzz_$$t -max_total_time=$(FUZZ_SECONDS) -timeout=10 -rss_limit_mb=2048 \
+	      -artifact_prefix=$(FUZZ_DIR)/artifacts/$$t- -print_final_stats=1 \
+	      $(FUZZ_DIR)/corpus/$$t tests/fuzz/corpus/$$t > $(FUZZ_DIR)/fuzz_$$t.log 2>&1 \
+	      || { tail -n 80 $(FUZZ_DIR)/fuzz_$$t.log; echo "make fuzz: fuzz_$$t failed"; exit 1; }; \
+	    grep -E '^stat::number_of_executed_units|^Done' $(FUZZ_DIR)/fuzz_$$t.log; \
+	  done; \
+	  echo "make fuzz: $$(( $$(date +%s) - start )) s (build + $(words $(FUZZ_TARGETS)) x $(FUZZ_SECONDS) s)"
 
 # Every study (label study, ~50 min on 2 cores); prints the total time.
 study: build

@@ -11,6 +11,9 @@ packages=(
   libopenmpi-dev openmpi-bin
   gmsh libgmsh-dev
   python3-matplotlib python3-h5py python3-numpy
+  # make fuzz: Debian's clang with its libFuzzer/ASan runtimes (libclang_rt.fuzzer-x86_64.a is in
+  # libclang-rt-14-dev, only recommended by clang-14) and clang's OpenMP runtime (libomp.so, omp.h).
+  clang-14 libclang-rt-14-dev libomp-14-dev
 )
 if [ "${DEPOSTRESS_NO_FEM:-0}" != "1" ]; then
   packages+=(libdeal.ii-dev)
