@@ -8,7 +8,9 @@ add_library(depostress_core
   particles/particle_set.cpp
   particles/sources.cpp
   neighbors/neighbor_list.cpp
+  dynamics/contact_history.cpp
   dynamics/contact_loops.cpp
+  dynamics/deterministic_reduction.cpp
   dynamics/force_model.cpp
   dynamics/phi_integrator.cpp
   dynamics/simulation.cpp

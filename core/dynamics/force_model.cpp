@@ -2,12 +2,13 @@
 
 #include "common/lane_vec3.h"
 #include "common/parallel.h"
+#include "contact/contact_response.h"
 #include "dynamics/contact_loops.h"
+#include "dynamics/piece_queue.h"
 
 #include "contact/thermal_softening.h"
 
 #include <algorithm>
-#include <atomic>
 #include <sstream>
 
 #include <omp.h>
@@ -45,7 +46,7 @@ void add_body_term(const Law& law, const ParticleSet& p, const StateRef& s, int 
 }
 
 void near_field_pairs(const NearFieldLaw& law, NearFieldScaling scaling, const ParticleSet& p, const StateRef& s,
-                      const NeighborList& nl, ForceBuffers& out) {
+                      const NeighborList& nl, ContactWorkspace& work) {
   const int n = static_cast<int>(p.size());
 #pragma omp parallel for schedule(static) if(n >= parallel_threshold())
   for (int i = 0; i < n; ++i) {
@@ -56,7 +57,7 @@ void near_field_pairs(const NearFieldLaw& law, NearFieldScaling scaling, const P
       if (d >= law.cutoff || d == 0.0) continue;
       const double scale = near_field_weight(scaling, p.identifier[i], p.mass[i], p.radius[i], p.charge[i]) *
                            near_field_weight(scaling, p.identifier[j], p.mass[j], p.radius[j], p.charge[j]);
-      out.list_force[k] += (law.along_normal(d, scale) / d) * dx;  // every candidate is listed: entry k is k
+      work.list_force[k] += (law.along_normal(d, scale) / d) * dx;  // every candidate is listed: entry k is k
     }
   }
 }
@@ -127,16 +128,16 @@ void ForceModel::initialize_particles(ParticleSet& p, std::size_t first) const {
 }
 
 void ForceModel::evaluate(const ParticleSet& p, const StateRef& s, const NeighborList& nl, const WallState& wall,
-                          double dt, bool update_bonds, ForceBuffers& out) const {
+                          double dt, ContactHistory& history, ContactWorkspace& work, ForceLoads& out) const {
   // Block by block: each block's forces stay in L1 across the body terms.
   for_blocks(static_cast<long>(p.size()), [&](int, int begin, int end) {
     body_loads(p, s, begin, end, out);
     return 0;
   });
-  add_contact_loads(p, s, nl, wall, dt, update_bonds, out);
+  add_contact_loads(p, s, nl, wall, dt, history, work, out);
 }
 
-void ForceModel::body_loads(const ParticleSet& p, const StateRef& s, int begin, int end, ForceBuffers& out) const {
+void ForceModel::body_loads(const ParticleSet& p, const StateRef& s, int begin, int end, ForceLoads& out) const {
   std::fill(out.force.begin() + begin, out.force.begin() + end, Vec3::Zero());
   if (rotation_) std::fill(out.moment.begin() + begin, out.moment.begin() + end, Vec3::Zero());
   for (const BodyTerm& term : body_terms_)
@@ -144,9 +145,15 @@ void ForceModel::body_loads(const ParticleSet& p, const StateRef& s, int begin, 
 }
 
 void ForceModel::add_contact_loads(const ParticleSet& p, const StateRef& s, const NeighborList& nl,
-                                   const WallState& wall, double dt, bool update_bonds, ForceBuffers& out) const {
+                                   const WallState& wall, double dt, ContactHistory& history, ContactWorkspace& work,
+                                   ForceLoads& out) const {
   const int n = static_cast<int>(p.size());
   const contact_loops::StateView view{raw(s.x), raw(s.v), raw(s.w), p.radius.data(), p.stiffness.data()};
+  // One std::visit per loop picks the instantiation with only the enabled laws (force_model.h).
+  auto laws = [](const auto& normal, const auto& damping, const auto& friction, const auto& bond) {
+    return ContactLaws<std::decay_t<decltype(normal)>, std::decay_t<decltype(damping)>,
+                       std::decay_t<decltype(friction)>, std::decay_t<decltype(bond)>>{normal, damping, friction, bond};
+  };
 
   // Pair contacts: the touching candidates listed, then the laws over the list (flat SIMD passes,
   // see dynamics/contact_loops.h). The near field also acts on candidates that do not touch, so
@@ -155,143 +162,95 @@ void ForceModel::add_contact_loads(const ParticleSet& p, const StateRef& s, cons
   const bool pair_tangential =
       !std::holds_alternative<NoFriction>(friction_) || !std::holds_alternative<NoBonding>(bonding_);
   const bool pair_bonding = !std::holds_alternative<NoBonding>(bonding_);
-  BondFlag* const pair_bonded_next = pair_bonding ? out.pair_bonded_next.data() : nullptr;
+  BondFlag* const pair_proposed = pair_bonding ? history.pair_proposed.data() : nullptr;
   const bool every = near_field_.has_value();
-  // Positions beyond what L2 holds (1 MiB here; 24 B per particle): prefetch the partners'.
-  const bool prefetch = n > 40000;
-  // The candidates in pieces claimed by the threads in turn (the cost per candidate differs
-  // between the falling stream and the pile): each piece listed, then the laws run over its
-  // listed entries while they and the piece's particles are in cache. Which thread takes a
-  // piece changes no number.
+  const bool prefetch = contact_loops::prefetch_partners(n);
+  // The candidates in pieces claimed by the threads in turn (piece_queue.h): each piece listed,
+  // then the laws run over its listed entries while they and the piece's particles are in cache.
   const int max_threads = std::max(1, omp_get_max_threads());
-  const int n_pieces = n_pairs >= parallel_threshold() ? std::max(4 * max_threads, n_pairs / kPairPiece) : 1;
-  out.list_chunks.resize(static_cast<std::size_t>(n_pieces));
-  std::atomic<int> next_piece{0};
+  PieceQueue pieces(n_pairs, n_pairs >= parallel_threshold() ? std::max(4 * max_threads, n_pairs / kPairPiece) : 1);
+  work.list_chunks.resize(static_cast<std::size_t>(pieces.pieces()));
   out.n_pair_contacts = std::visit(
-      [&](const auto& normal, const auto& damping, const auto& friction, const auto& bond) {
+      [&](const auto&... law) {
+        const auto pair_laws = laws(law...);
         return in_parallel(n_pairs, [&](int, int) {
           int touching = 0;
-          for (int c; (c = next_piece.fetch_add(1, std::memory_order_relaxed)) < n_pieces;) {
-            const int begin = static_cast<int>(static_cast<long>(n_pairs) * c / n_pieces);
-            const int end = static_cast<int>(static_cast<long>(n_pairs) * (c + 1) / n_pieces);
+          pieces.drain([&](int c, int begin, int end) {
             const int listed = contact_loops::list_touching(view.x, nl.rows(), nl.cols(), nl.touch_distance_sq(),
                                                             begin, end, every, prefetch,
-                                                            out.pair_list.data() + begin, pair_bonded_next);
-            out.list_chunks[c] = {begin, listed};
+                                                            work.pair_list.data() + begin, pair_proposed);
+            work.list_chunks[c] = {begin, listed};
             touching += contact_loops::pair_contacts(
-                normal, damping, friction, bond, view, nl.rows(), nl.cols(), out.pair_list.data(), begin,
-                begin + listed, dt, raw(out.list_force), pair_tangential ? raw(out.list_moment) : nullptr,
-                out.pair_bonded.data(), out.list_bonded.data());
+                pair_laws, view, nl.rows(), nl.cols(), work.pair_list.data(), begin, begin + listed, dt,
+                raw(work.list_force), pair_tangential ? raw(work.list_moment) : nullptr, history.pair_bonded.data(),
+                work.list_bonded.data());
             if (pair_bonding)
-              contact_loops::scatter_bonds(out.pair_list.data(), begin, begin + listed, out.list_bonded.data(),
-                                           pair_bonded_next);
-          }
+              contact_loops::scatter_bonds(work.pair_list.data(), begin, begin + listed, work.list_bonded.data(),
+                                           pair_proposed);
+          });
           return touching;
         });
       },
       normal_, damping_, friction_, bonding_);
-  // Every candidate not listed has a zero bond state in pair_bonded_next (see list_touching), and
-  // every listed one its new state: the whole array is rewritten by each evaluation, so the
-  // accepted state can be swapped in.
-  if (update_bonds && pair_bonding) out.pair_bonded.swap(out.pair_bonded_next);
-  if (near_field_) near_field_pairs(*near_field_, near_field_scaling_, p, s, nl, out);
+  // Every candidate not listed has a zero proposal (see list_touching), and every listed one its
+  // new state: the whole proposal is rewritten by each evaluation, so accept_bonds can swap it in.
+  if (near_field_) near_field_pairs(*near_field_, near_field_scaling_, p, s, nl, work);
 
   // Wall contacts, the same way over the wall candidates.
   const auto& cand = nl.wall_candidates();
   const int n_wall = static_cast<int>(cand.size());
   // Threaded whenever the particles are (a wall contact costs as much as a pair contact).
   out.n_wall_contacts = std::visit(
-      [&](const auto& normal, const auto& damping, const auto& friction, const auto& bond) {
+      [&](const auto&... law) {
+        const auto wall_laws = laws(law...);
         return in_parallel(n, [&](int t, int nt) {
           const int begin = static_cast<int>(static_cast<long>(n_wall) * t / nt);
           const int end = static_cast<int>(static_cast<long>(n_wall) * (t + 1) / nt);
-          return contact_loops::wall_contacts(normal, damping, friction, bond, view, cand.data(), begin, end,
-                                              wall.surface_z, wall.velocity, dt, raw(out.wall_force),
-                                              raw(out.wall_moment), out.wall_contact_radius.data(),
-                                              out.wall_bonded.data(), out.wall_bonded_next.data());
+          return contact_loops::wall_contacts(wall_laws, view, cand.data(), begin, end, wall.surface_z, wall.velocity,
+                                              dt, raw(out.wall_force), raw(out.wall_moment),
+                                              out.wall_contact_radius.data(), history.wall_bonded.data(),
+                                              history.wall_proposed.data());
         });
       },
       normal_, damping_, wall_friction_, wall_bonding_);
-  if (update_bonds && !std::holds_alternative<NoBonding>(wall_bonding_))
-    for (int m = 0; m < n_wall; ++m) out.wall_bonded[cand[m]] = out.wall_bonded_next[m];
 
-  // Per particle, after the body forces: the wall loads, then the pair loads in list order. Each
-  // thread owns a range of particles, so every sum has one order for any thread count; the
-  // ranges are cut so each holds about as many listed entries (see add_pair_loads).
-  const double* pair_moment_c = rotation_ && pair_tangential ? raw(out.list_moment) : nullptr;
-  const contact_loops::ChunkedList l{out.pair_list.data(), out.list_chunks.data(), n_pieces};
-  out.spills.resize(static_cast<std::size_t>(max_threads));
-  in_parallel(n, [&](int t, int nt) {
-    const int n_listed = l.size();
-    // The particle range with about equal weight (listed entries + 1/4 per particle) per thread.
-    auto cut = [&](int q) {
-      if (q == 0 || q == nt) return q == 0 ? 0 : n;
-      const double target = (n_listed + 0.25 * n) * q / nt;
-      int lo = 0, hi = n;
-      while (lo < hi) {
-        const int mid = lo + (hi - lo) / 2;
-        if (l.lower_bound(nl.row_begin(mid)) + 0.25 * mid < target) lo = mid + 1;
-        else hi = mid;
-      }
-      return lo;
-    };
-    const int begin = cut(t), end = cut(t + 1);
-    const int o_begin = l.lower_bound(nl.row_begin(begin)), o_end = l.lower_bound(nl.row_begin(end));
-    for (int m = 0; m < n_wall; ++m) {
-      const int i = cand[m];
-      if (i < begin || i >= end) continue;
-      out.force[i] += out.wall_force[m];
-      if (rotation_) out.moment[i] += out.wall_moment[m];
-    }
-    out.spills[t].clear();
-    if (t + 1 < nt) contact_loops::collect_spills(nl.cols(), l, o_begin, o_end, end, out.spills[t]);
-    if (nt > 1) {
-#pragma omp barrier
-    }
-    contact_loops::add_pair_loads(nl.rows(), nl.cols(), l, o_begin, o_end, out.spills.data(), t, raw(out.list_force),
-                                  pair_moment_c, p.radius.data(), begin, end, n, raw(out.force),
-                                  rotation_ ? raw(out.moment) : nullptr);
-    return 0;
-  });
+  // Per particle, after the body forces: the wall loads, then the pair loads in list order, the
+  // same sums for any thread count (dynamics/deterministic_reduction.h).
+  const DeterministicReduction::BodyEntries wall_entries{cand.data(), n_wall, raw(out.wall_force),
+                                                         raw(out.wall_moment)};
+  const DeterministicReduction::PairEntries pair_entries{
+      nl.rows(), nl.cols(), ChunkedList{work.pair_list.data(), work.list_chunks.data(), pieces.pieces()},
+      raw(work.list_force), rotation_ && pair_tangential ? raw(work.list_moment) : nullptr};
+  work.reduction.add(wall_entries, pair_entries, p.radius.data(), n, raw(out.force),
+                     rotation_ ? raw(out.moment) : nullptr);
+}
+
+void ForceModel::accept_bonds(const NeighborList& nl, ContactHistory& history) const {
+  if (!std::holds_alternative<NoBonding>(bonding_)) history.accept_pairs();
+  if (!std::holds_alternative<NoBonding>(wall_bonding_)) history.accept_wall(nl.wall_candidates());
 }
 
 void ForceModel::resize_after_rebuild(const NeighborList& old_nl, const NeighborList& new_nl,
-                                      std::size_t n_particles, ForceBuffers& buf) const {
-  const std::size_t n_pairs = new_nl.n_pairs();
-  std::vector<BondFlag> bonded(n_pairs, 0);
-  if (!std::holds_alternative<NoBonding>(bonding_) && !buf.pair_bonded.empty()) {
-    // Carry each bonded pair (i, j) over to its new slot: rows are sorted by partner.
-    for (std::size_t i = 0; i < old_nl.n_particles(); ++i)
-      for (int k = old_nl.row_begin(i); k < old_nl.row_end(i); ++k) {
-        if (!buf.pair_bonded[k] || i >= new_nl.n_particles()) continue;
-        const int j = old_nl.col(k);
-        int lo = new_nl.row_begin(i), hi = new_nl.row_end(i);
-        while (lo < hi) {
-          const int mid = (lo + hi) / 2;
-          if (new_nl.col(mid) < j) lo = mid + 1;
-          else hi = mid;
-        }
-        if (lo < new_nl.row_end(i) && new_nl.col(lo) == j) bonded[lo] = 1;
-      }
-  }
-  buf.pair_bonded = std::move(bonded);
-  // The contact passes keep the bond state of every candidate not touching at zero (see
-  // list_touching).
-  buf.pair_bonded_next.assign(n_pairs, 0);
-  buf.pair_list.resize(n_pairs);
-  buf.list_force.resize(n_pairs);
-  if (rotation_) buf.list_moment.resize(n_pairs);
-  buf.list_bonded.resize(n_pairs);
-  buf.force.resize(n_particles);
-  buf.moment.assign(n_particles, Vec3::Zero());
-  buf.wall_bonded.resize(n_particles, 0);
-  buf.wall_force.assign(new_nl.wall_candidates().size(), Vec3::Zero());
-  buf.wall_moment.assign(new_nl.wall_candidates().size(), Vec3::Zero());
-  buf.wall_bonded_next.assign(new_nl.wall_candidates().size(), 0);
-  buf.wall_contact_radius.assign(new_nl.wall_candidates().size(), 0.0);
+                                      std::size_t n_particles, ContactHistory& history, ContactWorkspace& work,
+                                      ForceLoads& out) const {
+  history.rebuild(old_nl, new_nl, n_particles, !std::holds_alternative<NoBonding>(bonding_));
+  size_workspace(new_nl, work);
+  out.force.resize(n_particles);
+  out.moment.assign(n_particles, Vec3::Zero());
+  out.wall_force.assign(new_nl.wall_candidates().size(), Vec3::Zero());
+  out.wall_moment.assign(new_nl.wall_candidates().size(), Vec3::Zero());
+  out.wall_contact_radius.assign(new_nl.wall_candidates().size(), 0.0);
 }
 
-ContactLoads ForceModel::contact_loads(const ParticleSet& p, const NeighborList& nl, const ForceBuffers& buf) const {
+void ForceModel::size_workspace(const NeighborList& nl, ContactWorkspace& work) const {
+  const std::size_t n_pairs = nl.n_pairs();
+  work.pair_list.resize(n_pairs);
+  work.list_force.resize(n_pairs);
+  if (rotation_) work.list_moment.resize(n_pairs);
+  work.list_bonded.resize(n_pairs);
+}
+
+ContactLoads ForceModel::contact_loads(const ParticleSet& p, const NeighborList& nl, const ForceLoads& buf) const {
   ContactLoads loads;
   const auto& cand = nl.wall_candidates();
   for (std::size_t m = 0; m < cand.size(); ++m) {
@@ -320,22 +279,16 @@ std::string ForceModel::describe() const {
   return s.str();
 }
 
-void save_state(const ForceBuffers& b, ArchiveWriter& a) {
-  a.section("force_buffers");
-  a.put_vector(b.force), a.put_vector(b.moment), a.put_vector(b.pair_bonded), a.put_vector(b.pair_bonded_next);
-  a.put_vector(b.pair_list), a.put_vector(b.list_chunks), a.put_vector(b.list_force), a.put_vector(b.list_moment);
-  a.put_vector(b.list_bonded), a.put_nested(b.spills), a.put_vector(b.wall_force), a.put_vector(b.wall_moment);
-  a.put_vector(b.wall_contact_radius), a.put_vector(b.wall_bonded), a.put_vector(b.wall_bonded_next);
-  a.put(b.n_pair_contacts), a.put(b.n_wall_contacts);
+void save_state(const ForceLoads& b, ArchiveWriter& a) {
+  a.section("force_loads");
+  a.put_vector(b.force), a.put_vector(b.moment), a.put_vector(b.wall_force), a.put_vector(b.wall_moment);
+  a.put_vector(b.wall_contact_radius), a.put(b.n_pair_contacts), a.put(b.n_wall_contacts);
 }
 
-void load_state(ForceBuffers& b, ArchiveReader& a) {
-  a.section("force_buffers");
-  a.get_vector(b.force), a.get_vector(b.moment), a.get_vector(b.pair_bonded), a.get_vector(b.pair_bonded_next);
-  a.get_vector(b.pair_list), a.get_vector(b.list_chunks), a.get_vector(b.list_force), a.get_vector(b.list_moment);
-  a.get_vector(b.list_bonded), a.get_nested(b.spills), a.get_vector(b.wall_force), a.get_vector(b.wall_moment);
-  a.get_vector(b.wall_contact_radius), a.get_vector(b.wall_bonded), a.get_vector(b.wall_bonded_next);
-  a.get(b.n_pair_contacts), a.get(b.n_wall_contacts);
+void load_state(ForceLoads& b, ArchiveReader& a) {
+  a.section("force_loads");
+  a.get_vector(b.force), a.get_vector(b.moment), a.get_vector(b.wall_force), a.get_vector(b.wall_moment);
+  a.get_vector(b.wall_contact_radius), a.get(b.n_pair_contacts), a.get(b.n_wall_contacts);
 }
 
 }  // namespace depostress

@@ -11,6 +11,8 @@
 #include "contact/dissipation.h"
 #include "contact/friction.h"
 #include "contact/normal_laws.h"
+#include "dynamics/contact_history.h"
+#include "dynamics/contact_workspace.h"
 #include "fields/body_forces.h"
 #include "neighbors/neighbor_list.h"
 #include "particles/particle_set.h"
@@ -38,36 +40,25 @@ struct StateRef {
   const std::vector<Vec3>& w;
 };
 
-// Output and per-contact scratch of one evaluation, reused across evaluations (no allocation in
-// the step once sized).
-struct ForceBuffers {
+// What one evaluation hands out (the integrator, the records and the contact loads read it):
+// the loads per particle and per wall candidate, and the contact counts. The two other parts of
+// an evaluation's data are the bond state (dynamics/contact_history.h) and the loops' scratch
+// (dynamics/contact_workspace.h).
+struct ForceLoads {
   std::vector<Vec3> force;   // [N] total per particle
   std::vector<Vec3> moment;  // [N m] (only when rotation is active)
-  // per pair candidate k (see dynamics/contact_loops.h): the bond state, and the list of the
-  // touching candidates
-  std::vector<BondFlag> pair_bonded;       // persistent bond state (see contact/bonding.h)
-  std::vector<BondFlag> pair_bonded_next;  // the state the last evaluation would accept
-  std::vector<int> pair_list;  // piece c of the candidates lists its touching ones at [first, first + count)
-  std::vector<std::pair<int, int>> list_chunks;  // (first, count) per piece, last evaluation
-  // per list entry: force on the row particle i, and n_ij x F_tangential (the moment on either
-  // body is its radius times this), the bond state
-  std::vector<Vec3> list_force, list_moment;
-  std::vector<BondFlag> list_bonded;
-  std::vector<std::vector<int>> spills;  // per thread: its entries whose partner another thread owns
   // per wall candidate m
   std::vector<Vec3> wall_force;             // [N] on the particle
   std::vector<Vec3> wall_moment;            // [N m] on the particle
   std::vector<double> wall_contact_radius;  // [m], 0 when not touching
-  std::vector<BondFlag> wall_bonded;       // per particle
-  std::vector<BondFlag> wall_bonded_next;  // per wall candidate
   int n_pair_contacts = 0;
   int n_wall_contacts = 0;
 };
 
-// Every field, bit for bit (checkpoints): the bond state persists across steps, and the forces
-// and per-contact results of the last evaluation are those of the accepted state.
-void save_state(const ForceBuffers& b, ArchiveWriter& a);
-void load_state(ForceBuffers& b, ArchiveReader& a);
+// Every field, bit for bit (checkpoints): the loads of the last evaluation are those of the
+// accepted state, which the next step starts from.
+void save_state(const ForceLoads& b, ArchiveWriter& a);
+void load_state(ForceLoads& b, ArchiveReader& a);
 
 class ForceModel {
  public:
@@ -78,26 +69,31 @@ class ForceModel {
   void initialize_particles(ParticleSet& p, std::size_t first) const;
 
   // Evaluates every enabled force at `state` for time step `dt` (friction (11) depends on it):
-  // body_loads on every particle, then add_contact_loads. With `update_bonds` the persistent
-  // bond flags are updated (only at accepted states).
+  // body_loads on every particle, then add_contact_loads.
   void evaluate(const ParticleSet& p, const StateRef& state, const NeighborList& nl, const WallState& wall,
-                double dt, bool update_bonds, ForceBuffers& out) const;
+                double dt, ContactHistory& history, ContactWorkspace& work, ForceLoads& out) const;
 
   // The part of an evaluation that needs no neighbours: forces of particles [begin, end) set to
   // their body forces at `state`, moments to zero. The integrator runs it on each block of
   // particles right after updating the block, while its state is still in cache.
-  void body_loads(const ParticleSet& p, const StateRef& state, int begin, int end, ForceBuffers& out) const;
+  void body_loads(const ParticleSet& p, const StateRef& state, int begin, int end, ForceLoads& out) const;
 
-  // The rest: adds the wall, pair and near-field loads at `state` to forces holding the body loads.
+  // The rest: adds the wall, pair and near-field loads at `state` to forces holding the body
+  // loads. Reads the accepted bond state of `history` and writes its proposal.
   void add_contact_loads(const ParticleSet& p, const StateRef& state, const NeighborList& nl, const WallState& wall,
-                         double dt, bool update_bonds, ForceBuffers& out) const;
+                         double dt, ContactHistory& history, ContactWorkspace& work, ForceLoads& out) const;
 
-  // Sizes the per-contact buffers after a neighbour rebuild, carrying bond flags over.
+  // At an accepted state, after its evaluation: the proposed bond state becomes the state.
+  void accept_bonds(const NeighborList& nl, ContactHistory& history) const;
+
+  // After a neighbour rebuild: bond flags carried over, the workspace and the loads sized.
   void resize_after_rebuild(const NeighborList& old_nl, const NeighborList& new_nl, std::size_t n_particles,
-                            ForceBuffers& buf) const;
+                            ContactHistory& history, ContactWorkspace& work, ForceLoads& out) const;
+  // The workspace sized for `nl` (also after a checkpoint is loaded: it is not stored).
+  void size_workspace(const NeighborList& nl, ContactWorkspace& work) const;
 
   // The loads the particles apply to the substrate, from the last evaluation.
-  ContactLoads contact_loads(const ParticleSet& p, const NeighborList& nl, const ForceBuffers& buf) const;
+  ContactLoads contact_loads(const ParticleSet& p, const NeighborList& nl, const ForceLoads& out) const;
 
   bool rotation_active() const { return rotation_; }
   double pair_cutoff() const { return near_field_ ? near_field_->cutoff : 0.0; }

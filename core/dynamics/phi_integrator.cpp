@@ -84,7 +84,7 @@ double step_size_factor(double tol, double eps0, double eps_k, int k, int kd, do
 PhiIntegrator::PhiIntegrator(const IntegratorParams& params, bool rotation) : params_(params), rotation_(rotation) {}
 
 StepResult PhiIntegrator::step(ParticleSet& p, double t, double dt, double dt_cap, double travel_cap,
-                               const ForceEvaluator& evaluate, ForceBuffers& buf) {
+                               const ForceEvaluator& evaluate, ForceLoads& buf) {
   const int n = static_cast<int>(p.size());
   const double phi = params_.phi;
   // The accepted state stays in `p` (read-only) until the step is accepted; Psi(t) moves into
@@ -201,7 +201,7 @@ StepResult PhiIntegrator::step(ParticleSet& p, double t, double dt, double dt_ca
   return result;
 }
 
-void PhiIntegrator::fail_non_finite(const ParticleSet& p, double t, double dt, const ForceBuffers& buf) const {
+void PhiIntegrator::fail_non_finite(const ParticleSet& p, double t, double dt, const ForceLoads& buf) const {
   std::ostringstream m;
   m << "non-finite state or force at t = " << t << " s, dt = " << dt << " s:";
   int shown = 0;

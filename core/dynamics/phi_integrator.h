@@ -27,8 +27,8 @@ struct StepResult {
 // after the block's update while its state is in cache; `contacts` adds the contact loads once
 // every block is done (ForceModel::body_loads and add_contact_loads).
 struct ForceEvaluator {
-  std::function<void(const StateRef& state, int begin, int end, ForceBuffers& buf)> body;
-  std::function<void(const StateRef& state, double time, double dt, ForceBuffers& buf)> contacts;
+  std::function<void(const StateRef& state, int begin, int end, ForceLoads& buf)> body;
+  std::function<void(const StateRef& state, double time, double dt, ForceLoads& buf)> contacts;
 };
 
 // Phi_K of A3; exposed for tests. Returns +inf when eps_K == 0 (no change at all: grow to Dt_lim).
@@ -46,10 +46,10 @@ class PhiIntegrator {
   // lists stay valid); an iterate that does, or that moves a particle more than
   // max_travel * R_i, restarts the step at half the size ([choice], README).
   StepResult step(ParticleSet& p, double t, double dt, double dt_cap, double travel_cap,
-                  const ForceEvaluator& evaluate, ForceBuffers& buf);
+                  const ForceEvaluator& evaluate, ForceLoads& buf);
 
  private:
-  [[noreturn]] void fail_non_finite(const ParticleSet& p, double t, double dt, const ForceBuffers& buf) const;
+  [[noreturn]] void fail_non_finite(const ParticleSet& p, double t, double dt, const ForceLoads& buf) const;
 
   IntegratorParams params_;
   bool rotation_;

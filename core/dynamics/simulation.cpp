@@ -67,8 +67,9 @@ void Simulation::check_energy() const {
 
 void Simulation::evaluate_at(const StateRef& s, double t, double dt, bool update_bonds, bool body_done) {
   const WallState wall{scene_.substrate.surface_at(t), scene_.substrate.velocity_at(t)};
-  if (body_done) model_.add_contact_loads(particles_, s, nl_, wall, dt, update_bonds, buf_);
-  else model_.evaluate(particles_, s, nl_, wall, dt, update_bonds, buf_);
+  if (body_done) model_.add_contact_loads(particles_, s, nl_, wall, dt, history_, work_, loads_);
+  else model_.evaluate(particles_, s, nl_, wall, dt, history_, work_, loads_);
+  if (update_bonds) model_.accept_bonds(nl_, history_);
   ++evaluations_;
 }
 
@@ -76,7 +77,7 @@ void Simulation::evaluate_at(const StateRef& s, double t, double dt, bool update
 void Simulation::rebuild_lists(double surface_z) {
   std::swap(nl_scratch_, nl_);
   nl_.build(particles_.position, particles_.radius, scene_.neighbors.skin, model_.pair_cutoff(), surface_z);
-  model_.resize_after_rebuild(nl_scratch_, nl_, particles_.size(), buf_);
+  model_.resize_after_rebuild(nl_scratch_, nl_, particles_.size(), history_, work_, loads_);
   ++builds_;
   drift_ = {};
 }
@@ -119,7 +120,7 @@ void Simulation::after_accept() {
   // One scan of the displacements serves this check and the next step's travel allowance.
   drift_ = particles_.size() != before ? NeighborList::Drift{} : nl_.drift(particles_.position);
   if (particles_.size() != before || nl_.needs_rebuild(particles_.size(), drift_, zs, margin)) rebuild_lists(zs);
-  // The integrator left the body forces at the accepted state in buf_ (not for new particles).
+  // The integrator left the body forces at the accepted state in loads_ (not for new particles).
   evaluate_at(StateRef{particles_.position, particles_.velocity, particles_.angular_velocity}, t_, dt_, true,
               particles_.size() == before);
 }
@@ -128,14 +129,14 @@ StepResult Simulation::advance(double t_limit) {
   // The lists stay valid through the iterates: the rebuild check after each accepted step keeps
   // a margin of the coming step's travel (see NeighborList::needs_rebuild).
   const ForceEvaluator eval{
-      [this](const StateRef& s, int begin, int end, ForceBuffers& buf) { model_.body_loads(particles_, s, begin, end, buf); },
-      [this](const StateRef& s, double t, double dt, ForceBuffers&) { evaluate_at(s, t, dt, false, true); }};
+      [this](const StateRef& s, int begin, int end, ForceLoads& out) { model_.body_loads(particles_, s, begin, end, out); },
+      [this](const StateRef& s, double t, double dt, ForceLoads&) { evaluate_at(s, t, dt, false, true); }};
   // Wall motion eats into the same allowance as particle motion.
   const double wall_travel = scene_.substrate.velocity_at(t_).norm() * dt_;
   const double allowance = nl_.travel_allowance(drift_, scene_.substrate.surface_at(t_), wall_travel);
   StepResult r;
   try {
-    r = integrator_.step(particles_, t_, dt_, t_limit - t_, std::max(allowance, 0.0), eval, buf_);
+    r = integrator_.step(particles_, t_, dt_, t_limit - t_, std::max(allowance, 0.0), eval, loads_);
   } catch (const NumericalError& e) {
     throw NumericalError("step " + std::to_string(steps_ + 1) + ": " + e.what());
   }
@@ -152,7 +153,7 @@ void Simulation::fail_stalled(const StallGuard::Verdict& v, std::int64_t budget)
   double f_max = 0.0, speed_max = 0.0;
   std::size_t i_max = 0;
   for (std::size_t i = 0; i < particles_.size(); ++i) {
-    if (buf_.force[i].norm() > f_max) f_max = buf_.force[i].norm(), i_max = i;
+    if (loads_.force[i].norm() > f_max) f_max = loads_.force[i].norm(), i_max = i;
     speed_max = std::max(speed_max, particles_.velocity[i].norm());
   }
   std::ostringstream m;
@@ -179,11 +180,11 @@ StepRecord Simulation::record(const StepResult* step) const {
   if (step) rec.dt = step->dt_used, rec.iterations = step->iterations, rec.restarts = step->restarts;
   rec.kinetic_energy = kinetic_energy_;
   for (std::size_t m = 0; m < nl_.wall_candidates().size(); ++m) {
-    const Vec3& f = buf_.wall_force[m];
+    const Vec3& f = loads_.wall_force[m];
     rec.substrate_force += substrate_load_from_wall_force(f);
   }
-  rec.n_wall_contacts = buf_.n_wall_contacts;
-  rec.n_pair_contacts = buf_.n_pair_contacts;
+  rec.n_wall_contacts = loads_.n_wall_contacts;
+  rec.n_pair_contacts = loads_.n_pair_contacts;
   rec.n_particles = particles_.size();
   return rec;
 }
@@ -226,7 +227,8 @@ void Simulation::save_state(ArchiveWriter& a) const {
   a.put(drift_), a.put(kinetic_energy_), a.put(energy_bound_);
   particles_.save_state(a);
   nl_.save_state(a);
-  depostress::save_state(buf_, a);
+  depostress::save_state(history_, a);
+  depostress::save_state(loads_, a);
   a.put<std::uint64_t>(nozzles_.size());
   for (const NozzleSource& nz : nozzles_) nz.save_state(a);
   stall_.save_state(a);
@@ -238,7 +240,9 @@ void Simulation::load_state(ArchiveReader& a) {
   a.get(drift_), a.get(kinetic_energy_), a.get(energy_bound_);
   particles_.load_state(a);
   nl_.load_state(a);
-  depostress::load_state(buf_, a);
+  depostress::load_state(history_, a);
+  depostress::load_state(loads_, a);
+  model_.size_workspace(nl_, work_);  // scratch, not stored
   if (a.get<std::uint64_t>() != nozzles_.size()) a.fail("another number of nozzle sources than the scene's");
   for (NozzleSource& nz : nozzles_) nz.load_state(a);
   stall_.load_state(a);

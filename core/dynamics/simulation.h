@@ -67,10 +67,12 @@ class Simulation {
   ParticleSet& particles_mutable() { return particles_; }  // tests: set up states by hand
   // Re-evaluates the forces at the accepted state (after editing it by hand).
   void refresh();
-  const ForceBuffers& forces() const { return buf_; }
+  // The loads of the last evaluation (at the accepted state between steps).
+  const ForceLoads& forces() const { return loads_; }
+  const ContactHistory& contact_history() const { return history_; }
   const ForceModel& model() const { return model_; }
   const NeighborList& neighbors() const { return nl_; }
-  ContactLoads contact_loads() const { return model_.contact_loads(particles_, nl_, buf_); }
+  ContactLoads contact_loads() const { return model_.contact_loads(particles_, nl_, loads_); }
   StepRecord record(const StepResult* step) const;
   std::int64_t evaluations() const { return evaluations_; }
   std::int64_t steps() const { return steps_; }
@@ -79,7 +81,8 @@ class Simulation {
   std::int64_t neighbor_builds() const { return builds_; }
 
  private:
-  // body_done: buf_ already holds the body forces at `s` (left there by the integrator).
+  // body_done: loads_ already holds the body forces at `s` (left there by the integrator).
+  // update_bonds: `s` is accepted, its proposed bond state becomes the state.
   void evaluate_at(const StateRef& s, double t, double dt, bool update_bonds, bool body_done);
   void after_accept();  // emit from nozzles, rebuild lists when needed, forces at the new state
   [[noreturn]] void fail_stalled(const StallGuard::Verdict& v, std::int64_t budget) const;
@@ -95,7 +98,11 @@ class Simulation {
   ForceModel model_;
   NeighborList nl_, nl_scratch_;
   PhiIntegrator integrator_;
-  ForceBuffers buf_;
+  // An evaluation's data in three parts (dynamics/force_model.h): the bond state that persists
+  // across steps, the loops' scratch, and the loads handed out.
+  ContactHistory history_;
+  ContactWorkspace work_;
+  ForceLoads loads_;
   std::vector<NozzleSource> nozzles_;
   double t_ = 0.0;
   double dt_ = 0.0;

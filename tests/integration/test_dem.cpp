@@ -212,7 +212,7 @@ TEST(DemBonding, ActivatesAtCriticalStrainPersistsInContactBreaksOnSeparation) {
     const double area = M_PI * ds::pair_contact_radius_sq(0.05, 0.05, d);
     return std::pair<double, double>{kp * e * e * area, knb * e * e * area};
   };
-  auto bonded = [&] { return sim.forces().pair_bonded.at(0) != 0; };
+  auto bonded = [&] { return sim.contact_history().pair_bonded.at(0) != 0; };
   auto fx0 = [&] { return sim.forces().force[0].x(); };
 
   auto [rep, att] = set_strain(0.019);
@@ -357,7 +357,8 @@ void expect_listed_pair_passes_match_a_plain_loop() {
       "reference.toml");
   ds::Simulation sim(scene, 5);
   const ds::ParticleSet& p = sim.particles();
-  const ds::ForceBuffers& buf = sim.forces();
+  const ds::ForceLoads& buf = sim.forces();
+  const ds::ContactHistory& history = sim.contact_history();
   const ds::NeighborList& nl = sim.neighbors();
   const int n = static_cast<int>(p.size());
   const ds::ContactParams& c = scene.contact;
@@ -367,7 +368,7 @@ void expect_listed_pair_passes_match_a_plain_loop() {
   const ds::AdhesiveBond<ds::SquarePower> bond{c.bonding.e_star, c.bonding.knb, {}, c.bonding.krb};
   auto bonded_in = [&](int i, int j) {
     for (int k = nl.row_begin(i); k < nl.row_end(i); ++k)
-      if (nl.col(k) == j) return buf.pair_bonded[k] != 0;
+      if (nl.col(k) == j) return history.pair_bonded[k] != 0;
     return false;
   };
 

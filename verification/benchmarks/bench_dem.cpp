@@ -56,11 +56,13 @@ void BM_ForceEvaluation(benchmark::State& state, const std::string& variant) {
   model.initialize_particles(p, 0);
   ds::NeighborList nl, empty;
   nl.build(p.position, p.radius, scene.neighbors.skin, model.pair_cutoff(), 0.0);
-  ds::ForceBuffers buf;
-  model.resize_after_rebuild(empty, nl, p.size(), buf);
+  ds::ContactHistory history;
+  ds::ContactWorkspace work;
+  ds::ForceLoads buf;
+  model.resize_after_rebuild(empty, nl, p.size(), history, work, buf);
   const ds::StateRef s{p.position, p.velocity, p.angular_velocity};
   for (auto _ : state) {
-    model.evaluate(p, s, nl, ds::WallState{}, 2.5e-4, false, buf);
+    model.evaluate(p, s, nl, ds::WallState{}, 2.5e-4, history, work, buf);
     benchmark::DoNotOptimize(buf.force.data());
   }
   state.counters["evals/s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);

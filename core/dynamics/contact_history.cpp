@@ -1,0 +1,51 @@
+#include "dynamics/contact_history.h"
+
+#include <cstdint>
+
+namespace depostress {
+
+void ContactHistory::rebuild(const NeighborList& old_nl, const NeighborList& new_nl, std::size_t n_particles,
+                             bool carry_pairs) {
+  const std::size_t n_pairs = new_nl.n_pairs();
+  std::vector<BondFlag> bonded(n_pairs, 0);
+  if (carry_pairs && !pair_bonded.empty()) {
+    // Rows are sorted by partner: a binary search finds (i, j) in the new row.
+    for (std::size_t i = 0; i < old_nl.n_particles(); ++i)
+      for (int k = old_nl.row_begin(i); k < old_nl.row_end(i); ++k) {
+        if (!pair_bonded[k] || i >= new_nl.n_particles()) continue;
+        const int j = old_nl.col(k);
+        int lo = new_nl.row_begin(i), hi = new_nl.row_end(i);
+        while (lo < hi) {
+          const int mid = (lo + hi) / 2;
+          if (new_nl.col(mid) < j) lo = mid + 1;
+          else hi = mid;
+        }
+        if (lo < new_nl.row_end(i) && new_nl.col(lo) == j) bonded[lo] = 1;
+      }
+  }
+  pair_bonded = std::move(bonded);
+  // The contact passes keep the proposal of every candidate not touching at zero
+  // (contact_loops::list_touching).
+  pair_proposed.assign(n_pairs, 0);
+  wall_bonded.resize(n_particles, 0);
+  wall_proposed.assign(new_nl.wall_candidates().size(), 0);
+}
+
+void ContactHistory::accept_wall(const std::vector<int>& wall_candidates) {
+  for (std::size_t m = 0; m < wall_candidates.size(); ++m) wall_bonded[wall_candidates[m]] = wall_proposed[m];
+}
+
+void save_state(const ContactHistory& h, ArchiveWriter& a) {
+  a.section("contact_history");
+  a.put_vector(h.pair_bonded), a.put_vector(h.wall_bonded);
+  a.put<std::uint64_t>(h.pair_proposed.size()), a.put<std::uint64_t>(h.wall_proposed.size());
+}
+
+void load_state(ContactHistory& h, ArchiveReader& a) {
+  a.section("contact_history");
+  a.get_vector(h.pair_bonded), a.get_vector(h.wall_bonded);
+  h.pair_proposed.assign(a.get<std::uint64_t>(), 0);
+  h.wall_proposed.assign(a.get<std::uint64_t>(), 0);
+}
+
+}  // namespace depostress
