@@ -3,6 +3,7 @@
 #include "io/run_layout.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
@@ -94,6 +95,15 @@ void require_attribute(const std::string& file, hid_t object, const std::string&
   const H5T_class_t cls = type ? H5Tget_class(type.id()) : H5T_NO_CLASS;
   if ((cls != H5T_FLOAT && cls != H5T_INTEGER) || !space || H5Sget_simple_extent_npoints(space.id()) != 1)
     bad(file, where, name + ": not a single number (expected " + expected + ")");
+}
+
+// A count stored as a double (run_writer.cpp writes nx, ny so): a whole number an int holds; the
+// cast of anything else is undefined (found by fuzz_run_reader: nx = 4.6e18).
+int count_attribute(const std::string& file, hid_t object, const std::string& where, const std::string& name) {
+  const double v = h5::read_attribute_double(object, name);
+  if (!(v >= 0.0 && v <= 2147483647.0) || v != std::floor(v))
+    bad(file, where, name + ": not a count (expected a whole number >= 0)");
+  return static_cast<int>(v);
 }
 
 // Frame names are frame_group's: the number in six digits (more past 999999).
@@ -211,8 +221,8 @@ std::vector<StoredSet> RunReader::sets() const {
       require_attribute(path_, sg.id(), where, "nx", true, "the points along x");
       require_attribute(path_, sg.id(), where, "ny", true, "the points along y");
       s.kind = h5::read_attribute_string(sg.id(), "kind");
-      s.nx = static_cast<int>(h5::read_attribute_double(sg.id(), "nx"));
-      s.ny = static_cast<int>(h5::read_attribute_double(sg.id(), "ny"));
+      s.nx = count_attribute(path_, sg.id(), where, "nx");
+      s.ny = count_attribute(path_, sg.id(), where, "ny");
       const hsize_t n = dataset_values(path_, file_.id(), where + "/points", H5T_FLOAT, "x, y, depth per point");
       if (n % 3 != 0) bad(path_, where + "/points", "holds " + std::to_string(n) + " values (expected 3 per point)");
       const auto p = h5::read_doubles(sg.id(), "points");
