@@ -21,3 +21,7 @@ target_compile_definitions(depostress_study_footprint PRIVATE DEPOSTRESS_SOURCE_
 add_test(NAME study_footprint COMMAND depostress_study_footprint)
 set_tests_properties(study_footprint PROPERTIES LABELS study TIMEOUT 5400
                      ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")
+# study_paper_frames: the paper scene's own frames on blocks of depth T (substrate.thickness), 4T and
+# 16T, both bottoms (Python: drives depostress run and depostress-fem compare).
+depostress_python_study(study_paper_frames ${CMAKE_CURRENT_SOURCE_DIR}/study_paper_frames.py
+                        $<TARGET_FILE:depostress-fem> LABEL study TIMEOUT 7200)
