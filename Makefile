@@ -43,14 +43,16 @@ figures: build
 # Left out: study_runtime_vs_error_quick, a timing study that runs the 2000-particle paper scene
 # against tight-tolerance references (600 of the 925 s the labels take under ASan on 1 core) and
 # whose wall times mean nothing instrumented; the paths it drives (run, stress --from) are run
-# under the sanitizers by test_cli and the bad-input catalogue, and it stays in make test.
+# under the sanitizers by test_cli and the bad-input catalogue, and it stays in make test. And
+# consumer_package, which checks that the installed executables name no source path: a Debug
+# build with UBSan's checks embeds them by design.
 SANITIZE_DIR ?= build-sanitize
 test-sanitize: deps
 	@start=$$(date +%s); \
 	  { cmake -S . -B $(SANITIZE_DIR) -DCMAKE_BUILD_TYPE=Debug -DDEPOSTRESS_SANITIZE=ON -DDEPOSTRESS_FEM=OFF \
 	      -DDEPOSTRESS_BUILD_BENCH=OFF >/dev/null && cmake --build $(SANITIZE_DIR) -j $(JOBS) && \
 	    cd $(SANITIZE_DIR) && UBSAN_OPTIONS=print_stacktrace=1 \
-	      ctest --output-on-failure -j $(JOBS) -L 'unit|integration' -E '^study_runtime_vs_error_quick$$'; }; rc=$$?; \
+	      ctest --output-on-failure -j $(JOBS) -L 'unit|integration' -E '^(study_runtime_vs_error_quick|consumer_package)$$'; }; rc=$$?; \
 	  echo "make test-sanitize: $$(( $$(date +%s) - start )) s (build + tests)"; exit $$rc
 
 # libFuzzer targets (tests/fuzz) built with Debian's clang-14 + ASan + UBSan in their own folder,
