@@ -179,6 +179,9 @@ std::vector<double> read_doubles(hid_t parent, const std::string& name, std::siz
   Handle space(H5Dget_space(dset.id()), H5Sclose);
   hsize_t dims[2] = {0, 1};
   const int rank = H5Sget_simple_extent_ndims(space.id());
+  // dims holds two: a dataset of higher rank (a damaged or foreign file) is refused before the
+  // library writes past it.
+  if (rank < 1 || rank > 2) throw std::runtime_error("HDF5: " + name + " is not a vector or a matrix of numbers");
   H5Sget_simple_extent_dims(space.id(), dims, nullptr);
   if (rank == 1) dims[1] = 1;
   std::vector<double> data(dims[0] * dims[1]);

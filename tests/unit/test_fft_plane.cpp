@@ -168,8 +168,8 @@ TEST(StressEvaluator, SurfacePlaneTakesThePatchClosedForms) {
 #include "substrate/layer_kernels.h"
 
 TEST(StressEvaluator, LayerPlanesAreTheHalfspacePlanePlusTheLayerCorrection) {
-  // substrate.model = "layer": a plane (FFT half-space + correction plane) equals the layer's
-  // Hankel point evaluation at its nodes; a probe set takes the Hankel evaluation itself.
+  // substrate.model = "layer": a plane (FFT half-space + correction) and a probe set equal the
+  // layer's Hankel point evaluation at their points.
   ds::OutputParams out;
   ds::PlaneSet plane;
   plane.name = "base", plane.depth = 0.3, plane.x_min = plane.y_min = -0.6, plane.x_max = plane.y_max = 0.6;
@@ -195,8 +195,13 @@ TEST(StressEvaluator, LayerPlanesAreTheHalfspacePlanePlusTheLayerCorrection) {
       diff = std::max(diff, std::abs(f.sets[0].tensor[k].data()[c] - ref.data()[c])), peak = std::max(peak, std::abs(ref.data()[c]));
   }
   EXPECT_LT(diff, 5e-4 * peak);  // the half-space FFT (r_c = 6) and the correction plane, ~1e-4 each
+  // Probes with the point kernel take the tabulated correction (substrate/layer_kernels.h,
+  // LayerCorrectionTable): within its stated 1e-5 F/H^2 per load of the Hankel evaluation.
   const auto ref = ds::superpose_layer_loads(loads, sets[1].points, ds::PatchProfile::Uniform, layer);
-  for (std::size_t k = 0; k < ref.size(); ++k) EXPECT_NEAR(f.sets[1].tensor[k].zz, ref[k].zz, 1e-12 * std::abs(ref[k].zz));
+  double total = 0.0;
+  for (const ds::ContactLoad& l : loads) total += std::abs(l.force.z());
+  for (std::size_t k = 0; k < ref.size(); ++k)
+    EXPECT_NEAR(f.sets[1].tensor[k].zz, ref[k].zz, 1e-5 * total / (layer.thickness * layer.thickness));
   // The base carries more than the half-space says (bonded): |szz| larger at the centre node.
   ds::StressEvaluator hs(sets, std::nullopt, 0.3, ds::PlaneMethod::Fft, 6.0, std::nullopt, ds::LoadComponents::Normal);
   const std::size_t centre = 12 * 25 + 12;
