@@ -1,7 +1,10 @@
 #include "compare.h"
 
+#include "io/output_path.h"
+
 #include "estimate.h"
 #include "io/hdf5_file.h"
+#include "io/output_path.h"
 #include "io/run_reader.h"
 #include "scene/scene_parser.h"
 #include "substrate/patch_kernels.h"
@@ -95,6 +98,8 @@ void compare_run(const CompareOptions& o) {
                        std::to_string(all.back()) + ")");
   const std::vector<StoredSet> sets = run.sets();
   if (sets.empty()) throw InputError("error: " + o.run_path + ":0: /sets: the run declares no evaluation sets");
+  // After the inputs, before the solves (minutes): an earlier comparison is not replaced silently.
+  prepare_output_dir(o.output_dir, {"compare.h5", "summary.csv"}, o.overwrite);
 
   // The loads as the run superposed them: normal parts only if its model says so.
   std::vector<ContactLoads> loads;

@@ -36,6 +36,7 @@ struct CompareOptions {
   double target_error = 0.02;       // of each set's peak FEM |s'|
   std::size_t max_dofs = 600000;
   unsigned int min_levels = 2;
+  bool overwrite = false;           // replace an earlier comparison's results in output_dir
 };
 
 // Per-point metrics of one set (pure; tests/fem/test_fem_compare_metrics.cpp).

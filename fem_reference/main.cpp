@@ -240,6 +240,7 @@ int main(int argc, char** argv) {
   cmp->add_option("--min-meshes", copt.min_levels, "Meshes always solved (default 2)")->check(CLI::Range(2, 8));
   cmp->add_option("--degree", copt.degree, "Polynomial degree")->check(CLI::Range(1, 4));
   cmp->add_option("-o,--output", copt.output_dir, "Output folder")->required();
+  cmp->add_flag("--overwrite", copt.overwrite, "Replace an earlier comparison's results in the output folder");
   add_mesh_options(cmp);
   try {
     app.parse(argc, argv);

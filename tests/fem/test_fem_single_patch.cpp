@@ -142,6 +142,13 @@ TEST(FemCompare, DeepBlockAgreesWithTheStoredSuperpositionAwayFromTheSurface) {
   o.cell_size = 0.0125;
   o.max_dofs = 300000;
   fem::compare_run(o);
+  // A second comparison into the same folder is refused before any solve, naming the way out.
+  try {
+    fem::compare_run(o);
+    ADD_FAILURE() << "compare replaced an earlier comparison without --overwrite";
+  } catch (const ds::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("give --overwrite"), std::string::npos) << e.what();
+  }
   ds::h5::Handle f = ds::h5::open_file((dir / "out" / "compare.h5").string());
   const auto rel = ds::h5::read_doubles(f.id(), "frames/000000/mid/rel_diff_dev_norm");
   ASSERT_EQ(rel.size(), 25u);
