@@ -59,7 +59,9 @@ test-sanitize: deps
 # each run for FUZZ_SECONDS over its seed corpus (tests/fuzz/corpus/<target>, read only; what the
 # fuzzer adds goes to $(FUZZ_DIR)/corpus). Any crash, hang (-timeout s per input), memory blow-up
 # (-rss_limit_mb) or sanitizer report fails; the input is left in $(FUZZ_DIR)/artifacts/. Leaks inside
-# libhdf5 itself are suppressed (tests/fuzz/lsan.supp says why). allocator_may_return_null=1: libhdf5
+# libhdf5 itself are suppressed (tests/fuzz/lsan.supp says why), and so is its own overread of a
+# damaged header seen by ASan's memcpy interceptor (tests/fuzz/asan.supp: reports whose caller is
+# libhdf5 only; our instrumented code stays checked). allocator_may_return_null=1: libhdf5
 # asks malloc for sizes read from a damaged header (fuzz_run_reader: 0x26000000000000b0 bytes, seed
 # corpus/run_reader/hdf5_absurd_header_size) and treats NULL as an error, as it gets from glibc; ASan
 # would abort instead. It changes malloc only: a C++ new that fails is still reported by ASan.
@@ -78,7 +80,8 @@ fuzz: deps
 	  for t in $(FUZZ_TARGETS); do \
 	    mkdir -p $(FUZZ_DIR)/corpus/$$t; \
 	    echo "fuzz_$$t: $(FUZZ_SECONDS) s (log $(FUZZ_DIR)/fuzz_$$t.log)"; \
-	    LSAN_OPTIONS=suppressions=$(CURDIR)/tests/fuzz/lsan.supp ASAN_OPTIONS=allocator_may_return_null=1 \
+	    LSAN_OPTIONS=suppressions=$(CURDIR)/tests/fuzz/lsan.supp \
+	    ASAN_OPTIONS=allocator_may_return_null=1:suppressions=$(CURDIR)/tests/fuzz/asan.supp \
 	    $(FUZZ_DIR)/tests/fuzz/fuzz_$$t -max_total_time=$(FUZZ_SECONDS) -timeout=10 -rss_limit_mb=2048 \
 	      -artifact_prefix=$(FUZZ_DIR)/artifacts/$$t- -print_final_stats=1 \
 	      $(FUZZ_DIR)/corpus/$$t tests/fuzz/corpus/$$t > $(FUZZ_DIR)/fuzz_$$t.log 2>&1 \
