@@ -70,6 +70,12 @@ test-sanitize: deps
 # unused private fields); the fuzz targets themselves keep -Werror (tests/fuzz/CMakeLists.txt).
 FUZZ_DIR     ?= build-fuzz
 FUZZ_SECONDS ?= 60
+# FUZZ_SEED = 0: a new random seed each run (exploration); CI (.ci/run) fixes the seed and the number
+# of inputs, so that its run replays exactly the inputs that were checked before a commit lands,
+# whatever the machine's speed: a time-bounded random run over a C library with known defects
+# (libhdf5, see tests/fuzz/*.supp) would make CI fail at random on its bugs, not ours.
+FUZZ_SEED    ?= 0
+FUZZ_RUNS    ?= -1
 FUZZ_TARGETS ?= scene csv run_reader
 fuzz: deps
 	@start=$$(date +%s); \
@@ -82,7 +88,8 @@ fuzz: deps
 	    echo "fuzz_$$t: $(FUZZ_SECONDS) s (log $(FUZZ_DIR)/fuzz_$$t.log)"; \
 	    LSAN_OPTIONS=suppressions=$(CURDIR)/tests/fuzz/lsan.supp \
 	    ASAN_OPTIONS=allocator_may_return_null=1:suppressions=$(CURDIR)/tests/fuzz/asan.supp \
-	    $(FUZZ_DIR)/tests/fuzz/fuzz_$$t -max_total_time=$(FUZZ_SECONDS) -timeout=10 -rss_limit_mb=2048 \
+	    $(FUZZ_DIR)/tests/fuzz/fuzz_$$t -max_total_time=$(FUZZ_SECONDS) -seed=$(FUZZ_SEED) -runs=$(FUZZ_RUNS) \
+	      -timeout=10 -rss_limit_mb=2048 \
 	      -artifact_prefix=$(FUZZ_DIR)/artifacts/$$t- -print_final_stats=1 \
 	      $(FUZZ_DIR)/corpus/$$t tests/fuzz/corpus/$$t > $(FUZZ_DIR)/fuzz_$$t.log 2>&1 \
 	      || { tail -n 80 $(FUZZ_DIR)/fuzz_$$t.log; echo "make fuzz: fuzz_$$t failed"; exit 1; }; \
