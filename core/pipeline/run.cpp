@@ -111,7 +111,7 @@ class RealizationObserver : public SimulationObserver {
   using CheckpointFn = std::function<void(const Simulation&, const RealizationObserver&)>;
   RealizationObserver(const Scene& scene, int realization, RunWriter& writer, const std::vector<EvaluationSet>& sets,
                       bool stress, Progress& progress, const Simulation*& sim, CheckpointFn checkpoint)
-      : scene_(scene), realization_(realization), writer_(writer), sets_(sets), stress_(stress),
+      : scene_(scene), realization_(realization), writer_(writer), stress_(stress),
         progress_(progress), sim_(sim), checkpoint_(std::move(checkpoint)),
         evaluator_(evaluator_for(scene, sets)),
         worker_threads_(omp_get_max_threads() >= 2 ? omp_get_max_threads() - 1 : 0) {}
@@ -275,7 +275,6 @@ class RealizationObserver : public SimulationObserver {
   const Scene& scene_;
   int realization_;
   RunWriter& writer_;
-  const std::vector<EvaluationSet>& sets_;
   bool stress_;
   Progress& progress_;
   const Simulation*& sim_;
