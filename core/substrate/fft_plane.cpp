@@ -1,6 +1,7 @@
 #include "common/simd_clones.h"
 #include "substrate/fft_plane.h"
 
+#include "substrate/layer_kernels.h"
 #include "substrate/point_kernels.h"
 
 #include <fftw3.h>
@@ -37,12 +38,23 @@ int fast_size(int n) {
   }
 }
 
-std::array<double, kPairs> kernel_samples(double x, double y, double z, double nu) {
+// A force component the kernel carries: all three, or the normal one under a normal-load correction.
+bool carried(int f, const PointLoadCorrection* correction) { return f == 2 || !correction || correction->tangential(); }
+
+// The stress of a unit force along f: the half-space's plus the substrate's correction.
+Stress unit_response(int f, double x, double y, double z, double nu, const PointLoadCorrection* correction) {
+  Vec3 unit = Vec3::Zero();
+  unit[f] = 1.0;
+  Stress s = point_load(unit, x, y, z, nu);
+  if (correction) s += correction->correction(unit, x, y, z);
+  return s;
+}
+
+std::array<double, kPairs> kernel_samples(double x, double y, double z, double nu, const PointLoadCorrection* correction) {
   std::array<double, kPairs> out{};
   for (int f = 0; f < kForces; ++f) {
-    Vec3 unit = Vec3::Zero();
-    unit[f] = 1.0;
-    const Stress s = point_load(unit, x, y, z, nu);
+    if (!carried(f, correction)) continue;
+    const Stress s = unit_response(f, x, y, z, nu, correction);
     const double c[kComponents] = {s.xx, s.yy, s.zz, s.xy, s.yz, s.zx};
     for (int k = 0; k < kComponents; ++k) out[k * kForces + f] = c[k];
   }
@@ -52,6 +64,7 @@ std::array<double, kPairs> kernel_samples(double x, double y, double z, double n
 }  // namespace
 
 struct FftPlane::Impl {
+  int margin = 4;  // load-grid nodes beyond each edge
   int px = 0, py = 0, pxc = 0;
   double nu = 0.3;
   double* real = nullptr;
@@ -74,14 +87,20 @@ struct FftPlane::Impl {
   }
 };
 
-FftPlane::FftPlane(const PlaneGrid& g, double nu, double correction_radius, const PatchKernelOptions* patch)
-    : impl_(std::make_unique<Impl>()), grid_(g), patch_(patch != nullptr) {
+FftPlane::FftPlane(const PlaneGrid& g, double nu, double correction_radius, const PatchKernelOptions* patch,
+                   const PointLoadCorrection* correction, int load_margin)
+    : impl_(std::make_unique<Impl>()), grid_(g), patch_(patch != nullptr), correction_(correction) {
+  if (load_margin < 2) throw std::invalid_argument("FftPlane: the load margin must be >= 2 nodes");
+  impl_->margin = load_margin;
   if (patch) patch_options_ = *patch;
   if (!(g.depth > 0.0)) throw std::invalid_argument("FftPlane: depth must be > 0");
+  if (patch && correction) throw std::invalid_argument("FftPlane: patch loads with a substrate correction are not available");
   Impl& m = *impl_;
   m.nu = nu;
-  m.px = fast_size(2 * g.nx - 1);
-  m.py = fast_size(2 * g.ny - 1);
+  // Load nodes -margin .. n - 1 + margin, output nodes 0 .. n - 1: offsets up to n + margin - 1
+  // either way, so a period of 2 (n + margin) - 1 has no wrap-around.
+  m.px = fast_size(2 * (g.nx + m.margin) - 1);
+  m.py = fast_size(2 * (g.ny + m.margin) - 1);
   m.pxc = m.px / 2 + 1;
   const std::size_t n_real = static_cast<std::size_t>(m.px) * m.py;
   const std::size_t n_spec = static_cast<std::size_t>(m.pxc) * m.py;
@@ -97,12 +116,11 @@ FftPlane::FftPlane(const PlaneGrid& g, double nu, double correction_radius, cons
   for (auto& c : component) c.assign(n_real, 0.0);
   const auto* spec = reinterpret_cast<const std::complex<double>*>(m.spec);
   for (int f = 0; f < kForces; ++f) {
-    Vec3 unit = Vec3::Zero();
-    unit[f] = 1.0;
-    for (int dj = -(g.ny - 1); dj <= g.ny - 1; ++dj)
-      for (int di = -(g.nx - 1); di <= g.nx - 1; ++di) {
+    if (!carried(f, correction)) continue;  // its transforms stay empty; evaluate() refuses the force
+    for (int dj = -(g.ny + m.margin - 1); dj <= g.ny + m.margin - 1; ++dj)
+      for (int di = -(g.nx + m.margin - 1); di <= g.nx + m.margin - 1; ++di) {
         const std::size_t q = static_cast<std::size_t>((dj + m.py) % m.py) * m.px + (di + m.px) % m.px;
-        const Stress st = point_load(unit, di * g.hx, dj * g.hy, g.depth, nu);
+        const Stress st = unit_response(f, di * g.hx, dj * g.hy, g.depth, nu, correction);
         const double c[kComponents] = {st.xx, st.yy, st.zz, st.xy, st.yz, st.zx};
         for (int k = 0; k < kComponents; ++k) component[k][q] = c[k];
       }
@@ -126,9 +144,20 @@ FftPlane::FftPlane(const PlaneGrid& g, double nu, double correction_radius, cons
   m.table.resize(static_cast<std::size_t>(2 * m.r_table + 1) * (2 * m.r_table + 1) * kPairs);
   for (int dj = -m.r_table; dj <= m.r_table; ++dj)
     for (int di = -m.r_table; di <= m.r_table; ++di) {
-      const auto s = kernel_samples(di * g.hx, dj * g.hy, g.depth, nu);
+      const auto s = kernel_samples(di * g.hx, dj * g.hy, g.depth, nu, correction);
       std::copy(s.begin(), s.end(), const_cast<double*>(m.sample(di, dj)));
     }
+}
+
+int FftPlane::load_margin() const { return impl_->margin; }
+
+int FftPlane::margin_for(const PlaneGrid& g, const ContactLoads& loads) {
+  double out = 0.0;  // [nodes] the farthest load beyond an edge
+  const double x1 = g.x0 + (g.nx - 1) * g.hx, y1 = g.y0 + (g.ny - 1) * g.hy;
+  for (const ContactLoad& l : loads)
+    out = std::max({out, (g.x0 - l.position.x()) / g.hx, (l.position.x() - x1) / g.hx, (g.y0 - l.position.y()) / g.hy,
+                    (l.position.y() - y1) / g.hy});
+  return std::max(4, static_cast<int>(std::ceil(out)) + 3);
 }
 
 FftPlane::~FftPlane() {
@@ -145,6 +174,14 @@ std::size_t FftPlane::memory_bytes() const {
   return kPairs * n_spec * 8 + kForces * n_spec * 16 + (kForces + 1) * n_real * 8 + n_spec * 16 + m.table.size() * 8;
 }
 
+Stress FftPlane::exact(const ContactLoad& l, double dx, double dy) const {
+  const double z = grid_.depth, nu = impl_->nu;
+  if (patch_) return patch_load(l.force, l.contact_radius, dx, dy, z, nu, patch_options_);
+  Stress s = point_load(l.force, dx, dy, z, nu);
+  if (correction_) s += correction_->correction(l.force, dx, dy, z);
+  return s;
+}
+
 // Cloned per SIMD level: the near-field correction (16 stencil samples x 18 products per point)
 // is most of the time.
 DEPOSTRESS_SIMD_CLONES
@@ -154,6 +191,10 @@ std::vector<Stress> FftPlane::evaluate(const ContactLoads& loads) {
   const std::size_t n_real = static_cast<std::size_t>(m.px) * m.py;
   const std::size_t n_spec = static_cast<std::size_t>(m.pxc) * m.py;
   std::vector<Stress> out(static_cast<std::size_t>(g.nx) * g.ny);
+  if (correction_ && !correction_->tangential())
+    for (const ContactLoad& l : loads)
+      if (l.force.x() != 0.0 || l.force.y() != 0.0)
+        throw std::invalid_argument("FftPlane: a tangential load on a plane planned for normal loads");
 
   struct Spread {
     const ContactLoad* load;
@@ -167,7 +208,7 @@ std::vector<Stress> FftPlane::evaluate(const ContactLoads& loads) {
     const double u = (l.position.x() - g.x0) / g.hx, v = (l.position.y() - g.y0) / g.hy;
     const double fu = std::floor(u), fv = std::floor(v);
     const int ib = static_cast<int>(fu), jb = static_cast<int>(fv);
-    if (!(ib - 1 >= 0 && ib + 2 < g.nx && jb - 1 >= 0 && jb + 2 < g.ny)) {
+    if (!(ib - 1 >= -m.margin && ib + 2 < g.nx + m.margin && jb - 1 >= -m.margin && jb + 2 < g.ny + m.margin)) {
       direct.push_back(&l);
       continue;
     }
@@ -176,7 +217,7 @@ std::vector<Stress> FftPlane::evaluate(const ContactLoads& loads) {
     cubic_lagrange_weights(v - fv, s.wy);
     for (int b = 0; b < 4; ++b)
       for (int a = 0; a < 4; ++a) {
-        const std::size_t q = static_cast<std::size_t>(jb - 1 + b) * m.px + (ib - 1 + a);
+        const std::size_t q = static_cast<std::size_t>(jb - 1 + b + m.margin) * m.px + (ib - 1 + a + m.margin);
         const double w = s.wx[a] * s.wy[b];
         for (int f = 0; f < kForces; ++f) m.load_grid[f][q] += w * l.force[f];
       }
@@ -216,7 +257,7 @@ std::vector<Stress> FftPlane::evaluate(const ContactLoads& loads) {
       for (int j = 0; j < g.ny; ++j)
         for (int i = 0; i < g.nx; ++i) {
           double& dst = out[static_cast<std::size_t>(j) * g.nx + i].data()[c];
-          dst = m.real[static_cast<std::size_t>(j) * m.px + i] * scale;
+          dst = m.real[static_cast<std::size_t>(j + m.margin) * m.px + (i + m.margin)] * scale;
         }
     }
   }
@@ -247,9 +288,10 @@ std::vector<Stress> FftPlane::evaluate(const ContactLoads& loads) {
               for (int c = 0; c < kComponents; ++c)
                 corr[c] -= t[c * kForces] * fq[0] + t[c * kForces + 1] * fq[1] + t[c * kForces + 2] * fq[2];
             }
-          const Stress exact = patch_ ? patch_load(l.force, l.contact_radius, dx, dy, g.depth, m.nu, patch_options_)
-                                      : point_load(l.force, dx, dy, g.depth, m.nu);
-          const double e[kComponents] = {exact.xx, exact.yy, exact.zz, exact.xy, exact.yz, exact.zx};
+          const Stress ex = patch_   ? patch_load(l.force, l.contact_radius, dx, dy, g.depth, m.nu, patch_options_)
+                            : correction_ ? exact(l, dx, dy)
+                                          : point_load(l.force, dx, dy, g.depth, m.nu);
+          const double e[kComponents] = {ex.xx, ex.yy, ex.zz, ex.xy, ex.yz, ex.zx};
           double* dst = out[static_cast<std::size_t>(j) * g.nx + i].data();
           for (int c = 0; c < kComponents; ++c) dst[c] += e[c] + corr[c];
         }
@@ -259,11 +301,7 @@ std::vector<Stress> FftPlane::evaluate(const ContactLoads& loads) {
   for (const ContactLoad* l : direct)
     for (int j = 0; j < g.ny; ++j)
       for (int i = 0; i < g.nx; ++i)
-        out[static_cast<std::size_t>(j) * g.nx + i] +=
-            patch_ ? patch_load(l->force, l->contact_radius, g.x0 + i * g.hx - l->position.x(),
-                                g.y0 + j * g.hy - l->position.y(), g.depth, m.nu, patch_options_)
-                   : point_load(l->force, g.x0 + i * g.hx - l->position.x(), g.y0 + j * g.hy - l->position.y(), g.depth,
-                                m.nu);
+        out[static_cast<std::size_t>(j) * g.nx + i] += exact(*l, g.x0 + i * g.hx - l->position.x(), g.y0 + j * g.hy - l->position.y());
   return out;
 }
 

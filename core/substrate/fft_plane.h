@@ -8,7 +8,12 @@
 //     plane; each frame costs 3 forward and 6 inverse FFTs (FFTW plans made once).
 //  3. Where the kernel varies on the grid scale (rho = sqrt(r^2 + depth^2) < correction_radius h)
 //     the gridded contribution is replaced by the exact one, from a small table of kernel samples.
-//  4. Loads whose stencil leaves the grid are added directly (exact).
+//  4. The load grid reaches `load_margin` nodes beyond the plane's edges (the substrate model
+//     widens it as the deposit spreads); loads whose stencil leaves it are added directly (exact).
+// On a laterally uniform substrate other than the half-space (a stack of layers) the kernel is the
+// half-space's plus the substrate's point-load correction (layer_kernels.h, PointLoadCorrection):
+// the same convolution, near field and direct loads, with the correction added to every sample
+// (docs/layer_model.md, "FFT planes on a stack").
 // Evaluation points are the plane's nodes: x0 + i hx, y0 + j hy, i < nx, j < ny (x fastest).
 #pragma once
 
@@ -20,6 +25,8 @@
 #include <vector>
 
 namespace depostress {
+
+class PointLoadCorrection;
 
 struct PlaneGrid {
   double x0 = 0, y0 = 0;   // [m] node (0, 0)
@@ -34,13 +41,24 @@ class FftPlane {
   // the peak; see tests/unit/test_fft_plane.cpp).
   // With `patch`, the exact near field (and loads off the grid) use the patch kernel of each
   // load's contact radius; beyond the correction radius the point kernel stands in for it.
-  FftPlane(const PlaneGrid& grid, double nu, double correction_radius = 6.0, const PatchKernelOptions* patch = nullptr);
+  // With `correction` (must outlive the plane; its depth is the grid's), the kernel is the
+  // half-space's plus the correction; a normal-load correction makes a plane of normal loads
+  // (evaluate() refuses tangential ones). Patches are not combined with a correction.
+  // `load_margin`: the load grid reaches this many nodes beyond each edge of the plane (loads up
+  // to margin - 2 spacings outside are gridded; farther ones are summed at every node directly);
+  // its FFTs have 2 (n + margin) - 1 points or more per direction.
+  FftPlane(const PlaneGrid& grid, double nu, double correction_radius = 6.0, const PatchKernelOptions* patch = nullptr,
+           const PointLoadCorrection* correction = nullptr, int load_margin = 4);
+  // The load margin [nodes] that grids every load of `loads` on `grid` (at least 4).
+  static int margin_for(const PlaneGrid& grid, const ContactLoads& loads);
   ~FftPlane();
   FftPlane(const FftPlane&) = delete;
   FftPlane& operator=(const FftPlane&) = delete;
 
   std::vector<Stress> evaluate(const ContactLoads& loads);
   const PlaneGrid& grid() const { return grid_; }
+  const PointLoadCorrection* correction() const { return correction_; }
+  int load_margin() const;
   std::size_t memory_bytes() const;
 
  private:
@@ -49,6 +67,8 @@ class FftPlane {
   PlaneGrid grid_;
   bool patch_ = false;
   PatchKernelOptions patch_options_;
+  const PointLoadCorrection* correction_ = nullptr;
+  Stress exact(const ContactLoad& l, double dx, double dy) const;
 };
 
 // Cubic Lagrange weights on nodes -1, 0, 1, 2 for a position t in [0, 1) past node 0.

@@ -1,7 +1,11 @@
 #include "substrate/stack_kernels.h"
 
+#include "common/parallel.h"
+#include "common/simd_clones.h"
+
 #include "substrate/hankel_sums.h"
 #include "substrate/point_kernels.h"
+#include "substrate/superposition.h"
 
 #include <algorithm>
 #include <chrono>
@@ -115,7 +119,10 @@ StackDepthTable::StackDepthTable(const LayerStack& stack, double depth, double r
   nr_ = std::max(4, static_cast<int>(std::ceil(std::asinh(std::max(r_max, 0.0) / delta_) / dr_)) + 1);
   r_max_ = delta_ * std::sinh((nr_ - 1) * dr_);
   const double cap = 2.0 * std::numbers::pi / r_max_;
-  const KappaRule rule = kappa_rule(kDecayUnits / delta_, std::min(1.0 / stack.depth(), cap), cap, 0.25, 16);
+  // Eight nodes per panel: a panel at the cap spans one period of J(kappa r_max); the table's
+  // error is its r interpolation's (test_layer_stack: 1.4e-6 F / delta^2 with 8 nodes and with 16,
+  // which cost twice as much).
+  const KappaRule rule = kappa_rule(kDecayUnits / delta_, std::min(1.0 / stack.depth(), cap), cap, 0.25, 8);
   const std::size_t nk = rule.k.size();
   std::vector<double> R(static_cast<std::size_t>(ns_) * nk);
 #pragma omp parallel for schedule(static)
@@ -146,13 +153,76 @@ StackDepthTable::StackDepthTable(const LayerStack& stack, double depth, double r
       }
     }
   }
+  resample_normal_sums();
   build_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// The normal sums again on nodes uniform in u = sqrt(r / delta), du = 1/64: r-spacing
+// sqrt(r delta) / 32, finer than the asinh nodes' sqrt(r^2 + delta^2) / 32 everywhere (so the
+// resampling adds little error beyond theirs), and a look-up needs two square roots instead of a
+// logarithm. A
+// function of r, even or odd, is an even smooth function of u (r = delta u^2): the node below
+// u = 0 is the mirror image of the one above, with no sign.
+void StackDepthTable::resample_normal_sums() {
+  du_ = 1.0 / 64.0;
+  const int n = static_cast<int>(std::ceil(std::sqrt(r_max_ / delta_) / du_)) + 1;
+  nq_ = n + 1;
+  q_.assign(static_cast<std::size_t>(nq_) * 4, 0.0);
+  for (int i = 0; i < n; ++i) {
+    const double u = i * du_, r = delta_ * u * u;
+    double wr[4];
+    const double w = std::asinh(r / delta_) / dr_;
+    const int i0 = std::min(static_cast<int>(std::floor(w)) - 1, nr_ - 4);
+    lagrange4(w - i0, wr);
+    for (int a = 0; a < 4; ++a) {
+      const int k = i0 + a;
+      const double* p = &v_[static_cast<std::size_t>(std::abs(k)) * ns_];
+      for (int s = 0; s < 4; ++s) q_[static_cast<std::size_t>(i + 1) * 4 + s] += (k < 0 && kSumOrder[s] % 2 ? -wr[a] : wr[a]) * p[s];
+    }
+  }
+  for (int s = 0; s < 4; ++s) q_[s] = q_[8 + s];  // u = -du: the image of u = du
+}
+
+DEPOSTRESS_SIMD_CLONES
+Stress StackDepthTable::normal_sum(double x, double y, long n, const double* px, const double* py, const double* fz) const {
+  double sxx = 0, syy = 0, szz = 0, sxy = 0, syz = 0, szx = 0;
+  if (q_.empty()) return Stress{};
+  const double* q = q_.data();
+  const double inv_delta = 1.0 / delta_, inv_du = 1.0 / du_;
+  const int last = nq_ - 4;  // first node of the last full stencil (indices in q_, mirror = 0)
+#pragma omp simd reduction(+ : sxx, syy, szz, sxy, syz, szx)
+  for (long k = 0; k < n; ++k) {
+    const double dx = x - px[k], dy = y - py[k];
+    const double r = std::sqrt(dx * dx + dy * dy);
+    const double u = std::sqrt(r * inv_delta) * inv_du;
+    const int i = std::min(static_cast<int>(u), last);  // q_ index of node floor(u) - 1
+    const double t = u - i + 1.0;                       // in [1, 2): nodes i-1 .. i+2 at 0 .. 3
+    const double a = t, b = t - 1.0, c = t - 2.0, d = t - 3.0;
+    const double w0 = -b * c * d / 6.0, w1 = a * c * d / 2.0, w2 = -a * b * d / 2.0, w3 = a * b * c / 6.0;
+    const double* p = q + 4 * i;
+    const double I0 = w0 * p[0] + w1 * p[4] + w2 * p[8] + w3 * p[12];
+    const double I2 = w0 * p[1] + w1 * p[5] + w2 * p[9] + w3 * p[13];
+    const double It = w0 * p[2] + w1 * p[6] + w2 * p[10] + w3 * p[14];
+    const double Iz = w0 * p[3] + w1 * p[7] + w2 * p[11] + w3 * p[15];
+    const double inv_r = r > 0.0 ? 1.0 / r : 0.0;
+    const double cs = r > 0.0 ? dx * inv_r : 1.0, sn = dy * inv_r;
+    const double c2t = cs * cs - sn * sn, s2t = 2.0 * cs * sn, f = fz[k];
+    sxx += f * (I0 - I2 * c2t);
+    syy += f * (I0 + I2 * c2t);
+    sxy -= f * I2 * s2t;
+    szx -= f * It * cs;
+    syz -= f * It * sn;
+    szz += f * Iz;
+  }
+  return Stress{sxx, syy, szz, sxy, syz, szx};
+}
+
 Stress StackDepthTable::correction(const Vec3& f, double x, double y, double z) const {
-  if (no_correction(*stack_)) return Stress{};
+  if (v_.empty()) return Stress{};  // no layers: no correction
   if (z != depth_) throw std::invalid_argument("StackDepthTable: asked at another depth than its own");
-  const double r = std::hypot(x, y);
+  // The hot path of FFT planes' near fields, lines and probes: no hypot (r is never near overflow)
+  // and the normal-load sums alone when there is no tangential part.
+  const double r2 = x * x + y * y, r = std::sqrt(r2);
   if (r > r_max_) {
     const double nu = stack_->surface_poisson();
     if (stack_->base == StackBase::RigidBonded) return point_load(f, x, y, z, nu) * -1.0;
@@ -160,32 +230,41 @@ Stress StackDepthTable::correction(const Vec3& f, double x, double y, double z) 
     c += point_load(f, x, y, z, nu) * -1.0;
     return c;
   }
+  const bool tangential = ns_ == 13 && (f.x() != 0.0 || f.y() != 0.0);
+  if (!tangential) {
+    const double zero = 0.0, fz = f.z();
+    return normal_sum(x, y, 1, &zero, &zero, &fz);
+  }
   // Nodes below r = 0 by parity (J0, J2 sums even in r, J1, J3 odd; asinh is odd too).
   double wr[4];
-  const double u = std::asinh(r / delta_) / dr_;
-  const int i0 = std::min(static_cast<int>(std::floor(u)) - 1, nr_ - 4);
+  const double t = r / delta_;
+  const double u = std::log(t + std::sqrt(t * t + 1.0)) / dr_;  // asinh(t) / dr
+  const int i0 = std::min(static_cast<int>(u) - 1, nr_ - 4);    // u >= 0: truncation = floor
   lagrange4(u - i0, wr);
   double v[13] = {};
   for (int a = 0; a < 4; ++a) {
     const int i = i0 + a;
     const double* p = &v_[static_cast<std::size_t>(std::abs(i)) * ns_];
     const bool mirrored = i < 0;
-    for (int s = 0; s < ns_; ++s) v[s] += (mirrored && kSumOrder[s] % 2 ? -wr[a] : wr[a]) * p[s];
+    for (int s = 0; s < 13; ++s) v[s] += (mirrored && kSumOrder[s] % 2 ? -wr[a] : wr[a]) * p[s];
   }
-  return sums_of(v, ns_).stress(f, x, y);
+  return sums_of(v, 13).stress(f, x, y);
 }
 
 StackTables::StackTables(const LayerStack& stack, bool tangential) : stack_(stack), tangential_(tangential) {}
 
 const StackDepthTable& StackTables::at(double depth, double reach) {
   const std::lock_guard<std::mutex> lock(mutex_);
-  auto& slot = tables_[depth];
-  // A bonded rigid base caps every table at 16 D by itself (the field beyond is negligible).
-  const bool capped = stack_.base == StackBase::RigidBonded && slot && slot->r_max() >= 16.0 * stack_.depth() * (1 - 1e-12);
-  if (!slot || (reach > slot->r_max() && !capped)) {
-    if (slot) retired_.push_back(std::move(slot));  // correction grids may still hold the old one
-    slot = std::make_unique<StackDepthTable>(stack_, depth, 2.0 * reach, tangential_);
-  }
+  // The table answering a request is a function of the request alone (a resumed run evaluates a
+  // frame exactly as the run that never stopped): reaches on the ladder delta 2^k, the smallest
+  // one covering `reach`, each level made on first use and kept. A bonded rigid base caps every
+  // table at 16 D by itself (the field beyond is negligible): one level for all beyond.
+  const double delta = stack_correction_length(stack_, depth);
+  int level = std::max(0, static_cast<int>(std::ceil(std::log2(std::max(reach, 1e-300) / delta))));
+  double r_max = delta * std::ldexp(1.0, level);
+  if (stack_.base == StackBase::RigidBonded && r_max >= 16.0 * stack_.depth()) level = kCappedLevel, r_max = 16.0 * stack_.depth();
+  auto& slot = tables_[{depth, level}];
+  if (!slot) slot = std::make_unique<StackDepthTable>(stack_, depth, r_max, tangential_);
   return *slot;
 }
 
@@ -200,16 +279,35 @@ std::vector<Stress> StackTables::evaluate(const ContactLoads& loads, const std::
     for (const ContactLoad& l : loads)
       if (l.force.x() != 0.0 || l.force.y() != 0.0)
         throw std::invalid_argument("StackTables: tangential load on normal-load tables");
-  // Each depth's table reaches the farthest load from its points.
+  if (loads.empty()) return std::vector<Stress>(points.size());
+  // Each depth's table reaches the farthest corner of the loads' bounding box from its points.
   std::map<double, double> reach;
-  for (const Vec3& p : points) {
-    double& r = reach[p.z()];
-    for (const ContactLoad& l : loads) r = std::max(r, std::hypot(p.x() - l.position.x(), p.y() - l.position.y()));
+  if (!loads.empty()) {
+    double x0 = loads[0].position.x(), x1 = x0, y0 = loads[0].position.y(), y1 = y0;
+    for (const ContactLoad& l : loads)
+      x0 = std::min(x0, l.position.x()), x1 = std::max(x1, l.position.x()), y0 = std::min(y0, l.position.y()),
+      y1 = std::max(y1, l.position.y());
+    for (const Vec3& p : points) {
+      double& r = reach[p.z()];
+      r = std::max(r, std::hypot(std::max(std::abs(p.x() - x0), std::abs(p.x() - x1)), std::max(std::abs(p.y() - y0), std::abs(p.y() - y1))));
+    }
   }
-  for (const auto& [z, r] : reach) (void)at(z, std::max(r, 1e-3));
   std::vector<const StackDepthTable*> table(points.size());
-  for (std::size_t i = 0; i < points.size(); ++i) table[i] = tables_.at(points[i].z()).get();
+  std::map<double, const StackDepthTable*> of_depth;
+  for (const auto& [z, r] : reach) of_depth[z] = &at(z, std::max(r, 1e-3));
+  for (std::size_t i = 0; i < points.size(); ++i) table[i] = of_depth.at(points[i].z());
   const double nu = stack_.surface_poisson();
+  if (!has_tangential_loads(loads)) {  // the half-space's SIMD sums, then the tables' (normal_sum)
+    std::vector<Stress> out = half_space ? superpose_point_loads(loads, points, nu) : std::vector<Stress>(points.size());
+    const std::size_t m = loads.size();
+    std::vector<double> lx(m), ly(m), fz(m);
+    for (std::size_t k = 0; k < m; ++k) lx[k] = loads[k].position.x(), ly[k] = loads[k].position.y(), fz[k] = loads[k].force.z();
+    const long n = static_cast<long>(points.size());
+#pragma omp parallel for schedule(static) if (n * static_cast<long>(m) >= 50 * parallel_threshold())
+    for (long i = 0; i < n; ++i)
+      out[i] += table[i]->normal_sum(points[i].x(), points[i].y(), static_cast<long>(m), lx.data(), ly.data(), fz.data());
+    return out;
+  }
   std::vector<Stress> out(points.size());
   const long n = static_cast<long>(points.size());
 #pragma omp parallel for schedule(static)

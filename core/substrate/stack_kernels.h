@@ -58,17 +58,26 @@ class StackDepthTable final : public PointLoadCorrection {
   double depth() const { return depth_; }
   double r_max() const { return r_max_; }
   double build_seconds() const { return build_seconds_; }
+  // The correction of n NORMAL loads (positions px, py, forces fz) at (x, y) at the table's depth,
+  // every load within r_max: the sum over loads runs 2-8 loads per SIMD instruction (no log, no
+  // branch: the normal sums resampled on nodes uniform in sqrt(r / delta), see the .cpp).
+  Stress normal_sum(double x, double y, long n, const double* px, const double* py, const double* fz) const;
 
  private:
   const LayerStack* stack_;
   double depth_, delta_, dr_ = 0 /* in asinh(r / delta) */, r_max_ = 0, build_seconds_ = 0;
   int ns_ = 4, nr_ = 0;
   std::vector<double> v_;  // [r node][sum]
+  double du_ = 0;          // node spacing in sqrt(r / delta)
+  int nq_ = 0;             // nodes of q_, the first one the mirror image u = -du
+  std::vector<double> q_;  // [sqrt node][normal sum]
+  void resample_normal_sums();
 };
 
 // Per-depth tables made on first use and kept (one per distinct depth; thread-safe look-up), and
 // the superposition of point loads through them: point_load (surface material) + correction.
-// A table reaches as far as it was asked to; asked farther, it is made anew twice as wide.
+// A table reaches delta 2^k, the smallest such reach covering the request (so the answer depends
+// on the request alone, not on earlier ones); every level made is kept.
 class StackTables {
  public:
   StackTables(const LayerStack& stack, bool tangential);
@@ -85,8 +94,8 @@ class StackTables {
   LayerStack stack_;
   bool tangential_;
   std::mutex mutex_;
-  std::map<double, std::unique_ptr<StackDepthTable>> tables_;
-  std::vector<std::unique_ptr<StackDepthTable>> retired_;
+  static constexpr int kCappedLevel = 1 << 20;
+  std::map<std::pair<double, int>, std::unique_ptr<StackDepthTable>> tables_;  // (depth, reach level)
 };
 
 }  // namespace depostress

@@ -68,6 +68,10 @@ struct SubstrateModel::Correction {
   // The correction on a plane grid; `key` names the plane (sets: their index; volume layers:
   // n_sets + layer) so that its plans are made once and reused frame after frame.
   virtual std::vector<Stress> plane(std::size_t key, const PlaneGrid& grid, const ContactLoads& loads) = 0;
+  // The correction an FFT plane adds to its kernel (FftPlane's `correction`) so that it needs no
+  // correction plane of its own, reaching from every load to every node of `grid`; null where the
+  // model adds a correction plane instead.
+  virtual const PointLoadCorrection* plane_kernel(const PlaneGrid&, int /*load_margin*/, const ContactLoads&) { return nullptr; }
   virtual double table_seconds() const = 0;
 };
 
@@ -139,9 +143,10 @@ struct SubstrateModel::LayerCorrection final : SubstrateModel::Correction {
 };
 
 // N layers over a half-space or a rigid base (stack_kernels.h). Point kernel: one StackDepthTable
-// per depth asked, by LayerCorrectionGrid convolutions on planes and volume layers and by table
-// look-ups on lines and probes. Patch kernel: lines and probes by the Hankel integrals (planes
-// and the volume are refused at construction).
+// per depth asked; FFT planes and volume layers carry it in their kernel (plane_kernel), direct
+// planes add it by LayerCorrectionGrid convolutions (or node by node on grids coarser than a
+// quarter of the correction length), lines and probes by table look-ups. Patch kernel: lines and
+// probes by the Hankel integrals (planes and the volume are refused at construction).
 struct SubstrateModel::StackCorrection final : SubstrateModel::Correction {
   std::optional<PatchKernelOptions> patch;
   Extent planes;
@@ -183,7 +188,7 @@ struct SubstrateModel::StackCorrection final : SubstrateModel::Correction {
                                          std::max(std::abs(l.position.y() - grid.y0), std::abs(l.position.y() - y1))) +
                                   margin);
     auto& slot = grids[key];
-    const StackDepthTable* table = &tables.at(grid.depth, reach);  // the same one unless it grew
+    const StackDepthTable* table = &tables.at(grid.depth, reach);  // the same one unless the reach level changed
     if (!slot.grid || table != slot.table) {
       Extent own;
       own.add(grid.x0, grid.y0);
@@ -192,6 +197,17 @@ struct SubstrateModel::StackCorrection final : SubstrateModel::Correction {
       slot.grid = std::make_unique<LayerCorrectionGrid>(grid, *slot.table, correction_grid_options(grid, own));
     }
     return slot.grid->evaluate(loads);
+  }
+  const PointLoadCorrection* plane_kernel(const PlaneGrid& grid, int margin, const ContactLoads& loads) override {
+    if (patch) return nullptr;
+    // The kernel's samples span every offset between the load grid and the plane; loads beyond
+    // the load grid are added at every node directly.
+    const double x1 = grid.x0 + (grid.nx - 1) * grid.hx, y1 = grid.y0 + (grid.ny - 1) * grid.hy;
+    double reach = std::hypot((grid.nx - 1 + margin) * grid.hx, (grid.ny - 1 + margin) * grid.hy);
+    for (const ContactLoad& l : loads)
+      reach = std::max(reach, std::hypot(std::max(std::abs(l.position.x() - grid.x0), std::abs(l.position.x() - x1)),
+                                         std::max(std::abs(l.position.y() - grid.y0), std::abs(l.position.y() - y1))));
+    return &tables.at(grid.depth, reach + 2.0 * std::hypot(grid.hx, grid.hy));
   }
   double table_seconds() const override { return tables.build_seconds(); }
 };
@@ -306,15 +322,15 @@ FrameStress SubstrateModel::evaluate_loads(const ContactLoads& loads) {
     if (correction_ && !grid) {
       s.tensor = correction_->points(loads, set.points);  // lines and probes, point by point
     } else {
+      const PointLoadCorrection* kernel = nullptr;  // the substrate's correction inside the FFT kernel
       if (fft) {
-        if (!fft_[k])
-          fft_[k] = std::make_unique<FftPlane>(grid_of(set), nu_, options_.fft_correction_radius,
-                                               options_.patch ? &*options_.patch : nullptr);
-        s.tensor = fft_[k]->evaluate(loads);
+        FftPlane& p = fft_plane(fft_[k], grid_of(set), loads);
+        kernel = p.correction();
+        s.tensor = p.evaluate(loads);
       } else {
         s.tensor = direct(loads, set.points);
       }
-      if (correction_) {  // the half-space plane plus the substrate's correction plane
+      if (correction_ && !kernel) {  // the half-space plane plus the substrate's correction plane
         correction = correction_->plane(k, grid_of(set), loads);
         for (std::size_t i = 0; i < s.tensor.size(); ++i) s.tensor[i] += correction[i];
       }
@@ -379,6 +395,13 @@ double SubstrateModel::peak_under_loads(const EvaluationSet& set, const ContactL
                     [](const ContactLoad* a, const ContactLoad* b) { return a->force.z() > b->force.z(); });
   std::vector<Vec3> below;
   for (std::size_t i = 0; i < k; ++i) below.emplace_back(inside[i]->position.x(), inside[i]->position.y(), set.depth);
+  // On a stack: the tables at the points (exact to the table's error; the FFT planes of a stack
+  // have no separate correction plane to read).
+  if (kind_ == SubstrateKind::Stack) {
+    double peak = 0.0;
+    for (const Stress& s : correction_->points(loads, below)) peak = std::max(peak, deviatoric_norm(s));
+    return peak;
+  }
   std::vector<Stress> at = direct(loads, below);
   if (!correction.empty()) {
     // On a layered substrate: plus its correction at the nearest node (smooth on the scale of
@@ -395,6 +418,23 @@ double SubstrateModel::peak_under_loads(const EvaluationSet& set, const ContactL
   return peak;
 }
 
+// A plane's FftPlane for this frame's loads: its load grid covers them with a margin on the ladder
+// 4, 6, 9, 13, ... nodes (the smallest step that covers them, up to four plane widths, beyond which
+// the few far loads are summed at every node), so a spreading deposit costs a few rebuilds and a
+// frame's stress depends on its own loads alone (a resumed run is bit-identical); made anew when
+// the step or the substrate's table changes.
+FftPlane& SubstrateModel::fft_plane(std::unique_ptr<FftPlane>& slot, const PlaneGrid& g, const ContactLoads& loads) {
+  const int needed = FftPlane::margin_for(g, loads), cap = std::max(4, 4 * std::max(g.nx, g.ny));
+  int margin = 4;
+  while (margin < needed && margin < cap) margin = margin * 3 / 2;
+  margin = std::min(margin, cap);
+  const PointLoadCorrection* kernel = correction_ ? correction_->plane_kernel(g, margin, loads) : nullptr;
+  if (!slot || slot->correction() != kernel || slot->load_margin() != margin)
+    slot = std::make_unique<FftPlane>(g, nu_, options_.fft_correction_radius, options_.patch ? &*options_.patch : nullptr, kernel,
+                                      margin);
+  return *slot;
+}
+
 double SubstrateModel::volume_metric_fft(const ContactLoads& loads) {
   const BoxZone& b = *volume_;
   const double hx = (b.x_max - b.x_min) / b.nx, hy = (b.y_max - b.y_min) / b.ny, hz = (b.depth_max - b.depth_min) / b.nz;
@@ -409,19 +449,21 @@ double SubstrateModel::volume_metric_fft(const ContactLoads& loads) {
     volume_offset_y_ = static_cast<int>(std::ceil((b.y_min - y_lo) / hy)) + 2;
     const int nx = volume_offset_x_ + b.nx + static_cast<int>(std::ceil((x_hi - b.x_max) / hx)) + 2;
     const int ny = volume_offset_y_ + b.ny + static_cast<int>(std::ceil((y_hi - b.y_max) / hy)) + 2;
-    for (int k = 0; k < b.nz; ++k) {
-      const PlaneGrid g{b.x_min + 0.5 * hx - volume_offset_x_ * hx, b.y_min + 0.5 * hy - volume_offset_y_ * hy, hx, hy, nx, ny,
-                        b.depth_min + (k + 0.5) * hz};
-      volume_layers_.push_back(std::make_unique<FftPlane>(g, nu_, options_.fft_correction_radius,
-                                                          options_.patch ? &*options_.patch : nullptr));
-    }
+    volume_layers_.resize(static_cast<std::size_t>(b.nz));
+    for (int k = 0; k < b.nz; ++k)
+      volume_layer_grids_.push_back(PlaneGrid{b.x_min + 0.5 * hx - volume_offset_x_ * hx, b.y_min + 0.5 * hy - volume_offset_y_ * hy,
+                                              hx, hy, nx, ny, b.depth_min + (k + 0.5) * hz});
   }
   double sum = 0.0;
   for (std::size_t m = 0; m < volume_layers_.size(); ++m) {
     auto& layer = volume_layers_[m];
+    const PlaneGrid& g = volume_layer_grids_[m];
+    const PointLoadCorrection* kernel = fft_plane(layer, g, loads).correction();
     std::vector<Stress> s = layer->evaluate(loads);
-    const int nx = layer->grid().nx;
-    if (correction_ && options_.patch) {  // plus the correction plane on the same grid
+    const int nx = g.nx;
+    if (kernel) {
+      // the correction is in the kernel
+    } else if (correction_ && options_.patch) {  // plus the correction plane on the same grid
       const std::vector<Stress> c = correction_->plane(sets_.size() + m, layer->grid(), loads);
       for (std::size_t i = 0; i < s.size(); ++i) s[i] += c[i];
     } else if (correction_) {  // plus the correction grid on the box's cells

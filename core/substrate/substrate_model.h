@@ -94,9 +94,11 @@ class SubstrateModel {
   // The volume box's cell midpoints of layer k as a plane grid.
   PlaneGrid volume_grid(int k) const;
   std::vector<std::unique_ptr<FftPlane>> fft_;  // per set, created lazily
+  FftPlane& fft_plane(std::unique_ptr<FftPlane>& slot, const PlaneGrid& grid, const ContactLoads& loads);
   // The volume metric by FFT, one plane per layer of cell midpoints, each grid extended (same
   // spacing) over the planes' extent so that the loads there are gridded, not summed directly.
-  std::vector<std::unique_ptr<FftPlane>> volume_layers_;
+  std::vector<std::unique_ptr<FftPlane>> volume_layers_;  // made on first use (and anew when a table grows)
+  std::vector<PlaneGrid> volume_layer_grids_;
   int volume_offset_x_ = 0, volume_offset_y_ = 0;
   double volume_metric_fft(const ContactLoads& loads);
 };
