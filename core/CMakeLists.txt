@@ -37,6 +37,7 @@ add_library(depostress_core
   substrate/substrate_model.cpp
   pipeline/progress.cpp
   pipeline/run.cpp
+  pipeline/realization_observer.cpp
   pipeline/run_lock.cpp
   pipeline/memory_estimate.cpp
   pipeline/restress.cpp
