@@ -3,6 +3,7 @@
 #include "common/types.h"
 #include "io/hdf5_file.h"
 #include "io/output_error.h"
+#include "io/run_layout.h"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -97,14 +98,14 @@ void edit_copy(const fs::path& tmp, Write write) {
 
 void read_stored(StoredCheckpoint& c) {
   h5::Handle f = h5::open_file(c.path);
-  if (!h5::exists(f.id(), "checkpoint/state") || !h5::exists(f.id(), "scene"))
+  if (!h5::exists(f.id(), "checkpoint/state") || !h5::exists(f.id(), RunLayout::kScene))
     refuse(c.path, "is not a depostress checkpoint (no /checkpoint/state)");
   h5::Handle g = h5::open_group(f.id(), "checkpoint");
   c.info.time = h5::read_attribute_double(g.id(), "time");
   c.info.realization = static_cast<int>(h5::read_attribute_double(g.id(), "realization"));
   c.info.frame = static_cast<int>(h5::read_attribute_double(g.id(), "frame"));
   c.state = h5::read_bytes(g.id(), "state");
-  c.scene_text = h5::read_string(f.id(), "scene");
+  c.scene_text = h5::read_string(f.id(), RunLayout::kScene);
   h5::Handle root = h5::open_group(f.id(), "/");
   c.scene_file = h5::read_attribute_string(root.id(), "scene_file");
 }

@@ -10,16 +10,45 @@ std::string frame_name(int frame) {
   return buf;
 }
 
-std::string frame_group(int frame) { return "frames/" + frame_name(frame); }
+std::string frame_group(int frame) { return std::string(RunLayout::kFrames) + "/" + frame_name(frame); }
 
 std::string realization_base(int realization) {
   if (realization == 0) return "";
   char buf[32];
-  std::snprintf(buf, sizeof buf, "/realizations/%04d", realization);
+  std::snprintf(buf, sizeof buf, "/%s/%04d", RunLayout::kRealizations, realization);
   return buf;
 }
 
 std::string frame_path(int realization, int frame) { return realization_base(realization) + "/" + frame_group(frame); }
+
+std::string particles_path(int realization, int frame) {
+  return frame_path(realization, frame) + "/" + RunLayout::kParticles;
+}
+
+std::string stress_group(int frame) { return frame_group(frame) + "/" + RunLayout::kStress; }
+
+std::string set_stress_group(int frame, const std::string& set) { return stress_group(frame) + "/" + set; }
+
+std::string set_group(const std::string& set) { return std::string(RunLayout::kSets) + "/" + set; }
+
+std::string set_points_path(const std::string& set) { return "/" + set_group(set) + "/points"; }
+
+std::string set_display_points_path(const std::string& set) { return "/" + set_group(set) + "/display_points"; }
+
+std::string timeseries_group(int realization) {
+  if (realization == 0) return RunLayout::kTimeseries;
+  return realization_base(realization) + "/" + RunLayout::kTimeseries;
+}
+
+std::string volume_metric_series() { return timeseries_group(0) + "/volume_metric"; }
+
+std::string statistics_frame_group(int frame) {
+  return std::string(RunLayout::kStatistics) + "/frames/" + frame_name(frame);
+}
+
+std::string statistics_set_group(int frame, const std::string& set) {
+  return statistics_frame_group(frame) + "/" + set;
+}
 
 ContactLoadColumns ContactLoadColumns::of(const ContactLoads& loads) {
   ContactLoadColumns c;

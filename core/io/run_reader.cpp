@@ -109,8 +109,9 @@ int count_attribute(const std::string& file, hid_t object, const std::string& wh
 // Frame names are frame_group's: the number in six digits (more past 999999).
 int frame_number(const std::string& file, const std::string& name) {
   const bool digits = !name.empty() && name.size() <= 9 && std::all_of(name.begin(), name.end(), [](char c) { return c >= '0' && c <= '9'; });
-  if (!digits || frame_group(std::atoi(name.c_str())) != "frames/" + name)
-    bad(file, "frames/" + name, "not a frame number (expected the frame's number in six digits, e.g. frames/000042)");
+  if (!digits || frame_group(std::atoi(name.c_str())) != std::string(RunLayout::kFrames) + "/" + name)
+    bad(file, std::string(RunLayout::kFrames) + "/" + name,
+        "not a frame number (expected the frame's number in six digits, e.g. frames/000042)");
   return std::atoi(name.c_str());
 }
 
@@ -118,7 +119,7 @@ int frame_number(const std::string& file, const std::string& name) {
 
 RunReader::RunReader(const std::string& path) : path_(path), file_(h5::open_file(path)) {
   guarded(path_, [&] {
-    if (!h5::exists(file_.id(), "scene") || !h5::exists(file_.id(), "frames"))
+    if (!h5::exists(file_.id(), RunLayout::kScene) || !h5::exists(file_.id(), RunLayout::kFrames))
       throw InputError("error: " + path + ":0: (input): not a depostress run file (no /scene or /frames)");
     return 0;
   });
@@ -126,35 +127,36 @@ RunReader::RunReader(const std::string& path) : path_(path), file_(h5::open_file
 
 std::string RunReader::scene_text() const {
   return guarded(path_, [&] {
-    if (!is_dataset(file_.id(), "scene")) bad(path_, "scene", "not a text dataset (expected the scene TOML as a string)");
-    h5::Handle d(H5Dopen2(file_.id(), "scene", H5P_DEFAULT), H5Dclose);
+    if (!is_dataset(file_.id(), RunLayout::kScene))
+      bad(path_, RunLayout::kScene, "not a text dataset (expected the scene TOML as a string)");
+    h5::Handle d(H5Dopen2(file_.id(), RunLayout::kScene, H5P_DEFAULT), H5Dclose);
     h5::Handle type(d ? H5Dget_type(d.id()) : -1, H5Tclose), space(d ? H5Dget_space(d.id()) : -1, H5Sclose);
-    require_text(path_, "scene", type.id(), space.id(), "the scene TOML as a string");
-    return h5::read_string(file_.id(), "scene");
+    require_text(path_, RunLayout::kScene, type.id(), space.id(), "the scene TOML as a string");
+    return h5::read_string(file_.id(), RunLayout::kScene);
   });
 }
 
 LoadModel RunReader::load_model(bool* stored) const {
   return guarded(path_, [&] {
     LoadModel m;
-    const bool here = h5::exists(file_.id(), "load_model");
+    const bool here = h5::exists(file_.id(), RunLayout::kLoadModel);
     if (stored) *stored = here;
     if (!here) return m;
-    h5::Handle g = h5::open_group(file_.id(), "load_model");
+    h5::Handle g = h5::open_group(file_.id(), RunLayout::kLoadModel);
     for (const char* name : {"kernel", "profile", "components"})
-      require_attribute(path_, g.id(), "load_model", name, false, "a name");
+      require_attribute(path_, g.id(), RunLayout::kLoadModel, name, false, "a name");
     m.kernel = h5::read_attribute_string(g.id(), "kernel");
     m.profile = h5::read_attribute_string(g.id(), "profile");
     m.components = h5::read_attribute_string(g.id(), "components");
     if (H5Aexists(g.id(), "substrate") > 0) {
-      require_attribute(path_, g.id(), "load_model", "substrate", false, "a name");
-      require_attribute(path_, g.id(), "load_model", "thickness", true, "the layer thickness in m");
-      require_attribute(path_, g.id(), "load_model", "base", false, "a name");
+      require_attribute(path_, g.id(), RunLayout::kLoadModel, "substrate", false, "a name");
+      require_attribute(path_, g.id(), RunLayout::kLoadModel, "thickness", true, "the layer thickness in m");
+      require_attribute(path_, g.id(), RunLayout::kLoadModel, "base", false, "a name");
       m.substrate = h5::read_attribute_string(g.id(), "substrate");
       m.thickness = h5::read_attribute_double(g.id(), "thickness");
       m.base = h5::read_attribute_string(g.id(), "base");
       if (H5Aexists(g.id(), "stack") > 0) {
-        require_attribute(path_, g.id(), "load_model", "stack", false, "the layer stack in one line");
+        require_attribute(path_, g.id(), RunLayout::kLoadModel, "stack", false, "the layer stack in one line");
         m.stack = h5::read_attribute_string(g.id(), "stack");
       }
     }
@@ -167,8 +169,8 @@ LoadModel RunReader::load_model(bool* stored) const {
 std::vector<int> RunReader::frames() const {
   return guarded(path_, [&] {
     std::vector<int> out;
-    h5::Handle g = h5::open_group(file_.id(), "frames");
-    for (const std::string& name : child_names(path_, g.id(), "frames")) out.push_back(frame_number(path_, name));
+    h5::Handle g = h5::open_group(file_.id(), RunLayout::kFrames);
+    for (const std::string& name : child_names(path_, g.id(), RunLayout::kFrames)) out.push_back(frame_number(path_, name));
     std::sort(out.begin(), out.end());
     for (int f : out) {
       (void)frame_time(f);
@@ -215,11 +217,11 @@ ContactLoads RunReader::contact_loads(int frame) const {
 std::vector<StoredSet> RunReader::sets() const {
   return guarded(path_, [&] {
     std::vector<StoredSet> out;
-    h5::Handle g = h5::open_group(file_.id(), "sets");
-    for (const std::string& name : child_names(path_, g.id(), "sets")) {
+    h5::Handle g = h5::open_group(file_.id(), RunLayout::kSets);
+    for (const std::string& name : child_names(path_, g.id(), RunLayout::kSets)) {
       StoredSet s;
       s.name = name;
-      const std::string where = "sets/" + name;
+      const std::string where = set_group(name);
       h5::Handle sg = h5::open_group(g.id(), s.name);
       require_attribute(path_, sg.id(), where, "kind", false, "plane, line or probes");
       require_attribute(path_, sg.id(), where, "nx", true, "the points along x");
@@ -238,12 +240,12 @@ std::vector<StoredSet> RunReader::sets() const {
 }
 
 bool RunReader::has_stress(int frame, const std::string& set) const {
-  return guarded(path_, [&] { return h5::exists(file_.id(), frame_group(frame) + "/stress/" + set + "/tensor"); });
+  return guarded(path_, [&] { return h5::exists(file_.id(), set_stress_group(frame, set) + "/tensor"); });
 }
 
 std::vector<Stress> RunReader::stress(int frame, const std::string& set) const {
   return guarded(path_, [&] {
-    const std::string path = frame_group(frame) + "/stress/" + set + "/tensor";
+    const std::string path = set_stress_group(frame, set) + "/tensor";
     const hsize_t n = dataset_values(path_, file_.id(), path, H5T_FLOAT, "6 stress components per point");
     if (n % 6 != 0) bad(path_, path, "holds " + std::to_string(n) + " values (expected 6 per point)");
     const auto t = h5::read_doubles(file_.id(), path);

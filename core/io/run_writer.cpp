@@ -43,14 +43,14 @@ h5::Handle ensure_group(hid_t file, const std::string& path) {
 RunWriter::RunWriter(const std::string& h5_path, const std::string& resolved_scene, const std::string& scene_file,
                      const std::vector<EvaluationSet>& sets, bool write_particles)
     : h5_path_(h5_path), file_(h5::create_file(h5_path)), sets_(sets), write_particles_(write_particles) {
-  h5::write_string(file_.id(), "scene", resolved_scene);
+  h5::write_string(file_.id(), RunLayout::kScene, resolved_scene);
   h5::Handle root = h5::open_group(file_.id(), "/");
   h5::set_attribute(root.id(), "scene_file", scene_file);
   h5::set_attribute(root.id(), "format", std::string("depostress run v1"));
   h5::set_attribute(root.id(), "stress_frame",
                     std::string("substrate frame: x, y in the surface (world axes), z = depth below the surface"));
-  h5::create_group(file_.id(), "frames");
-  h5::Handle g = h5::create_group(file_.id(), "sets");
+  h5::create_group(file_.id(), RunLayout::kFrames);
+  h5::Handle g = h5::create_group(file_.id(), RunLayout::kSets);
   for (const EvaluationSet& s : sets_) {
     h5::Handle sg = h5::create_group(g.id(), s.name);
     h5::set_attribute(sg.id(), "kind", std::string(kind_name(s.kind)));
@@ -102,12 +102,12 @@ void set_validity_attributes(hid_t object, double point_kernel_error, double hal
 
 void RunWriter::write_set_validity(const std::string& set, double point_kernel_error, double halfspace_error,
                                    const std::string& finite_depth) {
-  h5::Handle g = h5::open_group(file_.id(), "sets/" + set);
+  h5::Handle g = h5::open_group(file_.id(), set_group(set));
   set_validity_attributes(g.id(), point_kernel_error, halfspace_error, finite_depth);
 }
 
 void RunWriter::write_volume_validity(double point_kernel_error, double halfspace_error, const std::string& finite_depth) {
-  const std::string path = "timeseries/volume_metric";
+  const std::string path = volume_metric_series();
   const hid_t id = H5Dopen2(file_.id(), path.c_str(), H5P_DEFAULT);
   if (id < 0) throw std::runtime_error("HDF5: opening " + path + " for its validity attributes failed");
   h5::Handle d(id, H5Dclose);
@@ -115,8 +115,8 @@ void RunWriter::write_volume_validity(double point_kernel_error, double halfspac
 }
 
 void RunWriter::write_load_model(const LoadModel& model) {
-  h5::Handle g = h5::exists(file_.id(), "load_model") ? h5::open_group(file_.id(), "load_model")
-                                                       : h5::create_group(file_.id(), "load_model");
+  h5::Handle g = h5::exists(file_.id(), RunLayout::kLoadModel) ? h5::open_group(file_.id(), RunLayout::kLoadModel)
+                                                              : h5::create_group(file_.id(), RunLayout::kLoadModel);
   h5::set_attribute(g.id(), "kernel", model.kernel);
   h5::set_attribute(g.id(), "profile", model.profile);
   h5::set_attribute(g.id(), "components", model.components);
@@ -125,8 +125,6 @@ void RunWriter::write_load_model(const LoadModel& model) {
   h5::set_attribute(g.id(), "base", model.base);
   if (!model.stack.empty()) h5::set_attribute(g.id(), "stack", model.stack);
 }
-
-std::string RunWriter::base(int realization) const { return realization_base(realization); }
 
 std::uintmax_t RunWriter::frame_bytes(std::size_t n_particles, std::size_t n_loads, bool stress) const {
   // Raw data: 12 numbers per particle (id, position, velocity, spin, radius, mass), 13 per load
@@ -164,7 +162,7 @@ void RunWriter::write_frame_data(const std::string& path, const ParticleSet& p, 
   h5::Handle fg = ensure_group(file_.id(), path);
   h5::set_attribute(fg.id(), "time", time);
   if (write_particles_) {
-    h5::Handle pg = h5::create_group(fg.id(), "particles");
+    h5::Handle pg = h5::create_group(fg.id(), RunLayout::kParticles);
     h5::write_int64(pg.id(), "id", p.id);
     h5::write_doubles(pg.id(), "position", flatten(p.position), p.size(), 3, "m");
     h5::write_doubles(pg.id(), "velocity", flatten(p.velocity), p.size(), 3, "m/s");
@@ -174,13 +172,13 @@ void RunWriter::write_frame_data(const std::string& path, const ParticleSet& p, 
   }
   write_contact_loads(fg.id(), loads);
   if (stress) {
-    h5::Handle sg = h5::create_group(fg.id(), "stress");
+    h5::Handle sg = h5::create_group(fg.id(), RunLayout::kStress);
     h5::set_attribute(sg.id(), "volume_metric", stress->volume_metric);
     for (std::size_t k = 0; k < sets_.size(); ++k) {
       const SetStress& s = stress->sets[k];
       h5::Handle g = h5::create_group(sg.id(), sets_[k].name);
       // The points never change: a hard link to /sets/<name>/points keeps the layout at no cost.
-      if (H5Lcreate_hard(file_.id(), ("/sets/" + sets_[k].name + "/points").c_str(), g.id(), "points", H5P_DEFAULT,
+      if (H5Lcreate_hard(file_.id(), set_points_path(sets_[k].name).c_str(), g.id(), "points", H5P_DEFAULT,
                          H5P_DEFAULT) < 0)
         throw std::runtime_error("HDF5: linking the points of set " + sets_[k].name + " failed");
       std::vector<double> t;
@@ -195,7 +193,7 @@ void RunWriter::write_frame_data(const std::string& path, const ParticleSet& p, 
 
 void RunWriter::write_timeseries(int realization, const std::vector<TimeseriesRow>& steps,
                                  const std::vector<FrameSeriesRow>& frames) {
-  const std::string path = base(realization) + "/timeseries";
+  const std::string path = timeseries_group(realization);
   auto& [steps_done, frames_done] = series_written_[realization];
   h5::Handle g = ensure_group(file_.id(), path);
   if (steps_done == 0 && frames_done == 0 && !h5::exists(g.id(), "time"))
@@ -241,7 +239,7 @@ void RunWriter::write_statistics(const std::vector<double>& frame_times,
                                  const std::vector<std::vector<std::vector<double>>>& set_std,
                                  const std::vector<std::vector<std::vector<double>>>& set_max,
                                  const std::vector<std::vector<double>>& metric_samples) {
-  h5::Handle g = ensure_group(file_.id(), "/statistics");
+  h5::Handle g = ensure_group(file_.id(), RunLayout::kStatistics);
   h5::set_attribute(g.id(), "realizations", static_cast<double>(metric_samples.size()));
   const std::size_t nf = frame_times.size();
   std::vector<double> mean(nf, 0.0), sd(nf, 0.0), mx(nf, 0.0), lo(nf), hi(nf);
@@ -263,7 +261,7 @@ void RunWriter::write_statistics(const std::vector<double>& frame_times,
   h5::write_doubles(g.id(), "volume_metric_ci95_low", lo, nf, 1, "Pa");
   h5::write_doubles(g.id(), "volume_metric_ci95_high", hi, nf, 1, "Pa");
   for (std::size_t f = 0; f < set_mean.size(); ++f) {
-    h5::Handle fg = ensure_group(file_.id(), "/statistics/frames/" + frame_name(static_cast<int>(f)));
+    h5::Handle fg = ensure_group(file_.id(), statistics_frame_group(static_cast<int>(f)));
     h5::set_attribute(fg.id(), "time", frame_times[f]);
     for (std::size_t k = 0; k < sets_.size(); ++k) {
       h5::Handle sg = h5::create_group(fg.id(), sets_[k].name);
@@ -328,7 +326,7 @@ void RunWriter::write_xdmf_text(std::ostream& x) const {
   if (write_particles_) {
     x << "<Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
     for (const FrameInfo& f : frames0_) {
-      const std::string fp = h5 + ":/" + frame_group(f.frame) + "/particles/";
+      const std::string fp = h5 + ":" + particles_path(0, f.frame) + "/";
       const std::string n = std::to_string(f.n_particles);
       open_grid("particles_" + std::to_string(f.frame), f.time);
       x << "  <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\"/>\n"
@@ -360,7 +358,7 @@ void RunWriter::write_xdmf_text(std::ostream& x) const {
     x << "<Grid Name=\"" << s.name << "\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
     for (const FrameInfo& f : frames0_) {
       if (!f.stress) continue;
-      const std::string sp = h5 + ":/" + frame_group(f.frame) + "/stress/" + s.name + "/";
+      const std::string sp = h5 + ":/" + set_stress_group(f.frame, s.name) + "/";
       open_grid(s.name + "_" + std::to_string(f.frame), f.time);
       if (s.kind == SetKind::Plane) {
         x << "  <Topology TopologyType=\"3DSMesh\" Dimensions=\"1 " << s.ny << " " << s.nx << "\"/>\n";
@@ -372,7 +370,7 @@ void RunWriter::write_xdmf_text(std::ostream& x) const {
       } else {
         x << "  <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << m << "\"/>\n";
       }
-      x << "  <Geometry GeometryType=\"XYZ\">" << hdf_item(ms + " 3", h5 + ":/sets/" + s.name + "/display_points")
+      x << "  <Geometry GeometryType=\"XYZ\">" << hdf_item(ms + " 3", h5 + ":" + set_display_points_path(s.name))
         << "</Geometry>\n";
       attribute("dev_norm", "Scalar", hdf_item(ms, sp + "dev_norm"));
       attribute("von_mises", "Scalar", hdf_item(ms, sp + "von_mises"));

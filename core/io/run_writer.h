@@ -90,7 +90,6 @@ class RunWriter {
   void load_state(ArchiveReader& a);
 
  private:
-  std::string base(int realization) const;
   void write_frame_data(const std::string& path, const ParticleSet& p, const ContactLoads& loads,
                         const FrameStress* stress, double time);
   void write_xdmf_text(std::ostream& x) const;

@@ -129,10 +129,10 @@ class RunFile {
   }
 
   int realizations() const {
-    if (!has("realizations")) return 1;
-    h5::Handle g = h5::open_group(file_.id(), "realizations");
+    if (!has(RunLayout::kRealizations)) return 1;
+    h5::Handle g = h5::open_group(file_.id(), RunLayout::kRealizations);
     H5G_info_t info;
-    if (H5Gget_info(g.id(), &info) < 0) bad("realizations", "cannot list the group");
+    if (H5Gget_info(g.id(), &info) < 0) bad(RunLayout::kRealizations, "cannot list the group");
     return 1 + static_cast<int>(info.nlinks);
   }
 
@@ -225,7 +225,7 @@ void register_run_file(py::module_& m) {
         return f.read([&] {
           f.require_realization(realization);
           if (realization == 0) f.require_frame(frame);
-          const std::string g = frame_path(realization, frame) + "/particles";
+          const std::string g = particles_path(realization, frame);
           if (!f.has(frame_path(realization, frame))) f.bad(frame_path(realization, frame), "missing");
           if (!f.has(g)) f.bad(g, "missing (the run was made with output.particles = false)");
           return f.group(g);
@@ -240,7 +240,7 @@ void register_run_file(py::module_& m) {
             for (const Vec3& v : s.points) p.insert(p.end(), {v.x(), v.y(), v.z()});
             d["name"] = s.name, d["kind"] = s.kind, d["nx"] = s.nx, d["ny"] = s.ny;
             d["points"] = to_numpy(std::move(p), {static_cast<py::ssize_t>(s.points.size()), 3});
-            const std::string where = "sets/" + s.name;
+            const std::string where = set_group(s.name);
             py::dict validity;
             if (auto e = f.attribute(where, "validity_point_kernel_error")) validity["point_kernel_error"] = *e;
             if (auto e = f.attribute(where, "validity_halfspace_error")) validity["halfspace_error"] = *e;
@@ -262,28 +262,28 @@ void register_run_file(py::module_& m) {
       .def("set_field", [](RunFile& f, int frame, const std::string& set, const std::string& field) {
         return f.read([&] {
           f.require_frame(frame);
-          return f.dataset(frame_group(frame) + "/stress/" + set + "/" + field);
+          return f.dataset(set_stress_group(frame, set) + "/" + field);
         });
       }, py::arg("frame"), py::arg("set"), py::arg("field"))
       .def("volume_metric", [](RunFile& f, int frame) {
         return f.read([&] {
           f.require_frame(frame);
-          return f.attribute(frame_group(frame) + "/stress", "volume_metric");
+          return f.attribute(stress_group(frame), "volume_metric");
         });
       }, py::arg("frame"))
       .def("realizations", [](RunFile& f) { return f.read([&] { return f.realizations(); }); })
       .def("timeseries", [](RunFile& f, int realization) {
         return f.read([&] {
           f.require_realization(realization);
-          return f.group(realization_base(realization) + (realization == 0 ? "timeseries" : "/timeseries"));
+          return f.group(timeseries_group(realization));
         });
       }, py::arg("realization") = 0)
-      .def("has_statistics", [](RunFile& f) { return f.read([&] { return f.has("statistics"); }); })
-      .def("statistics", [](RunFile& f) { return f.read([&] { return f.group("statistics"); }); })
+      .def("has_statistics", [](RunFile& f) { return f.read([&] { return f.has(RunLayout::kStatistics); }); })
+      .def("statistics", [](RunFile& f) { return f.read([&] { return f.group(RunLayout::kStatistics); }); })
       .def("set_statistics", [](RunFile& f, int frame, const std::string& set) {
         return f.read([&] {
           f.require_frame(frame);
-          return f.group("statistics/frames/" + frame_name(frame) + "/" + set);
+          return f.group(statistics_set_group(frame, set));
         });
       }, py::arg("frame"), py::arg("set"));
 }
