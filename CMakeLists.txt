@@ -96,7 +96,8 @@ function(depostress_python_study name script)
   cmake_parse_arguments(S "" "LABEL;TIMEOUT" "" ${ARGN})
   add_test(NAME ${name} COMMAND /usr/bin/python3 ${script} ${S_UNPARSED_ARGUMENTS})
   set_tests_properties(${name} PROPERTIES LABELS ${S_LABEL} TIMEOUT ${S_TIMEOUT}
-                       ENVIRONMENT "DEPOSTRESS_EXE=$<TARGET_FILE:depostress>;OMP_WAIT_POLICY=passive")
+                       ENVIRONMENT "DEPOSTRESS_EXE=$<TARGET_FILE:depostress>;OMP_WAIT_POLICY=passive"
+                       FIXTURES_REQUIRED tmpdir)  # tests/CMakeLists.txt: the suite leaves no temp file
 endfunction()
 if(DEPOSTRESS_BUILD_TESTS)
   enable_testing()

@@ -20,9 +20,12 @@ build: configure
 demo: build
 	@$(BUILD_DIR)/core/depostress run $(SCENE) -o $(DEMO_OUT) --overwrite
 
-# Default labels: unit, integration, fem. Long studies and benchmarks run on demand.
+# Default labels: unit, integration, fem. Long studies and benchmarks run on demand. The suite
+# gets a fresh TMPDIR; its last test (tmpdir_left_empty) fails when a test left something there,
+# and then the folder stays for a look.
 test: build
-	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS) -LE 'study|bench'
+	@tmp=$$(mktemp -d) && cd $(BUILD_DIR) && TMPDIR=$$tmp ctest --output-on-failure -j $(JOBS) -LE 'study|bench'; \
+	  rc=$$?; rmdir "$$tmp" 2>/dev/null || echo "make test: left in $$tmp: $$(ls -A "$$tmp" | tr '\n' ' ')"; exit $$rc
 
 # Figs 5-8 of the paper from the demo's run.h5 (runs the demo first if needed).
 figures: build

@@ -49,16 +49,18 @@ if(DEPOSTRESS_BUILD_TESTS)
     list(GET _t 1 _label)
     add_test(NAME python_${_name}
              COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_${_name}.py)
-    set_tests_properties(python_${_name} PROPERTIES LABELS ${_label} TIMEOUT 300 ENVIRONMENT "${_env}")
+    set_tests_properties(python_${_name} PROPERTIES LABELS ${_label} TIMEOUT 300 ENVIRONMENT "${_env}"
+                         FIXTURES_REQUIRED tmpdir)
   endforeach()
   # The quick start of examples/python/ (the paper scene for 0.5 s, its top map as a PNG).
   add_test(NAME python_quickstart
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/quickstart.py
                    ${CMAKE_CURRENT_BINARY_DIR}/quickstart)
-  set_tests_properties(python_quickstart PROPERTIES LABELS integration TIMEOUT 600 ENVIRONMENT "${_env}")
+  set_tests_properties(python_quickstart PROPERTIES LABELS integration TIMEOUT 600 ENVIRONMENT "${_env}"
+                       FIXTURES_REQUIRED tmpdir)
   # The installed package: cmake --install of the "python" component into a fresh prefix, then
   # `import depostress` from there (as tests/package/consumer_test.sh does for the C++ package).
   add_test(NAME python_package COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tests/install_test.sh ${PROJECT_BINARY_DIR}
                                        ${Python3_EXECUTABLE} ${DEPOSTRESS_PYTHON_INSTALL_DIR})
-  set_tests_properties(python_package PROPERTIES LABELS integration TIMEOUT 300)
+  set_tests_properties(python_package PROPERTIES LABELS integration TIMEOUT 300 FIXTURES_REQUIRED tmpdir)
 endif()

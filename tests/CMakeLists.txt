@@ -5,9 +5,19 @@ include(GoogleTest)
 # run after the discovery sets ENVIRONMENT on each case instead.
 function(depostress_test_environment target env)
   set(script ${CMAKE_CURRENT_BINARY_DIR}/${target}_environment.cmake)
-  file(WRITE ${script} "foreach(t IN LISTS ${target}_TESTS)\n  set_tests_properties(\"\${t}\" PROPERTIES ENVIRONMENT \"${env}\")\nendforeach()\n")
+  file(WRITE ${script} "foreach(t IN LISTS ${target}_TESTS)\n  set_tests_properties(\"\${t}\" PROPERTIES ENVIRONMENT \"${env}\" FIXTURES_REQUIRED tmpdir)\nendforeach()\n")
   set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${script})
 endfunction()
+# Tests leave nothing in the temp folder: every test requires the fixture `tmpdir` (the discovered
+# cases through the script above, the others by name), whose setup lists what $TMPDIR holds
+# before the suite and whose cleanup, run after every test that requires it, fails naming what
+# the suite left there (tmpdir_check.sh; `make test` gives ctest a fresh TMPDIR).
+add_test(NAME tmpdir_snapshot COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tmpdir_check.sh snapshot
+                                      ${CMAKE_CURRENT_BINARY_DIR}/tmpdir_snapshot.txt)
+add_test(NAME tmpdir_left_empty COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tmpdir_check.sh check
+                                        ${CMAKE_CURRENT_BINARY_DIR}/tmpdir_snapshot.txt)
+set_tests_properties(tmpdir_snapshot PROPERTIES LABELS integration FIXTURES_SETUP tmpdir SKIP_RETURN_CODE 77)
+set_tests_properties(tmpdir_left_empty PROPERTIES LABELS integration FIXTURES_CLEANUP tmpdir SKIP_RETURN_CODE 77)
 function(depostress_test name label)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE depostress_core GTest::gtest_main)
@@ -127,7 +137,7 @@ endif()
 # integration; it installs whatever the build holds, so it runs after the whole build).
 add_test(NAME consumer_package COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package/consumer_test.sh ${PROJECT_BINARY_DIR}
                                        ${PROJECT_SOURCE_DIR})
-set_tests_properties(consumer_package PROPERTIES LABELS integration TIMEOUT 600)
+set_tests_properties(consumer_package PROPERTIES LABELS integration TIMEOUT 600 FIXTURES_REQUIRED tmpdir)
 # ParaView's own reader on a run's run.xdmf (only where pvpython and xvfb-run are installed; the
 # README says how): every grid and array the sidecar promises, read as ParaView reads it.
 find_program(DEPOSTRESS_PVPYTHON pvpython)
@@ -135,8 +145,8 @@ find_program(DEPOSTRESS_XVFB_RUN xvfb-run)
 if(DEPOSTRESS_PVPYTHON AND DEPOSTRESS_XVFB_RUN)
   add_test(NAME paraview_xdmf
            COMMAND ${CMAKE_COMMAND} -E env OMP_NUM_THREADS=1 sh -c
-                   "$<TARGET_FILE:depostress> run ${PROJECT_SOURCE_DIR}/tests/integration/scenes/resume.toml -o $TMPDIR/depostress_paraview_xdmf --overwrite -q --set realizations.count=1 >/dev/null && ${DEPOSTRESS_XVFB_RUN} -a ${DEPOSTRESS_PVPYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/paraview/check_xdmf.py $TMPDIR/depostress_paraview_xdmf/run.xdmf plane:1089,line:8")
-  set_tests_properties(paraview_xdmf PROPERTIES LABELS integration TIMEOUT 300 ENVIRONMENT "TMPDIR=/tmp")
+                   "out=${CMAKE_CURRENT_BINARY_DIR}/paraview_xdmf && $<TARGET_FILE:depostress> run ${PROJECT_SOURCE_DIR}/tests/integration/scenes/resume.toml -o $out --overwrite -q --set realizations.count=1 >/dev/null && ${DEPOSTRESS_XVFB_RUN} -a ${DEPOSTRESS_PVPYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/paraview/check_xdmf.py $out/run.xdmf plane:1089,line:8; rc=$?; rm -rf $out; exit $rc")
+  set_tests_properties(paraview_xdmf PROPERTIES LABELS integration TIMEOUT 300 FIXTURES_REQUIRED tmpdir)
 endif()
 # The independent extended-precision reference for layered substrates (issue 22,
 # verification/layered_reference/README.md): closed forms for the homogeneous stack, the
@@ -145,7 +155,7 @@ endif()
 # demand (label study, minutes).
 add_test(NAME layered_reference_selfcheck
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/verification/layered_reference/layered_reference.py selfcheck)
-set_tests_properties(layered_reference_selfcheck PROPERTIES LABELS unit TIMEOUT 300)
+set_tests_properties(layered_reference_selfcheck PROPERTIES LABELS unit TIMEOUT 300 FIXTURES_REQUIRED tmpdir)
 add_test(NAME layered_reference_full
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/verification/layered_reference/layered_reference.py selfcheck --full --converge)
 set_tests_properties(layered_reference_full PROPERTIES LABELS study TIMEOUT 7200)

@@ -2,6 +2,8 @@
 // would (the executable; this binary does not initialize MPI). The estimate must bound the true
 // error against closed forms (half-space, H/a = 40) and against the layer solution (H/a = 2,
 // bonded and smooth base), and the defaults must meet 1 % on 0.25a <= z <= 5a.
+#include "../temp_dir.h"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -53,7 +55,7 @@ struct SinglePatchRun {
 };
 
 SinglePatchRun run_single_patch(const std::string& tag, const std::string& args) {
-  const fs::path dir = fs::temp_directory_path() / ("depostress_fem_est_" + tag + "_" + std::to_string(::getpid()));
+  const fs::path dir = depostress::testing::scratch_dir() / ("depostress_fem_est_" + tag + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::string cmd = std::string(DEPOSTRESS_FEM_EXE) + " single-patch " + args + " -o " + (dir / "out.csv").string() +

@@ -13,6 +13,7 @@
 #include "scene/scene_parser.h"
 #include "substrate/patch_closed_forms.h"
 #include "substrate/superposition.h"
+#include "../temp_dir.h"
 
 #include <deal.II/base/mpi.h>
 #include <gtest/gtest.h>
@@ -280,7 +281,7 @@ TEST(FemLayered, CompareTakesTheStackFromASubstrateFile) {
   // cell faces at 10a and 20a and must still give the uniform-disc value under the load. (Thin
   // layers under coarse cells make flat cells: more CG iterations and DoFs than this test needs.)
   namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / ("depostress_cmp_layered_" + std::to_string(::getpid()));
+  const fs::path dir = depostress::testing::scratch_dir() / ("depostress_cmp_layered_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::string scene_text = "[[sources]]\ncount = 1\n[substrate]\nthickness = 0.4\npoisson = 0.3\n";

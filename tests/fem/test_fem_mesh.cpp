@@ -2,6 +2,7 @@
 #include "axis_error.h"
 #include "block_elasticity.h"
 #include "common/types.h"
+#include "../temp_dir.h"
 
 #include <deal.II/base/mpi.h>
 #include <gtest/gtest.h>
@@ -19,7 +20,7 @@ namespace {
 constexpr double kRadius = 0.01, kForce = 10.0;
 
 fs::path scratch(const std::string& tag) {
-  const fs::path dir = fs::temp_directory_path() / ("depostress_fem_" + tag + "_" + std::to_string(::getpid()));
+  const fs::path dir = depostress::testing::scratch_dir() / ("depostress_fem_" + tag + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;

@@ -1,6 +1,8 @@
 // FEM reference (label fem): `mpirun -np 2 depostress-fem` gives the serial stresses to the solver
 // tolerance and writes one .vtu per rank. This binary does not initialize MPI itself: an
 // MPI-initialized parent cannot launch mpirun (OpenMPI refuses nested launches).
+#include "../temp_dir.h"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -41,7 +43,7 @@ std::string slurp(const fs::path& path) {
 }  // namespace
 
 TEST(FemMpi, TwoRanksGiveTheSerialStressesAndOneVtuPerRank) {
-  const fs::path dir = fs::temp_directory_path() / ("depostress_fem_mpi_" + std::to_string(::getpid()));
+  const fs::path dir = depostress::testing::scratch_dir() / ("depostress_fem_mpi_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::string args = " single-patch --radius 0.01 --force 10 --tangential 1.5 --cell-size 0.01 --points 30 --min-meshes 2 --max-dofs 100000";

@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include "substrate/patch_closed_forms.h"
+#include "../temp_dir.h"
 
 #include <deal.II/base/mpi.h>
 #include <gtest/gtest.h>
@@ -113,7 +114,7 @@ TEST(FemPatch, PatchSmallerThanTheFaceQuadratureIsAppliedAtItsCentre) {
 TEST(FemCompare, DeepBlockAgreesWithTheStoredSuperpositionAwayFromTheSurface) {
   // A synthetic run.h5: one contact load, a plane 5 contact radii below the surface.
   namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / ("depostress_cmp_" + std::to_string(::getpid()));
+  const fs::path dir = depostress::testing::scratch_dir() / ("depostress_cmp_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::string scene_text = "[[sources]]\ncount = 1\n[substrate]\nthickness = 0.4\npoisson = 0.3\n";

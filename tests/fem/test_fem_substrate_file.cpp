@@ -5,6 +5,7 @@
 #include "substrate_file.h"
 
 #include "common/types.h"
+#include "../temp_dir.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -207,7 +208,7 @@ struct CliRun {
 
 // depostress-fem single-patch with the stack `toml` in a scratch folder the call removes.
 CliRun run_single_patch(const std::string& tag, const std::string& toml, const std::string& args) {
-  const fs::path dir = fs::temp_directory_path() / ("depostress_fem_stack_" + tag + "_" + std::to_string(::getpid()));
+  const fs::path dir = depostress::testing::scratch_dir() / ("depostress_fem_stack_" + tag + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   const fs::path file = dir / "S.toml";

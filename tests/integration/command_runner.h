@@ -4,6 +4,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "temp_dir.h"
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -16,7 +18,7 @@ namespace depostress::testing {
 inline int run_command(const std::string& command, std::string* output = nullptr) {
   // ctest runs the cases of a suite in parallel processes: one log file per process and call.
   static int calls = 0;
-  const std::filesystem::path log = std::filesystem::temp_directory_path() /
+  const std::filesystem::path log = depostress::testing::scratch_dir() /
                                     ("depostress_cmd_" + std::to_string(::getpid()) + "_" + std::to_string(calls++) + ".log");
   const std::string cmd = command + " > " + log.string() + " 2>&1";
   const int status = std::system(cmd.c_str());
@@ -30,9 +32,9 @@ inline int run_command(const std::string& command, std::string* output = nullptr
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-// A file under the temporary folder, named after this process.
+// A file in this process's scratch folder (temp_dir.h).
 inline std::filesystem::path write_temp(const std::string& name, const std::string& text) {
-  const std::filesystem::path p = std::filesystem::temp_directory_path() / (std::to_string(::getpid()) + "_" + name);
+  const std::filesystem::path p = depostress::testing::scratch_dir() / (std::to_string(::getpid()) + "_" + name);
   std::ofstream(p) << text;
   return p;
 }

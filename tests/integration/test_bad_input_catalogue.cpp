@@ -5,6 +5,7 @@
 // case (INSTANTIATE_TEST_SUITE_P), so ctest lists and counts them.
 #include "command_runner.h"
 #include "io/hdf5_file.h"
+#include "temp_dir.h"
 
 #include <gtest/gtest.h>
 #include <fcntl.h>
@@ -356,7 +357,7 @@ class BadInputCatalogue : public ::testing::TestWithParam<BadInput> {};
 
 TEST_P(BadInputCatalogue, ExitsWithTwoNamesTheProblemAndLeavesNothing) {
   const BadInput& c = GetParam();
-  const fs::path dir = fs::temp_directory_path() / ("depostress_catalogue_" + std::to_string(::getpid()) + "_" + c.name);
+  const fs::path dir = depostress::testing::scratch_dir() / ("depostress_catalogue_" + std::to_string(::getpid()) + "_" + c.name);
   fs::remove_all(dir);
   fs::create_directories(dir);
   for (const auto& [name, text] : c.files) std::ofstream(dir / name, std::ios::binary) << text;
@@ -396,7 +397,7 @@ TEST(BadInputCatalogue, HasAtLeastFortyRows) { EXPECT_GE(catalogue().size(), 40u
 // The hand-made run file the h5_* rows break one piece at a time is accepted whole, so each of
 // those rows fails for its own defect.
 TEST(BadInputCatalogue, TheHandMadeRunFileIsAcceptedWhole) {
-  const fs::path dir = fs::temp_directory_path() / ("depostress_catalogue_" + std::to_string(::getpid()) + "_intact");
+  const fs::path dir = depostress::testing::scratch_dir() / ("depostress_catalogue_" + std::to_string(::getpid()) + "_intact");
   fs::remove_all(dir);
   fs::create_directories(dir);
   write_run(dir / "run.h5", RunFile{});

@@ -56,7 +56,7 @@ TEST(Cli, BadScenesExitWithTwoAndCreateNothing) {
   };
   for (const auto& [text, key] : cases) {
     const fs::path scene = write("depostress_bad.toml", text);
-    const fs::path out = fs::temp_directory_path() / ("depostress_bad_out_" + std::to_string(::getpid()));
+    const fs::path out = depostress::testing::scratch_dir() / ("depostress_bad_out_" + std::to_string(::getpid()));
     fs::remove_all(out);
     std::string msg;
     EXPECT_EQ(run("validate " + scene.string(), &msg), 2) << msg;
@@ -67,17 +67,17 @@ TEST(Cli, BadScenesExitWithTwoAndCreateNothing) {
   }
   std::string msg;
   EXPECT_EQ(run("run " + write("depostress_ok.toml", "[[sources]]\ncount = 1\n").string() +
-                    " --set integrator.phi=3 -q -o /tmp/depostress_never",
+                    " --set integrator.phi=3 -q -o " + (depostress::testing::scratch_dir() / "never").string(),
                 &msg),
             2);
   EXPECT_NE(msg.find("error: --set:1: integrator.phi"), std::string::npos) << msg;
-  EXPECT_FALSE(fs::exists("/tmp/depostress_never"));
+  EXPECT_FALSE(fs::exists(depostress::testing::scratch_dir() / "never"));
 }
 
 TEST(Cli, StressCsvMatchesTheLibrary) {
   const fs::path loads = write("depostress_loads.csv", "x,y,fx,fy,fz\n0.0,0.0,0.5,0.0,10.0\n0.2,-0.1,0.0,-1.0,5.0\n");
   const fs::path points = write("depostress_points.csv", "x,y,z\n0.0,0.0,0.1\n0.3,0.2,0.25\n");
-  const fs::path out = fs::temp_directory_path() / (std::to_string(::getpid()) + "_stress.csv");
+  const fs::path out = depostress::testing::scratch_dir() / (std::to_string(::getpid()) + "_stress.csv");
   ASSERT_EQ(run("stress --loads " + loads.string() + " --points " + points.string() + " --nu 0.25 -o " + out.string()), 0);
   std::string header;
   const auto rows = csv_rows(out, &header);
@@ -112,7 +112,7 @@ TEST(Cli, ShortRunWritesFramesLoadsAndStress) {
                                "[simulation]\nduration = 0.4\n[output]\nframe_interval = 0.1\n"
                                "[[output.planes]]\nname = \"top\"\ndepth = 0.05\nnx = 8\nny = 8\n"
                                "[output.volume]\nenabled = true\nnx = 4\nny = 4\nnz = 2\n");
-  const fs::path out = fs::temp_directory_path() / ("depostress_short_out_" + std::to_string(::getpid()));
+  const fs::path out = depostress::testing::scratch_dir() / ("depostress_short_out_" + std::to_string(::getpid()));
   fs::remove_all(out);
   std::string msg;
   ASSERT_EQ(run("run " + scene.string() + " -q -o " + out.string(), &msg), 0) << msg;
@@ -145,7 +145,7 @@ TEST(Cli, RealizationsWriteStatistics) {
                                "[simulation]\nduration = 0.3\n[output]\nframe_interval = 0.1\n"
                                "[[output.planes]]\nname = \"top\"\ndepth = 0.05\nnx = 6\nny = 6\n"
                                "[output.volume]\nenabled = true\nnx = 3\nny = 3\nnz = 2\n[realizations]\ncount = 3\n");
-  const fs::path out = fs::temp_directory_path() / ("depostress_m3_" + std::to_string(::getpid()));
+  const fs::path out = depostress::testing::scratch_dir() / ("depostress_m3_" + std::to_string(::getpid()));
   fs::remove_all(out);
   std::string msg;
   ASSERT_EQ(run("run " + scene.string() + " -q -o " + out.string(), &msg), 0) << msg;
@@ -184,7 +184,7 @@ TEST(Cli, NumericalFailureExitsWithThreeAndKeepsTheFramesWritten) {
                                "velocity = [0.0, 0.0, -5.0]\n[substrate]\nkw = 1.0e16\n"
                                "[integrator]\ndt0 = 1.0e-3\ndt_lim = 1.0e-3\ndt_min = 5.0e-4\n"
                                "[simulation]\nduration = 0.2\n[output]\nframe_interval = 0.01\n");
-  const fs::path out = fs::temp_directory_path() / ("depostress_stiff_" + std::to_string(::getpid()));
+  const fs::path out = depostress::testing::scratch_dir() / ("depostress_stiff_" + std::to_string(::getpid()));
   fs::remove_all(out);
   std::string msg;
   EXPECT_EQ(run("run " + scene.string() + " -q -o " + out.string(), &msg), 3) << msg;
@@ -201,7 +201,7 @@ TEST(Cli, NumericalFailureExitsWithThreeAndKeepsTheFramesWritten) {
 TEST(Cli, StressPatchKernelUsesTheContactRadius) {
   const fs::path loads = write("depostress_ploads.csv", "x,y,fx,fy,fz,a\n0.0,0.0,0.0,0.0,10.0,0.01\n0.05,0.0,1.0,0.0,5.0,0.0\n");
   const fs::path points = write("depostress_ppoints.csv", "x,y,z\n0.0,0.0,0.002\n0.02,0.01,0.01\n");
-  const fs::path out = fs::temp_directory_path() / (std::to_string(::getpid()) + "_pstress.csv");
+  const fs::path out = depostress::testing::scratch_dir() / (std::to_string(::getpid()) + "_pstress.csv");
   ASSERT_EQ(run("stress --kernel patch --profile hertz --loads " + loads.string() + " --points " + points.string() +
                 " -o " + out.string()),
             0);
@@ -226,7 +226,7 @@ TEST(Cli, StressFromARunReproducesItsMapsAndSwitchesKernel) {
                                "[simulation]\nduration = 0.4\n[output]\nframe_interval = 0.2\n"
                                "[[output.planes]]\nname = \"top\"\ndepth = 0.05\nx_min = -0.5\nx_max = 0.5\n"
                                "y_min = -0.5\ny_max = 0.5\nnx = 11\nny = 11\n");
-  const fs::path out = fs::temp_directory_path() / ("depostress_from_" + std::to_string(::getpid()));
+  const fs::path out = depostress::testing::scratch_dir() / ("depostress_from_" + std::to_string(::getpid()));
   fs::remove_all(out);
   ASSERT_EQ(run("run " + scene.string() + " -q -o " + out.string()), 0);
   const std::string h5 = (out / "run.h5").string(), again = (out / "again.h5").string(), patch = (out / "patch.h5").string();
@@ -264,7 +264,7 @@ TEST(Cli, AnInterruptedRunKeepsItsFramesAndTheTimeSeriesUpToTheLastFrame) {
                                "[[sources]]\ncount = 200\ncylinder_radius = 0.3\nz_min = 0.06\nz_max = 1.5\n"
                                "[simulation]\nduration = 1000.0\n[output]\nframe_interval = 0.02\n"
                                "[[output.probes]]\nname = \"p\"\npoints = [[0.0, 0.0, 0.1]]\n");
-  const fs::path out = fs::temp_directory_path() / ("depostress_killed_" + std::to_string(::getpid()));
+  const fs::path out = depostress::testing::scratch_dir() / ("depostress_killed_" + std::to_string(::getpid()));
   fs::remove_all(out);
   const pid_t child = ::fork();
   ASSERT_GE(child, 0);
@@ -310,8 +310,8 @@ TEST(Cli, StressOnAWorkerThreadGivesTheInlineResults) {
                                "[[output.lines]]\nname = \"axis\"\nstart = [0.0, 0.0, 0.02]\nend = [0.0, 0.0, 0.4]\nn = 9\n"
                                "[output.volume]\nenabled = true\nnx = 4\nny = 4\nnz = 2\n");
   const std::string tag = std::to_string(::getpid());
-  const fs::path inline_out = fs::temp_directory_path() / ("depostress_inline_" + tag);
-  const fs::path worker_out = fs::temp_directory_path() / ("depostress_worker_" + tag);
+  const fs::path inline_out = depostress::testing::scratch_dir() / ("depostress_inline_" + tag);
+  const fs::path worker_out = depostress::testing::scratch_dir() / ("depostress_worker_" + tag);
   std::string msg;
   ASSERT_EQ(run("run " + scene.string() + " --threads 1 -o " + inline_out.string(), &msg), 0) << msg;
   EXPECT_EQ(msg.find("on a second thread"), std::string::npos) << msg;
@@ -347,7 +347,7 @@ TEST(Cli, LoadModelIsStoredAndStressFromFollowsIt) {
                                "[simulation]\nduration = 0.4\n[output]\nframe_interval = 0.2\nload_components = \"normal\"\n"
                                "[[output.planes]]\nname = \"top\"\ndepth = 0.05\nx_min = -0.5\nx_max = 0.5\n"
                                "y_min = -0.5\ny_max = 0.5\nnx = 11\nny = 11\n");
-  const fs::path out = fs::temp_directory_path() / ("depostress_model_" + std::to_string(::getpid()));
+  const fs::path out = depostress::testing::scratch_dir() / ("depostress_model_" + std::to_string(::getpid()));
   fs::remove_all(out);
   ASSERT_EQ(run("run " + scene.string() + " -q -o " + out.string()), 0);
   const std::string h5 = (out / "run.h5").string(), again = (out / "again.h5").string(), all = (out / "all.h5").string(),
@@ -406,7 +406,7 @@ TEST(Cli, LoadModelIsStoredAndStressFromFollowsIt) {
 TEST(Cli, StressCsvNormalComponentsAndTheSurface) {
   const fs::path loads = write("depostress_loads_n.csv", "x,y,fx,fy,fz,a\n0.0,0.0,0.5,0.0,10.0,0.01\n");
   const fs::path points = write("depostress_points_n.csv", "x,y,z\n0.0,0.0,0.0\n0.02,0.0,0.0\n");
-  const fs::path out = fs::temp_directory_path() / (std::to_string(::getpid()) + "_surface.csv");
+  const fs::path out = depostress::testing::scratch_dir() / (std::to_string(::getpid()) + "_surface.csv");
   std::string msg;
   ASSERT_EQ(run("stress --loads " + loads.string() + " --points " + points.string() +
                     " --kernel patch --components normal -o " + out.string(), &msg),
@@ -428,7 +428,7 @@ TEST(Cli, EarlierResultsAreNeverReplacedWithoutOverwrite) {
   const fs::path scene = write("depostress_again.toml",
                                "[[sources]]\ncount = 20\ncylinder_radius = 0.2\nz_min = 0.06\nz_max = 0.4\n"
                                "[simulation]\nduration = 0.1\n[output]\nframe_interval = 0.05\n");
-  const fs::path out = fs::temp_directory_path() / ("depostress_again_" + std::to_string(::getpid()));
+  const fs::path out = depostress::testing::scratch_dir() / ("depostress_again_" + std::to_string(::getpid()));
   fs::remove_all(out);
   std::string msg;
   ASSERT_EQ(run("run " + scene.string() + " -q -o " + out.string(), &msg), 0) << msg;
@@ -461,7 +461,7 @@ TEST(Cli, EarlierResultsAreNeverReplacedWithoutOverwrite) {
 TEST(Cli, StressCsvOnALayer) {
   const fs::path loads = write("depostress_lloads.csv", "x,y,fx,fy,fz,a\n0.0,0.0,0.0,0.0,10.0,0.01\n0.05,0.0,0.5,0.0,5.0,0.0\n");
   const fs::path points = write("depostress_lpoints.csv", "x,y,z\n0.0,0.0,0.05\n0.02,0.01,0.1\n");
-  const fs::path out = fs::temp_directory_path() / (std::to_string(::getpid()) + "_layer.csv");
+  const fs::path out = depostress::testing::scratch_dir() / (std::to_string(::getpid()) + "_layer.csv");
   std::string msg;
   ASSERT_EQ(run("stress --loads " + loads.string() + " --points " + points.string() +
                     " --substrate layer --thickness 0.1 --base bonded -o " + out.string(), &msg),
@@ -525,7 +525,7 @@ TEST(Cli, GoldenReplay) {
   // change to the physics: K_p changed by 1e-6 moves the positions by 4.6e-6, the maps by 9.7e-5
   // and (24) by 1.6e-4 of their peaks. Regenerate as the scene file says.
   const std::string golden = std::string(DEPOSTRESS_SOURCE_DIR) + "/tests/golden/";
-  const fs::path out = fs::temp_directory_path() / ("depostress_golden_" + std::to_string(::getpid()));
+  const fs::path out = depostress::testing::scratch_dir() / ("depostress_golden_" + std::to_string(::getpid()));
   fs::remove_all(out);
   std::string msg;
   ASSERT_EQ(run("run " + golden + "small.toml -q -o " + out.string(), &msg), 0) << msg;

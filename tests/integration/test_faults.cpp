@@ -8,6 +8,7 @@
 #include "integration/command_runner.h"
 #include "integration/h5_compare.h"
 #include "test_util.h"
+#include "temp_dir.h"
 
 #include <gtest/gtest.h>
 #include <hdf5.h>
@@ -42,11 +43,11 @@ const std::string kScene = std::string(DEPOSTRESS_SOURCE_DIR) + "/tests/integrat
 const std::string kSmall = std::string(DEPOSTRESS_SOURCE_DIR) + "/tests/golden/small.toml";
 const std::string kPaper = std::string(DEPOSTRESS_SOURCE_DIR) + "/paper_figures/scenes/zohdi2016.toml";
 
-// A folder of this test under the temporary folder, removed by the destructor.
+// A folder of this test in the process's scratch folder (temp_dir.h), removed by the destructor.
 struct TestDir {
   fs::path path;
   explicit TestDir(const std::string& name)
-      : path(fs::temp_directory_path() / ("depostress_faults_" + std::to_string(::getpid()) + "_" + name)) {
+      : path(depostress::testing::scratch_dir() / ("depostress_faults_" + std::to_string(::getpid()) + "_" + name)) {
     fs::remove_all(path);
     fs::create_directories(path);
   }

@@ -3,6 +3,7 @@
 // bit in every dataset and attribute, to the run that was never stopped; for 1 and 2 threads and
 // with the kill in the first or the second realization. Also the refusals around it.
 #include "integration/command_runner.h"
+#include "temp_dir.h"
 
 #include <gtest/gtest.h>
 #include <hdf5.h>
@@ -30,7 +31,7 @@ const std::string kExe = DEPOSTRESS_EXE;
 const std::string kScene = std::string(DEPOSTRESS_SOURCE_DIR) + "/tests/integration/scenes/resume.toml";
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("depostress_resume_" + std::to_string(::getpid()) + "_" + name);
+  const fs::path d = depostress::testing::scratch_dir() / ("depostress_resume_" + std::to_string(::getpid()) + "_" + name);
   fs::remove_all(d);
   return d;
 }

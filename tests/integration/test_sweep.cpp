@@ -3,6 +3,7 @@
 // and create nothing; a failing task is reported while the others finish.
 #include "command_runner.h"
 #include "io/hdf5_file.h"
+#include "temp_dir.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -63,7 +64,7 @@ std::vector<std::map<std::string, std::string>> read_csv(const fs::path& path) {
 }
 
 fs::path fresh_dir(const std::string& tag) {
-  const fs::path d = fs::temp_directory_path() / ("depostress_sweep_" + tag + "_" + std::to_string(::getpid()));
+  const fs::path d = depostress::testing::scratch_dir() / ("depostress_sweep_" + tag + "_" + std::to_string(::getpid()));
   fs::remove_all(d);
   return d;
 }

@@ -1,6 +1,7 @@
 // run.h5 writer: write a frame and read every dataset back.
 #include "io/hdf5_file.h"
 #include "io/run_writer.h"
+#include "temp_dir.h"
 
 #include <gtest/gtest.h>
 
@@ -10,7 +11,7 @@ namespace ds = depostress;
 namespace h5 = depostress::h5;
 
 TEST(Hdf5, PrimitivesRoundTrip) {
-  const std::string path = (std::filesystem::temp_directory_path() / "depostress_prims.h5").string();
+  const std::string path = (depostress::testing::scratch_dir() / "depostress_prims.h5").string();
   {
     h5::Handle f = h5::create_file(path);
     h5::write_doubles(f.id(), "m", {1, 2, 3, 4, 5, 6}, 2, 3, "Pa");
@@ -34,7 +35,7 @@ TEST(Hdf5, PrimitivesRoundTrip) {
 }
 
 TEST(RunWriter, FrameRoundTrip) {
-  const std::string path = (std::filesystem::temp_directory_path() / "depostress_frame.h5").string();
+  const std::string path = (depostress::testing::scratch_dir() / "depostress_frame.h5").string();
   ds::ParticleSet p;
   ds::ParticleProperties props;
   p.add(ds::Vec3(0.1, 0.2, 0.3), ds::Vec3(1, 2, 3), props);

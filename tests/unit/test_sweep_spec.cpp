@@ -3,6 +3,7 @@
 #include "common/types.h"
 #include "scene/scene_parser.h"
 #include "sweep/sweep_spec.h"
+#include "temp_dir.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -15,7 +16,7 @@ namespace fs = std::filesystem;
 
 namespace {
 fs::path write(const std::string& name, const std::string& text) {
-  const fs::path p = fs::temp_directory_path() / (std::to_string(::getpid()) + "_" + name);
+  const fs::path p = depostress::testing::scratch_dir() / (std::to_string(::getpid()) + "_" + name);
   std::ofstream(p) << text;
   return p;
 }

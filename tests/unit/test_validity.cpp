@@ -9,6 +9,7 @@
 #include "scene/scene_parser.h"
 #include "substrate/patch_closed_forms.h"
 #include "substrate/point_kernels.h"
+#include "temp_dir.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -133,7 +134,7 @@ const PaperRun& paper_run() {
                               "output.planes[0].nx=11", "output.planes[0].ny=11", "output.planes[1].nx=11",
                               "output.planes[1].ny=11"});
     const std::filesystem::path dir =
-        std::filesystem::temp_directory_path() / ("depostress_test_validity_" + std::to_string(::getpid()));
+        depostress::testing::scratch_dir() / ("depostress_test_validity_" + std::to_string(::getpid()));
     std::filesystem::remove_all(dir);
     ds::RunOptions o;
     o.output_dir = dir.string(), o.quiet = true;
