@@ -1,6 +1,7 @@
 // The depostress executable: exit codes, no output on bad input, the stress CSV interface,
 // and a short end-to-end run.
 #include "command_runner.h"
+#include "golden/run_summary.h"
 #include "io/hdf5_file.h"
 #include "substrate/superposition.h"
 
@@ -517,6 +518,47 @@ double relative_gap(const std::vector<double>& a, const std::vector<double>& b) 
 }
 }  // namespace
 
+namespace {
+// A golden replay's text summary (tests/golden/README.md): the stored one is the summary of the
+// stored run file (they are regenerated together, so a change to the file shows in review), and
+// a fresh run's summary has the same lines with every number within 1e-6 of the line's largest
+// |number| (the tolerance of Cli.GoldenReplay, for every dataset and attribute). String lines
+// (the scene, the scene file's path) are compared for the stored file only.
+void expect_golden_summary(const std::string& stem, const fs::path& fresh) {
+  namespace dt = depostress::testing;
+  const std::string golden = std::string(DEPOSTRESS_SOURCE_DIR) + "/tests/golden/";
+  const std::vector<dt::SummaryEntry> stored = dt::summarize_run_file(golden + stem + "_run.h5");
+  ASSERT_FALSE(stored.empty()) << golden + stem + "_run.h5";
+  std::ifstream in(golden + stem + "_run.txt");
+  ASSERT_TRUE(in) << golden + stem + "_run.txt";
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string expected = dt::summary_text(stored);
+  if (text.str() != expected) {
+    std::istringstream a(text.str()), b(expected);
+    std::string la, lb;
+    int line = 0;
+    while (std::getline(a, la) && std::getline(b, lb) && la == lb) ++line;
+    ADD_FAILURE() << stem << "_run.txt is not the summary of " << stem << "_run.h5 (regenerate both: tests/golden/README.md); "
+                  << "first difference at line " << line + 1 << ":\n  " << stem << "_run.txt: " << la << "\n  summary of "
+                  << stem << "_run.h5: " << lb;
+  }
+  const std::vector<dt::SummaryEntry> now = dt::summarize_run_file(fresh.string());
+  ASSERT_EQ(now.size(), stored.size()) << "the fresh run holds other objects than " << stem << "_run.h5";
+  int numbers = 0;
+  for (std::size_t k = 0; k < now.size(); ++k) {
+    ASSERT_EQ(now[k].key, stored[k].key);
+    ASSERT_EQ(now[k].numbers.size(), stored[k].numbers.size()) << now[k].key;
+    double scale = 0.0;
+    for (const double x : stored[k].numbers) scale = std::max(scale, std::abs(x));
+    for (std::size_t i = 0; i < now[k].numbers.size(); ++i, ++numbers)
+      EXPECT_LE(std::abs(now[k].numbers[i] - stored[k].numbers[i]), 1e-6 * scale)
+          << now[k].key << " number " << i << ": " << now[k].numbers[i] << " vs stored " << stored[k].numbers[i];
+  }
+  EXPECT_GT(numbers, 100);
+}
+}  // namespace
+
 TEST(Cli, GoldenReplay) {
   // tests/golden/small.toml run again and compared with its stored run.h5: particles, contact
   // loads, stresses and the series of every frame. On the toolchain that wrote it the run is
@@ -550,4 +592,27 @@ TEST(Cli, GoldenReplay) {
   }
   EXPECT_EQ(compared, 61);
   EXPECT_GT(ds::h5::read_doubles(b.id(), "timeseries/n_pair_contacts").back(), 0.0);  // the replay has contacts
+  expect_golden_summary("small", out / "run.h5");  // and every other dataset and attribute
+}
+
+
+// tests/golden/layer_fft.toml: a plane by FFT of patch loads (all three components) on the layer
+// model, whose correction planes are FFTs too, and a line by the Hankel integrals.
+TEST(Cli, GoldenReplayLayerFft) {
+  const fs::path out = depostress::testing::scratch_dir() / "golden_layer_fft";
+  std::string msg;
+  ASSERT_EQ(run("run " + std::string(DEPOSTRESS_SOURCE_DIR) + "/tests/golden/layer_fft.toml -q -o " + out.string(), &msg),
+            0)
+      << msg;
+  ds::h5::Handle f = ds::h5::open_file((out / "run.h5").string());
+  ds::h5::Handle model = ds::h5::open_group(f.id(), "load_model");
+  EXPECT_EQ(ds::h5::read_attribute_string(model.id(), "substrate"), "layer");
+  EXPECT_EQ(ds::h5::read_attribute_string(model.id(), "kernel"), "patch");
+  // Loads on the surface, and tangential ones among them (the "all" components reach the maps).
+  const std::vector<double> force = ds::h5::read_doubles(f.id(), "frames/000002/contact_loads/force");
+  ASSERT_GE(force.size(), 3u);
+  double tangential = 0.0;
+  for (std::size_t k = 0; k + 2 < force.size(); k += 3) tangential = std::max(tangential, std::abs(force[k]));
+  EXPECT_GT(tangential, 0.0);
+  expect_golden_summary("layer_fft", out / "run.h5");
 }
