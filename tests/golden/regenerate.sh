@@ -7,7 +7,7 @@ stem=$1 build=${2:-build}
 [ -f "tests/golden/$stem.toml" ] || { echo "error: tests/golden/$stem.toml:0: (input): no such golden scene"; exit 2; }
 cmake --build "$build" --target depostress golden_summary >/dev/null
 out="$build/golden/$stem"
-"$build/core/depostress" run "tests/golden/$stem.toml" -o "$out" --overwrite -q
+"$build/core/depostress" run "tests/golden/$stem.toml" -o "$out" --overwrite -q > /dev/null
 cp "$out/run.h5" "tests/golden/${stem}_run.h5"
 "$build/tests/golden_summary" "tests/golden/${stem}_run.h5" > "tests/golden/${stem}_run.txt"
 rm -rf "$out"
