@@ -5,6 +5,7 @@ add_library(depostress_core
   scene/scene.cpp
   scene/toml_reader.cpp
   scene/scene_parser.cpp
+  scene/scene_keys.cpp
   particles/particle_set.cpp
   particles/sources.cpp
   neighbors/neighbor_list.cpp

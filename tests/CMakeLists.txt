@@ -129,7 +129,7 @@ add_test(NAME consumer_package COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package/consu
                                        ${PROJECT_SOURCE_DIR})
 set_tests_properties(consumer_package PROPERTIES LABELS integration TIMEOUT 600)
 # ParaView's own reader on a run's run.xdmf (only where pvpython and xvfb-run are installed; the
-# README says how): every grid and array the sidecar promises, read as ParaView reads it.
+# user guide says how): every grid and array the sidecar promises, read as ParaView reads it.
 find_program(DEPOSTRESS_PVPYTHON pvpython)
 find_program(DEPOSTRESS_XVFB_RUN xvfb-run)
 if(DEPOSTRESS_PVPYTHON AND DEPOSTRESS_XVFB_RUN)
@@ -149,3 +149,15 @@ set_tests_properties(layered_reference_selfcheck PROPERTIES LABELS unit TIMEOUT 
 add_test(NAME layered_reference_full
          COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/verification/layered_reference/layered_reference.py selfcheck --full --converge)
 set_tests_properties(layered_reference_full PROPERTIES LABELS study TIMEOUT 7200)
+
+# The scene key table (core/scene/scene_keys.cpp) against the parser, and docs/scene-reference.md
+# against what the table prints (issue 26: one source of truth for the scene's keys).
+depostress_test(test_scene_keys unit unit/test_scene_keys.cpp)
+add_test(NAME scene_reference_up_to_date
+         COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:depostress> -DDOC=${PROJECT_SOURCE_DIR}/docs/scene-reference.md
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_scene_reference.cmake)
+set_tests_properties(scene_reference_up_to_date PROPERTIES LABELS unit TIMEOUT 60)
+# The rooms' include rules of docs/developer.md, checked on the sources.
+add_test(NAME include_rules COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                                    -P ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_include_rules.cmake)
+set_tests_properties(include_rules PROPERTIES LABELS unit TIMEOUT 60)

@@ -17,6 +17,7 @@
 #include "pipeline/memory_estimate.h"
 #include "pipeline/restress.h"
 #include "pipeline/run.h"
+#include "scene/scene_keys.h"
 #include "scene/scene_parser.h"
 #include "substrate/layer_kernels.h"
 #include "substrate/patch_kernels.h"
@@ -65,7 +66,7 @@ std::string format_seconds(double s) {
   return o.str();
 }
 
-// How far to trust each set (pipeline/validity.h; README "Where the fast model holds").
+// How far to trust each set (pipeline/validity.h; docs/results.md "Where the fast model holds").
 void print_validity(const ds::Scene& scene, const ds::RunSummary& s) {
   if (s.validity.empty()) return;
   const double h = scene.substrate.thickness;
@@ -415,6 +416,10 @@ int main(int argc, char** argv) {
   sweep->add_flag("--no-plot", no_plot, "Do not draw summary.png");
   sweep->add_flag("--overwrite", overwrite, "Replace an earlier sweep's results in the sweep folder");
 
+  // Hidden: prints docs/scene-reference.md from the parser's key table (scene/scene_keys.h).
+  CLI::App* scene_reference = app.add_subcommand("scene-reference", "Print the scene key reference (markdown)");
+  scene_reference->group("");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -423,6 +428,10 @@ int main(int argc, char** argv) {
   }
   if (threads > 0) omp_set_num_threads(threads);
 
+  if (*scene_reference) {
+    std::cout << ds::scene_reference_markdown();
+    return ds::kExitOk;
+  }
   ds::ignore_file_size_signal();
   if (*sweep) {
     MpiSession mpi(argc, argv);

@@ -1,5 +1,6 @@
 #include "scene/scene_parser.h"
 
+#include "scene/scene_keys.h"
 #include "scene/toml_reader.h"
 
 #include <algorithm>
@@ -97,49 +98,49 @@ void apply_override(toml::table& root, const std::string& arg, ErrorSink& errors
 // ---- sections ------------------------------------------------------------------------------
 
 void read_simulation(TableReader r, SimulationParams& p) {
-  p.duration = r.number("duration", p.duration, Range::positive());
+  p.duration = r.number("duration", p.duration);
   p.gravity = r.vec3("gravity", p.gravity);
-  p.seed = static_cast<std::uint64_t>(r.integer("seed", static_cast<long long>(p.seed), 0, (1LL << 62)));
+  p.seed = static_cast<std::uint64_t>(r.integer("seed", static_cast<long long>(p.seed)));
   r.finish();
 }
 
 void read_radius(TableReader& r, RadiusSpec& spec, ErrorSink& errors) {
-  const std::string dist = r.choice("radius_distribution", "fixed", {"fixed", "uniform", "normal"});
+  const std::string dist = r.choice("radius_distribution", "fixed");
   spec.distribution = dist == "uniform" ? RadiusDistribution::Uniform
                       : dist == "normal" ? RadiusDistribution::Normal
                                          : RadiusDistribution::Fixed;
-  spec.value = r.number("radius", 0.05, Range::positive());
+  spec.value = r.number("radius", 0.05);
   if (spec.distribution == RadiusDistribution::Fixed) return;
-  spec.min = r.number("radius_min", spec.value * 0.5, Range::positive());
-  spec.max = r.number("radius_max", spec.value * 1.5, Range::positive());
+  spec.min = r.number("radius_min", spec.value * 0.5);
+  spec.max = r.number("radius_max", spec.value * 1.5);
   if (spec.distribution == RadiusDistribution::Normal)
-    spec.std = r.number("radius_std", 0.1 * spec.value, Range::non_negative());
+    spec.std = r.number("radius_std", 0.1 * spec.value);
   if (spec.max <= spec.min)
     errors.add(r.where(), r.path() + ".radius_max", "must exceed radius_min (expected radius_min < radius_max)");
 }
 
 void read_source(TableReader r, SourceParams& s, int index, ErrorSink& errors) {
   s.name = r.text("name", "source" + std::to_string(index));
-  const std::string type = r.choice("type", "rsa_cylinder", {"rsa_cylinder", "nozzle"});
+  const std::string type = r.choice("type", "rsa_cylinder");
   s.type = type == "nozzle" ? SourceType::Nozzle : SourceType::RsaCylinder;
   read_radius(r, s.radius, errors);
-  s.density = r.number("density", s.density, Range::positive());
-  s.temperature = r.number("temperature", s.temperature, Range::positive());
-  s.charge = r.number("charge", s.charge, Range::any());
-  s.magnetic_gamma = r.number("magnetic_gamma", s.magnetic_gamma, Range::any());
-  s.identifier = static_cast<int>(r.integer("identifier", s.identifier, -1, 1));
+  s.density = r.number("density", s.density);
+  s.temperature = r.number("temperature", s.temperature);
+  s.charge = r.number("charge", s.charge);
+  s.magnetic_gamma = r.number("magnetic_gamma", s.magnetic_gamma);
+  s.identifier = static_cast<int>(r.integer("identifier", s.identifier));
   if (s.identifier == 0) errors.add(r.where("identifier"), r.path() + ".identifier", "must be 1 or -1 (the sign c_i of (47))");
   if (s.type == SourceType::RsaCylinder) {
     if (!r.has("count")) {
       errors.add(r.where(), r.path() + ".count", "missing required key (expected an integer Np > 0)");
     }
-    s.count = static_cast<int>(r.integer("count", 1, 1, 50'000'000));
+    s.count = static_cast<int>(r.integer("count", 1));
     s.center = r.vec2("center", s.center);
-    s.cylinder_radius = r.number("cylinder_radius", s.cylinder_radius, Range::non_negative());
-    s.z_min = r.number("z_min", s.z_min, Range::any());
-    s.z_max = r.number("z_max", s.z_max, Range::any());
+    s.cylinder_radius = r.number("cylinder_radius", s.cylinder_radius);
+    s.z_min = r.number("z_min", s.z_min);
+    s.z_max = r.number("z_max", s.z_max);
     s.velocity = r.vec3("velocity", s.velocity);
-    s.max_attempts = static_cast<int>(r.integer("max_attempts", s.max_attempts, 1, 2'000'000'000));
+    s.max_attempts = static_cast<int>(r.integer("max_attempts", s.max_attempts));
     if (s.z_max < s.z_min)
       errors.add(r.where(), r.path() + ".z_max", "must not be below z_min (expected z_min <= z_max)");
     // RSA jams near a volume fraction of 0.38 (Widom/Feder); refuse what cannot be placed.
@@ -155,14 +156,14 @@ void read_source(TableReader r, SourceParams& s, int index, ErrorSink& errors) {
   } else {
     s.position = r.vec3("position", s.position);
     s.direction = r.vec3("direction", s.direction);
-    s.exit_radius = r.number("exit_radius", s.exit_radius, Range::non_negative());
-    s.rate = r.number("rate", s.rate, Range::positive());
-    s.speed = r.number("speed", s.speed, Range::non_negative());
-    s.spread_deg = r.number("spread_deg", s.spread_deg, Range::closed(0.0, 89.0));
-    s.start_time = r.number("start_time", s.start_time, Range::non_negative());
-    s.stop_time = r.number("stop_time", 1e300, Range::non_negative());
+    s.exit_radius = r.number("exit_radius", s.exit_radius);
+    s.rate = r.number("rate", s.rate);
+    s.speed = r.number("speed", s.speed);
+    s.spread_deg = r.number("spread_deg", s.spread_deg);
+    s.start_time = r.number("start_time", s.start_time);
+    s.stop_time = r.number("stop_time", s.stop_time);
     s.path_velocity = r.vec3("path_velocity", s.path_velocity);
-    s.count = static_cast<int>(r.integer("count", 1'000'000, 1, 50'000'000));
+    s.count = static_cast<int>(r.integer("count", 1'000'000));
     if (s.direction.norm() == 0.0)
       errors.add(r.where(), r.path() + ".direction", "must not be the zero vector");
     else
@@ -174,44 +175,44 @@ void read_source(TableReader r, SourceParams& s, int index, ErrorSink& errors) {
 }
 
 void read_contact(TableReader r, ContactParams& c) {
-  const std::string law = r.choice("normal_law", "overlap_power", {"overlap_power", "hertz"});
+  const std::string law = r.choice("normal_law", "overlap_power");
   c.normal_law = law == "hertz" ? NormalLaw::Hertz : NormalLaw::OverlapPower;
-  c.kp0 = r.number("kp0", c.kp0, Range::positive());
-  c.pp = r.number("pp", c.pp, Range::closed(1.0, 10.0));
-  c.c_cd = r.number("c_cd", c.c_cd, Range::non_negative());
-  c.particle_youngs = r.number("particle_youngs", c.particle_youngs, Range::positive());
-  c.particle_poisson = r.number("particle_poisson", c.particle_poisson, Range::open(-1.0, 0.5));
+  c.kp0 = r.number("kp0", c.kp0);
+  c.pp = r.number("pp", c.pp);
+  c.c_cd = r.number("c_cd", c.c_cd);
+  c.particle_youngs = r.number("particle_youngs", c.particle_youngs);
+  c.particle_poisson = r.number("particle_poisson", c.particle_poisson);
   {
     TableReader t = r.sub("thermal");
     c.thermal.enabled = t.boolean("enabled", c.thermal.enabled);
-    c.thermal.a = t.number("a", c.thermal.a, Range::non_negative());
-    c.thermal.theta_star = t.number("theta_star", c.thermal.theta_star, Range::positive());
-    c.thermal.kp_lim = t.number("kp_lim", c.thermal.kp_lim, Range::positive());
+    c.thermal.a = t.number("a", c.thermal.a);
+    c.thermal.theta_star = t.number("theta_star", c.thermal.theta_star);
+    c.thermal.kp_lim = t.number("kp_lim", c.thermal.kp_lim);
     t.finish();
   }
   {
     TableReader f = r.sub("friction");
     c.friction.enabled = f.boolean("enabled", c.friction.enabled);
-    c.friction.kf = f.number("kf", c.friction.kf, Range::non_negative());
-    c.friction.mu_s = f.number("mu_s", c.friction.mu_s, Range::non_negative());
-    c.friction.mu_d = f.number("mu_d", c.friction.mu_d, Range::non_negative());
+    c.friction.kf = f.number("kf", c.friction.kf);
+    c.friction.mu_s = f.number("mu_s", c.friction.mu_s);
+    c.friction.mu_d = f.number("mu_d", c.friction.mu_d);
     f.finish();
   }
   {
     TableReader b = r.sub("bonding");
     c.bonding.enabled = b.boolean("enabled", c.bonding.enabled);
-    c.bonding.e_star = b.number("e_star", c.bonding.e_star, Range::positive());
-    c.bonding.knb = b.number("knb", c.bonding.knb, Range::non_negative());
-    c.bonding.pb = b.number("pb", c.bonding.pb, Range::closed(1.0, 10.0));
-    c.bonding.krb = b.number("krb", c.bonding.krb, Range::non_negative());
+    c.bonding.e_star = b.number("e_star", c.bonding.e_star);
+    c.bonding.knb = b.number("knb", c.bonding.knb);
+    c.bonding.pb = b.number("pb", c.bonding.pb);
+    c.bonding.krb = b.number("krb", c.bonding.krb);
     b.finish();
   }
   r.finish();
 }
 
 void read_substrate(TableReader r, SubstrateParams& s, ErrorSink& errors) {
-  s.surface_z = r.number("surface_z", s.surface_z, Range::any());
-  s.kw = r.number("kw", s.kw, Range::positive());
+  s.surface_z = r.number("surface_z", s.surface_z);
+  s.kw = r.number("kw", s.kw);
   s.velocity = r.vec3("velocity", s.velocity);
   for (const auto& row : r.rows("velocity_table", 4))
     s.velocity_table.push_back({row[0], Vec3(row[1], row[2], row[3])});
@@ -220,19 +221,19 @@ void read_substrate(TableReader r, SubstrateParams& s, ErrorSink& errors) {
       errors.add(r.where(), r.path() + ".velocity_table", "times must increase strictly row by row");
       break;
     }
-  s.model = r.choice("model", s.model, {"halfspace", "layer", "layered"});
+  s.model = r.choice("model", s.model);
   if (s.model == "layered") {
     // The surface material is the top layer's: youngs and poisson belong to the layers.
     for (const char* key : {"youngs", "poisson"})
-      if (r.has(key) && (r.number(key, 0.0, Range::any()), true))
+      if (r.has(key) && (r.consume(key), true))
         errors.add(r.where(key), r.path() + "." + key,
                    "with model = \"layered\" each layer has its own youngs and poisson (the top layer's are the "
                    "surface's); remove this key");
-    s.thickness = r.number("thickness", s.thickness, Range::positive());
-    s.base = r.choice("base", "halfspace", {"halfspace", "bonded", "smooth"});
+    s.thickness = r.number("thickness", s.thickness);
+    s.base = r.choice("base", "halfspace");
     if (s.base == "halfspace") {
-      s.base_youngs = r.required_number("base_youngs", Range::positive());
-      s.base_poisson = r.number("base_poisson", s.base_poisson, Range::open(-1.0, 0.5));
+      s.base_youngs = r.required_number("base_youngs");
+      s.base_poisson = r.number("base_poisson", s.base_poisson);
     }
     std::vector<TableReader> layers = r.array_of_tables("layers");
     if (layers.empty())
@@ -242,24 +243,24 @@ void read_substrate(TableReader r, SubstrateParams& s, ErrorSink& errors) {
     for (std::size_t k = 0; k < layers.size(); ++k) {
       TableReader& l = layers[k];
       SubstrateLayerParams p;
-      p.thickness = l.required_number("thickness", Range::positive());
-      p.youngs = l.required_number("youngs", Range::positive());
-      p.poisson = l.number("poisson", p.poisson, Range::open(-1.0, 0.5));
+      p.thickness = l.required_number("thickness");
+      p.youngs = l.required_number("youngs");
+      p.poisson = l.number("poisson", p.poisson);
       const bool last_on_rigid = k + 1 == layers.size() && s.base != "halfspace";
-      if (last_on_rigid && l.has("interface") && (l.text("interface", ""), true))
+      if (last_on_rigid && l.has("interface") && (l.consume("interface"), true))
         errors.add(l.where("interface"), l.path() + ".interface",
                    "the last layer's bottom face is the rigid base: substrate.base = \"bonded\" or \"smooth\" says how "
                    "it holds the layer; remove this key");
-      p.frictionless = !last_on_rigid && l.choice("interface", "bonded", {"bonded", "frictionless"}) == "frictionless";
+      p.frictionless = !last_on_rigid && l.choice("interface", "bonded") == "frictionless";
       l.finish();
       s.layers.push_back(p);
     }
     if (!s.layers.empty()) s.youngs = s.layers.front().youngs, s.poisson = s.layers.front().poisson;
   } else {
-    s.poisson = r.number("poisson", s.poisson, Range::open(-1.0, 0.5));
-    s.youngs = r.number("youngs", s.youngs, Range::positive());
-    s.thickness = r.number("thickness", s.thickness, Range::positive());
-    s.base = r.choice("base", s.base, {"bonded", "smooth"});
+    s.poisson = r.number("poisson", s.poisson);
+    s.youngs = r.number("youngs", s.youngs);
+    s.thickness = r.number("thickness", s.thickness);
+    s.base = r.choice("base", s.base, {"bonded", "smooth"});  // the table's "halfspace" is layered's only
   }
   s.friction = r.boolean("friction", s.friction);
   s.bonding = r.boolean("bonding", s.bonding);
@@ -267,7 +268,7 @@ void read_substrate(TableReader r, SubstrateParams& s, ErrorSink& errors) {
 }
 
 void read_damping(TableReader r, DampingParams& d) {
-  d.c_e = r.number("c_e", d.c_e, Range::non_negative());
+  d.c_e = r.number("c_e", d.c_e);
   d.ambient_velocity = r.vec3("ambient_velocity", d.ambient_velocity);
   r.finish();
 }
@@ -280,12 +281,12 @@ void read_fields(TableReader r, FieldParams& f) {
     TableReader n = r.sub("near_field");
     NearFieldParams& p = f.near_field;
     p.enabled = n.boolean("enabled", p.enabled);
-    p.alpha1 = n.number("alpha1", p.alpha1, Range::non_negative());
-    p.beta1 = n.number("beta1", p.beta1, Range::closed(0.0, 20.0));
-    p.alpha2 = n.number("alpha2", p.alpha2, Range::non_negative());
-    p.beta2 = n.number("beta2", p.beta2, Range::closed(0.0, 20.0));
-    p.cutoff = n.number("cutoff", p.cutoff, Range::positive());
-    const std::string sc = n.choice("scaling", "none", {"none", "mass", "area", "volume", "charge"});
+    p.alpha1 = n.number("alpha1", p.alpha1);
+    p.beta1 = n.number("beta1", p.beta1);
+    p.alpha2 = n.number("alpha2", p.alpha2);
+    p.beta2 = n.number("beta2", p.beta2);
+    p.cutoff = n.number("cutoff", p.cutoff);
+    const std::string sc = n.choice("scaling", "none");
     p.scaling = sc == "mass"     ? NearFieldScaling::Mass
                 : sc == "area"   ? NearFieldScaling::Area
                 : sc == "volume" ? NearFieldScaling::Volume
@@ -402,41 +403,41 @@ void check_layer(const Scene& s, const toml::table& root, ErrorSink& errors) {
 }
 
 void read_integrator(TableReader r, IntegratorParams& p, ErrorSink& errors) {
-  p.phi = r.number("phi", p.phi, Range::closed(0.0, 1.0));
-  p.dt0 = r.number("dt0", p.dt0, Range::positive());
-  p.dt_lim = r.number("dt_lim", p.dt_lim, Range::positive());
-  p.dt_min = r.number("dt_min", p.dt_min, Range::positive());
-  p.tol = r.number("tol", p.tol, Range::positive());
-  // Convergence is tested from the second iterate on (README "Integrator details"): K_d >= 2.
-  p.kd = static_cast<int>(r.integer("kd", p.kd, 2, 1000));
-  p.p = r.number("p", p.p, Range::positive());
-  p.max_travel = r.number("max_travel", p.max_travel, Range::positive());
-  p.max_steps = r.integer("max_steps", p.max_steps, 0, 1'000'000'000'000LL);
+  p.phi = r.number("phi", p.phi);
+  p.dt0 = r.number("dt0", p.dt0);
+  p.dt_lim = r.number("dt_lim", p.dt_lim);
+  p.dt_min = r.number("dt_min", p.dt_min);
+  p.tol = r.number("tol", p.tol);
+  // Convergence is tested from the second iterate on (docs/MODEL.md "Integrator details"): K_d >= 2.
+  p.kd = static_cast<int>(r.integer("kd", p.kd));
+  p.p = r.number("p", p.p);
+  p.max_travel = r.number("max_travel", p.max_travel);
+  p.max_steps = r.integer("max_steps", p.max_steps);
   if (p.dt0 > p.dt_lim) errors.add(r.where(), r.path() + ".dt0", "must not exceed dt_lim (expected dt0 <= dt_lim)");
   if (p.dt_min >= p.dt0) errors.add(r.where(), r.path() + ".dt_min", "must be below dt0 (expected dt_min < dt0)");
   r.finish();
 }
 
 void read_extent(TableReader& r, double& x_min, double& x_max, double& y_min, double& y_max, ErrorSink& errors) {
-  x_min = r.number("x_min", x_min, Range::any());
-  x_max = r.number("x_max", x_max, Range::any());
-  y_min = r.number("y_min", y_min, Range::any());
-  y_max = r.number("y_max", y_max, Range::any());
+  x_min = r.number("x_min", x_min);
+  x_max = r.number("x_max", x_max);
+  y_min = r.number("y_min", y_min);
+  y_max = r.number("y_max", y_max);
   if (x_max <= x_min) errors.add(r.where(), r.path() + ".x_max", "must exceed x_min");
   if (y_max <= y_min) errors.add(r.where(), r.path() + ".y_max", "must exceed y_min");
 }
 
 void read_output(TableReader r, OutputParams& o, ErrorSink& errors) {
-  o.frame_interval = r.number("frame_interval", o.frame_interval, Range::positive());
+  o.frame_interval = r.number("frame_interval", o.frame_interval);
   o.particles = r.boolean("particles", o.particles);
-  o.kernel = r.choice("kernel", "point", {"point", "patch"}) == "patch" ? KernelKind::Patch : KernelKind::Point;
+  o.kernel = r.choice("kernel", "point") == "patch" ? KernelKind::Patch : KernelKind::Point;
   o.load_components =
-      r.choice("load_components", "all", {"normal", "all"}) == "normal" ? LoadComponents::Normal : LoadComponents::All;
-  o.patch_profile = r.choice("patch_profile", o.patch_profile, {"uniform", "hertz"});
-  o.plane_method = r.choice("plane_method", o.plane_method, {"auto", "direct", "fft"});
-  o.fft_correction_radius = r.number("fft_correction_radius", o.fft_correction_radius, Range::closed(0.0, 100.0));
-  o.checkpoint_interval = r.number("checkpoint_interval", o.checkpoint_interval, Range::non_negative());
-  o.checkpoint_wall_interval = r.number("checkpoint_wall_interval", o.checkpoint_wall_interval, Range::non_negative());
+      r.choice("load_components", "all") == "normal" ? LoadComponents::Normal : LoadComponents::All;
+  o.patch_profile = r.choice("patch_profile", o.patch_profile);
+  o.plane_method = r.choice("plane_method", o.plane_method);
+  o.fft_correction_radius = r.number("fft_correction_radius", o.fft_correction_radius);
+  o.checkpoint_interval = r.number("checkpoint_interval", o.checkpoint_interval);
+  o.checkpoint_wall_interval = r.number("checkpoint_wall_interval", o.checkpoint_wall_interval);
   // Depth 0 (the surface itself) has exact patch stresses for normal loads only
   // (substrate/patch_surface.h); the point kernel is singular there.
   const bool surface_allowed = o.kernel == KernelKind::Patch && o.load_components == LoadComponents::Normal;
@@ -457,12 +458,12 @@ void read_output(TableReader r, OutputParams& o, ErrorSink& errors) {
   for (TableReader t : r.array_of_tables("planes")) {
     PlaneSet p;
     p.name = unique_name(t, "plane" + std::to_string(k++));
-    p.depth = t.required_number("depth", Range::non_negative());
+    p.depth = t.required_number("depth");
     if (p.depth == 0.0 && !surface_allowed)
       errors.add(t.where("depth"), t.path() + ".depth", surface_rule);
     read_extent(t, p.x_min, p.x_max, p.y_min, p.y_max, errors);
-    p.nx = static_cast<int>(t.integer("nx", p.nx, 1, 8192));
-    p.ny = static_cast<int>(t.integer("ny", p.ny, 1, 8192));
+    p.nx = static_cast<int>(t.integer("nx", p.nx));
+    p.ny = static_cast<int>(t.integer("ny", p.ny));
     t.finish();
     o.planes.push_back(p);
   }
@@ -472,7 +473,7 @@ void read_output(TableReader r, OutputParams& o, ErrorSink& errors) {
     l.name = unique_name(t, "line" + std::to_string(k++));
     l.start = t.vec3("start", l.start);
     l.end = t.vec3("end", l.end);
-    l.n = static_cast<int>(t.integer("n", l.n, 2, 1'000'000));
+    l.n = static_cast<int>(t.integer("n", l.n));
     if (!depth_ok(l.start.z()) || !depth_ok(l.end.z()))
       errors.add(t.where("start"), t.path() + ".start", "depths (third entry) must be > 0; " + surface_rule);
     t.finish();
@@ -493,11 +494,11 @@ void read_output(TableReader r, OutputParams& o, ErrorSink& errors) {
     TableReader v = r.sub("volume");
     o.volume.enabled = v.boolean("enabled", o.volume.enabled);
     read_extent(v, o.volume.x_min, o.volume.x_max, o.volume.y_min, o.volume.y_max, errors);
-    o.volume.depth_min = v.number("depth_min", o.volume.depth_min, Range::positive());
-    o.volume.depth_max = v.number("depth_max", o.volume.depth_max, Range::positive());
-    o.volume.nx = static_cast<int>(v.integer("nx", o.volume.nx, 1, 4096));
-    o.volume.ny = static_cast<int>(v.integer("ny", o.volume.ny, 1, 4096));
-    o.volume.nz = static_cast<int>(v.integer("nz", o.volume.nz, 1, 4096));
+    o.volume.depth_min = v.number("depth_min", o.volume.depth_min);
+    o.volume.depth_max = v.number("depth_max", o.volume.depth_max);
+    o.volume.nx = static_cast<int>(v.integer("nx", o.volume.nx));
+    o.volume.ny = static_cast<int>(v.integer("ny", o.volume.ny));
+    o.volume.nz = static_cast<int>(v.integer("nz", o.volume.nz));
     if (o.volume.depth_max <= o.volume.depth_min)
       errors.add(v.where(), v.path() + ".depth_max", "must exceed depth_min");
     v.finish();
@@ -506,8 +507,8 @@ void read_output(TableReader r, OutputParams& o, ErrorSink& errors) {
 }
 
 void read_realizations(TableReader r, RealizationParams& p) {
-  p.count = static_cast<int>(r.integer("count", p.count, 1, 100000));
-  for (long long s : r.integer_list("seeds", 0, (1LL << 62))) p.seeds.push_back(static_cast<std::uint64_t>(s));
+  p.count = static_cast<int>(r.integer("count", p.count));
+  for (long long s : r.integer_list("seeds")) p.seeds.push_back(static_cast<std::uint64_t>(s));
   r.finish();
 }
 
@@ -534,7 +535,7 @@ Scene parse_scene(std::string_view text, const std::string& file, const std::vec
   Scene scene;
   scene.file = file;
   toml::table resolved;
-  TableReader top(&root, &resolved, "", errors);
+  TableReader top(&root, &resolved, "", errors, find_scene_key);
 
   read_simulation(top.sub("simulation"), scene.simulation);
   int k = 0;
@@ -552,7 +553,7 @@ Scene parse_scene(std::string_view text, const std::string& file, const std::vec
   read_integrator(top.sub("integrator"), scene.integrator, errors);
   {
     TableReader n = top.sub("neighbors");
-    scene.neighbors.skin = n.number("skin", scene.neighbors.skin, Range::positive());
+    scene.neighbors.skin = n.number("skin", scene.neighbors.skin);
     n.finish();
   }
   read_output(top.sub("output"), scene.output, errors);
@@ -572,7 +573,7 @@ SubstrateParams parse_substrate(std::string_view text, const std::string& file) 
   ErrorSink errors(file);
   toml::table root = parse_toml(text, file);
   toml::table resolved;
-  TableReader top(&root, &resolved, "", errors);
+  TableReader top(&root, &resolved, "", errors, find_scene_key);
   if (!top.has("substrate"))
     errors.add(top.where(), "substrate", "missing required section (expected a [substrate] table with the scene's keys)");
   Scene scene;

@@ -1,8 +1,11 @@
 #include "scene/toml_reader.h"
 
+#include "scene/scene_keys.h"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 
 namespace depostress {
 
@@ -46,8 +49,45 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
   return prev[b.size()];
 }
 
-TableReader::TableReader(const toml::table* in, toml::table* out, std::string path, ErrorSink& errors)
-    : in_(in), out_(out), path_(std::move(path)), errors_(&errors) {}
+TableReader::TableReader(const toml::table* in, toml::table* out, std::string path, ErrorSink& errors,
+                         KeySchema schema)
+    : in_(in), out_(out), path_(std::move(path)), errors_(&errors), schema_(schema) {}
+
+const SceneKey* TableReader::expect(const std::string& key, KeyType type) const {
+  if (!schema_) return nullptr;
+  const SceneKey* k = schema_(full(key));
+  if (!k || k->type != type)
+    throw std::logic_error("the key table (core/scene/scene_keys.cpp) has no " + key_pattern(full(key)) +
+                           (k ? " of the type the parser reads" : "") + ": add it there");
+  return k;
+}
+
+const SceneKey* TableReader::need(const std::string& key, KeyType type) const {
+  if (!schema_) throw std::logic_error("TableReader: reading " + full(key) + " without range needs a key table");
+  return expect(key, type);
+}
+
+double TableReader::number(const std::string& key, double fallback) {
+  return number(key, fallback, need(key, KeyType::Number)->range);
+}
+
+double TableReader::required_number(const std::string& key) {
+  return required_number(key, need(key, KeyType::Number)->range);
+}
+
+long long TableReader::integer(const std::string& key, long long fallback) {
+  const SceneKey* k = need(key, KeyType::Integer);
+  return integer(key, fallback, k->int_lo, k->int_hi);
+}
+
+std::string TableReader::choice(const std::string& key, const std::string& fallback) {
+  return choice(key, fallback, need(key, KeyType::Choice)->choices);
+}
+
+std::vector<long long> TableReader::integer_list(const std::string& key) {
+  const SceneKey* k = need(key, KeyType::IntegerList);
+  return integer_list(key, k->int_lo, k->int_hi);
+}
 
 toml::source_region TableReader::where() const {
   if (in_) return in_->source();
@@ -63,6 +103,12 @@ toml::source_region TableReader::where(const std::string& key) const {
 }
 
 bool TableReader::has(const std::string& key) const { return in_ && in_->contains(key); }
+
+void TableReader::consume(const std::string& key) {
+  if (schema_ && !schema_(full(key)))
+    throw std::logic_error("the key table (core/scene/scene_keys.cpp) has no " + key_pattern(full(key)) + ": add it there");
+  known_.insert(key);
+}
 
 const toml::node* TableReader::lookup(const std::string& key) {
   known_.insert(key);
@@ -102,6 +148,8 @@ bool TableReader::finite_number(const toml::node& n, const std::string& key, dou
 }
 
 double TableReader::number(const std::string& key, double fallback, Range range) {
+  if (const SceneKey* k = expect(key, KeyType::Number); k && !(k->range == range))
+    throw std::logic_error("the parser reads " + k->path + " with a range other than the key table's");
   double value = fallback;
   if (const toml::node* n = lookup(key)) {
     double v = 0.0;
@@ -120,6 +168,8 @@ double TableReader::number(const std::string& key, double fallback, Range range)
 }
 
 double TableReader::required_number(const std::string& key, Range range) {
+  if (const SceneKey* k = expect(key, KeyType::Number); k && !(k->range == range))
+    throw std::logic_error("the parser reads " + k->path + " with a range other than the key table's");
   if (!has(key)) {
     known_.insert(key);
     errors_->add(where(), full(key), "missing required key (expected a number in " + range.describe() + ")");
@@ -129,6 +179,8 @@ double TableReader::required_number(const std::string& key, Range range) {
 }
 
 long long TableReader::integer(const std::string& key, long long fallback, long long lo, long long hi) {
+  if (const SceneKey* k = expect(key, KeyType::Integer); k && (k->int_lo != lo || k->int_hi != hi))
+    throw std::logic_error("the parser reads " + k->path + " with bounds other than the key table's");
   long long value = fallback;
   if (const toml::node* n = lookup(key)) {
     if (auto i = n->as_integer()) {
@@ -149,6 +201,7 @@ long long TableReader::integer(const std::string& key, long long fallback, long 
 }
 
 bool TableReader::boolean(const std::string& key, bool fallback) {
+  expect(key, KeyType::Boolean);
   bool value = fallback;
   if (const toml::node* n = lookup(key)) {
     if (auto b = n->as_boolean()) value = b->get();
@@ -159,6 +212,7 @@ bool TableReader::boolean(const std::string& key, bool fallback) {
 }
 
 std::string TableReader::text(const std::string& key, const std::string& fallback) {
+  expect(key, KeyType::Text);
   std::string value = fallback;
   if (const toml::node* n = lookup(key)) {
     if (auto s = n->as_string()) value = s->get();
@@ -170,6 +224,11 @@ std::string TableReader::text(const std::string& key, const std::string& fallbac
 
 std::string TableReader::choice(const std::string& key, const std::string& fallback,
                                 const std::vector<std::string>& options) {
+  // A context may narrow the table's options (substrate.base without "layered"), never widen them.
+  if (const SceneKey* k = expect(key, KeyType::Choice))
+    for (const auto& o : options)
+      if (std::find(k->choices.begin(), k->choices.end(), o) == k->choices.end())
+        throw std::logic_error("the parser accepts \"" + o + "\" for " + k->path + ", which the key table lacks");
   std::string value = fallback;
   std::string listed;
   for (const auto& o : options) listed += (listed.empty() ? "" : "|") + o;
@@ -218,10 +277,21 @@ Eigen::Matrix<double, N, 1> TableReader::fixed_vector(const std::string& key, co
   return value;
 }
 
-Vec3 TableReader::vec3(const std::string& key, const Vec3& fallback) { return fixed_vector<3>(key, fallback); }
-Vec2 TableReader::vec2(const std::string& key, const Vec2& fallback) { return fixed_vector<2>(key, fallback); }
+Vec3 TableReader::vec3(const std::string& key, const Vec3& fallback) {
+  expect(key, KeyType::Vector3);
+  return fixed_vector<3>(key, fallback);
+}
+Vec2 TableReader::vec2(const std::string& key, const Vec2& fallback) {
+  expect(key, KeyType::Vector2);
+  return fixed_vector<2>(key, fallback);
+}
 
 std::vector<std::vector<double>> TableReader::rows(const std::string& key, std::size_t width) {
+  expect(key, KeyType::Rows);
+  return read_rows(key, width);
+}
+
+std::vector<std::vector<double>> TableReader::read_rows(const std::string& key, std::size_t width) {
   std::vector<std::vector<double>> value;
   if (const toml::node* n = lookup(key)) {
     const toml::array* a = n->as_array();
@@ -251,11 +321,12 @@ std::vector<std::vector<double>> TableReader::rows(const std::string& key, std::
 }
 
 Mat3 TableReader::mat3(const std::string& key, const Mat3& fallback) {
+  expect(key, KeyType::Matrix3);
   if (!has(key)) {
     known_.insert(key);
     return fallback;
   }
-  auto r = rows(key, 3);
+  auto r = read_rows(key, 3);
   if (r.size() != 3) {
     if (const toml::node* n = in_->get(key); n && n->is_array())
       errors_->add(n->source(), full(key), "expected a 3x3 matrix as [[a,b,c],[d,e,f],[g,h,i]]");
@@ -268,12 +339,15 @@ Mat3 TableReader::mat3(const std::string& key, const Mat3& fallback) {
 }
 
 std::vector<Vec3> TableReader::vec3_list(const std::string& key) {
+  expect(key, KeyType::Vec3List);
   std::vector<Vec3> out;
-  for (const auto& r : rows(key, 3)) out.emplace_back(r[0], r[1], r[2]);
+  for (const auto& r : read_rows(key, 3)) out.emplace_back(r[0], r[1], r[2]);
   return out;
 }
 
 std::vector<long long> TableReader::integer_list(const std::string& key, long long lo, long long hi) {
+  if (const SceneKey* k = expect(key, KeyType::IntegerList); k && (k->int_lo != lo || k->int_hi != hi))
+    throw std::logic_error("the parser reads " + k->path + " with bounds other than the key table's");
   std::vector<long long> value;
   if (const toml::node* n = lookup(key)) {
     const toml::array* a = n->as_array();
@@ -298,6 +372,7 @@ std::vector<long long> TableReader::integer_list(const std::string& key, long lo
 }
 
 TableReader TableReader::sub(const std::string& key) {
+  expect(key, KeyType::Table);
   const toml::table* child = nullptr;
   if (const toml::node* n = lookup(key)) {
     child = n->as_table();
@@ -305,10 +380,11 @@ TableReader TableReader::sub(const std::string& key) {
   }
   auto [it, inserted] = out_->insert_or_assign(key, toml::table{});
   (void)inserted;
-  return TableReader(child, it->second.as_table(), full(key), *errors_);
+  return TableReader(child, it->second.as_table(), full(key), *errors_, schema_);
 }
 
 std::vector<TableReader> TableReader::array_of_tables(const std::string& key) {
+  expect(key, KeyType::TableArray);
   std::vector<TableReader> readers;
   const toml::array* arr = nullptr;
   if (const toml::node* n = lookup(key)) {
@@ -325,7 +401,7 @@ std::vector<TableReader> TableReader::array_of_tables(const std::string& key) {
   for (std::size_t k = 0; k < arr->size(); ++k) out_arr->push_back(toml::table{});
   for (std::size_t k = 0; k < arr->size(); ++k) {
     readers.emplace_back(arr->get(k)->as_table(), out_arr->get(k)->as_table(),
-                         full(key) + "[" + std::to_string(k) + "]", *errors_);
+                         full(key) + "[" + std::to_string(k) + "]", *errors_, schema_);
   }
   return readers;
 }

@@ -12,9 +12,15 @@
 #include <memory>
 #include <set>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace depostress {
+
+struct SceneKey;
+enum class KeyType;
+// The key table a reader checks its lookups against (scene/scene_keys.h), or none.
+using KeySchema = const SceneKey* (*)(std::string_view full_path);
 
 struct Range {
   double lo = -std::numeric_limits<double>::infinity();
@@ -28,6 +34,9 @@ struct Range {
   static Range any() { return {}; }
   bool contains(double x) const;
   std::string describe() const;
+  bool operator==(const Range& o) const {
+    return lo == o.lo && hi == o.hi && lo_open == o.lo_open && hi_open == o.hi_open;
+  }
 };
 
 class ErrorSink {
@@ -46,9 +55,20 @@ class ErrorSink {
 
 // Reads one table `in` (may be null: the section is absent and defaults apply) and mirrors every
 // resolved value into `out`, which becomes the resolved scene written with the results.
+// With a `schema`, every key read must be in it with the type read (else std::logic_error: a
+// parser bug, not an input error), and the overloads without range, bounds or options take
+// them from the schema; sub-readers inherit it.
 class TableReader {
  public:
-  TableReader(const toml::table* in, toml::table* out, std::string path, ErrorSink& errors);
+  TableReader(const toml::table* in, toml::table* out, std::string path, ErrorSink& errors,
+              KeySchema schema = nullptr);
+
+  // Range, bounds and options from the schema.
+  double number(const std::string& key, double fallback);
+  double required_number(const std::string& key);
+  long long integer(const std::string& key, long long fallback);
+  std::string choice(const std::string& key, const std::string& fallback);
+  std::vector<long long> integer_list(const std::string& key);
 
   double number(const std::string& key, double fallback, Range range);
   double required_number(const std::string& key, Range range);
@@ -66,6 +86,8 @@ class TableReader {
   std::vector<long long> integer_list(const std::string& key, long long lo, long long hi);
 
   bool has(const std::string& key) const;
+  // Marks `key` as handled without reading it: the caller reports it (a key refused in context).
+  void consume(const std::string& key);
   TableReader sub(const std::string& key);
   std::vector<TableReader> array_of_tables(const std::string& key);
 
@@ -79,8 +101,12 @@ class TableReader {
 
  private:
   std::string full(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+  // The schema's entry for `key` read as `type`; nullptr without a schema.
+  const SceneKey* expect(const std::string& key, KeyType type) const;
+  const SceneKey* need(const std::string& key, KeyType type) const;  // expect(), and a schema is required
   const toml::node* lookup(const std::string& key);
   bool finite_number(const toml::node& n, const std::string& key, double& value);
+  std::vector<std::vector<double>> read_rows(const std::string& key, std::size_t width);
   void mismatch(const toml::node& n, const std::string& key, const std::string& expected);
   template <int N>
   Eigen::Matrix<double, N, 1> fixed_vector(const std::string& key, const Eigen::Matrix<double, N, 1>& fallback);
@@ -89,6 +115,7 @@ class TableReader {
   toml::table* out_;
   std::string path_;
   ErrorSink* errors_;
+  KeySchema schema_ = nullptr;
   std::set<std::string> known_;
 };
 
