@@ -163,6 +163,8 @@ std::vector<SceneKey> build_table() {
              D::Computed),
       required("substrate.base_youngs", "Pa", pos, "E of the half-space base (`layered` with base = \"halfspace\")"),
       number("substrate.base_poisson", "", "0.3", poisson, "ν of the half-space base (`layered` with base = \"halfspace\")"),
+      boolean("substrate.friction", "true", "apply the contact friction law at the wall"),
+      boolean("substrate.bonding", "true", "apply the contact bonding law at the wall (when bonding is enabled)"),
       section("substrate.layers", K::TableArray,
               "`[[substrate.layers]]`, top down, for `model = \"layered\"` (at least one). The top layer's "
               "`youngs` and `poisson` are the surface's (the wall law's)."),
@@ -172,8 +174,6 @@ std::vector<SceneKey> build_table() {
       choice("substrate.layers[].interface", "\"bonded\"", {"bonded", "frictionless"},
              "how the layer's bottom face holds what is below (not on the last layer over a rigid base: "
              "`base` says it)"),
-      boolean("substrate.friction", "true", "apply the contact friction law at the wall"),
-      boolean("substrate.bonding", "true", "apply the contact bonding law at the wall (when bonding is enabled)"),
 
       section("damping", K::Table, "Interstitial damping (18)."),
       number("damping.c_e", "", "1.0", nonneg, "Stokes-like damping c_e 6πR (v_e − v); 0 removes it"),
