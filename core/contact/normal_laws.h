@@ -54,22 +54,6 @@ struct OverlapPowerLaw {
   }
 };
 
-// A linear spring on the overlap, |Psi^con,n| = K_n delta (pair and wall), with the contact
-// area of the geometry: the simplest law, added by docs/developer.md's recipe.
-struct LinearSpringLaw {
-  double kn = 1e5;  // [N/m] spring constant K_n
-
-  NormalContact pair(double r_i, double r_j, double d, double overlap, double /*k_ij*/) const {
-    const double a2 = pair_contact_radius_sq(r_i, r_j, d);
-    return {kn * overlap, disc_area(a2), std::sqrt(a2)};
-  }
-  NormalContact wall(double r, double overlap) const {
-    const double a2 = wall_contact_radius_sq(r, overlap);
-    return {kn * overlap, disc_area(a2), std::sqrt(a2)};
-  }
-  double wall_energy(double /*r*/, double overlap) const { return overlap <= 0 ? 0.0 : 0.5 * kn * overlap * overlap; }
-};
-
 // (44): |Psi^con,n| = 4/3 sqrt(R*) E* delta^(3/2), a = sqrt(R* delta); (45) wall: R* = R_i.
 struct HertzLaw {
   double e_star_pair = 0.0;  // [Pa] ((1-nu_i^2)/E_i + (1-nu_j^2)/E_j)^-1, equal materials

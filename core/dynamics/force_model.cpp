@@ -73,8 +73,6 @@ ForceModel::ForceModel(const Scene& scene) : contact_(scene.contact) {
     h.e_star_wall = HertzLaw::effective_modulus(c.particle_youngs, c.particle_poisson, scene.substrate.youngs,
                                                 scene.substrate.poisson);
     normal_ = h;
-  } else if (c.normal_law == NormalLaw::Linear) {
-    normal_ = LinearSpringLaw{c.kn};
   } else {
     if (c.pp == 2.0) normal_ = OverlapPowerLaw<SquarePower>{{}, scene.substrate.kw};
     else normal_ = OverlapPowerLaw<RealPower>{{c.pp}, scene.substrate.kw};
@@ -271,10 +269,7 @@ ContactLoads ForceModel::contact_loads(const ParticleSet& p, const NeighborList&
 
 std::string ForceModel::describe() const {
   std::ostringstream s;
-  s << "normal="
-    << (std::holds_alternative<HertzLaw>(normal_)          ? "hertz"
-        : std::holds_alternative<LinearSpringLaw>(normal_) ? "linear"
-                                                           : "overlap_power")
+  s << "normal=" << (std::holds_alternative<HertzLaw>(normal_) ? "hertz" : "overlap_power")
     << " damping=" << (std::holds_alternative<NoDamping>(damping_) ? "off" : "on")
     << " friction=" << (std::holds_alternative<NoFriction>(friction_) ? "off" : "on")
     << " wall_friction=" << (std::holds_alternative<NoFriction>(wall_friction_) ? "off" : "on")

@@ -102,7 +102,7 @@ class ForceModel {
   std::string describe() const;
 
  private:
-  using NormalVariant = std::variant<OverlapPowerLaw<SquarePower>, OverlapPowerLaw<RealPower>, HertzLaw, LinearSpringLaw>;
+  using NormalVariant = std::variant<OverlapPowerLaw<SquarePower>, OverlapPowerLaw<RealPower>, HertzLaw>;
   using DampingVariant = std::variant<NoDamping, ContactDashpot>;
   using FrictionVariant = std::variant<NoFriction, RegularizedFriction>;
   using BondVariant = std::variant<NoBonding, AdhesiveBond<SquarePower>, AdhesiveBond<RealPower>>;

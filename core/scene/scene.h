@@ -60,7 +60,7 @@ struct SourceParams {
   Vec3 path_velocity{0.0, 0.0, 0.0};  // [m/s] nozzle translation (a moving print head)
 };
 
-enum class NormalLaw { OverlapPower, Hertz, Linear };
+enum class NormalLaw { OverlapPower, Hertz };
 
 struct ThermalParams {
   bool enabled = false;
@@ -91,7 +91,6 @@ struct ContactParams {
   double c_cd = 1e5;      // contact dissipation c_cd of (10); 0 switches it off
   double particle_youngs = 1e9;   // [Pa] Hertz law only
   double particle_poisson = 0.3;  // [-] Hertz law only
-  double kn = 1e5;                // [N/m] K_n of the linear spring law only
   ThermalParams thermal;
   FrictionParams friction;
   BondingParams bonding;

@@ -176,13 +176,12 @@ void read_source(TableReader r, SourceParams& s, int index, ErrorSink& errors) {
 
 void read_contact(TableReader r, ContactParams& c) {
   const std::string law = r.choice("normal_law", "overlap_power");
-  c.normal_law = law == "hertz" ? NormalLaw::Hertz : law == "linear" ? NormalLaw::Linear : NormalLaw::OverlapPower;
+  c.normal_law = law == "hertz" ? NormalLaw::Hertz : NormalLaw::OverlapPower;
   c.kp0 = r.number("kp0", c.kp0);
   c.pp = r.number("pp", c.pp);
   c.c_cd = r.number("c_cd", c.c_cd);
   c.particle_youngs = r.number("particle_youngs", c.particle_youngs);
   c.particle_poisson = r.number("particle_poisson", c.particle_poisson);
-  c.kn = r.number("kn", c.kn);
   {
     TableReader t = r.sub("thermal");
     c.thermal.enabled = t.boolean("enabled", c.thermal.enabled);

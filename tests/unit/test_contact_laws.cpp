@@ -82,31 +82,6 @@ TEST(Hertz, ForceAndContactRadius) {
   EXPECT_NEAR(h.wall(0.05, 1e-3).contact_radius, std::sqrt(0.05 * 1e-3), 1e-15);  // (45): R* = R
 }
 
-TEST(LinearSpring, ForceAndContactRadiusByHand) {
-  // K_n = 1e5 N/m, delta = 1e-3 m: F = 100 N. Wall, R = 0.05: a^2 = 2 R delta - delta^2 = 9.9e-5 m^2.
-  const ds::LinearSpringLaw law{1e5};
-  const auto w = law.wall(0.05, 1e-3);
-  EXPECT_NEAR(w.force, 100.0, 1e-12);
-  EXPECT_NEAR(w.contact_radius * w.contact_radius, 9.9e-5, 1e-18);
-  EXPECT_NEAR(w.area, M_PI * 9.9e-5, 1e-18);
-  // Pair of equal spheres R = 0.05 at d = 0.099 (delta = 1e-3): a^2 = R^2 - (d/2)^2 = 4.975e-5 m^2.
-  const auto p = law.pair(0.05, 0.05, 0.099, 1e-3, 0.0);
-  EXPECT_NEAR(p.force, 100.0, 1e-12);
-  EXPECT_NEAR(p.contact_radius * p.contact_radius, 4.975e-5, 1e-18);
-}
-
-TEST(LinearSpring, ForceIsLinearAndWallEnergyIsItsIntegral) {
-  const ds::LinearSpringLaw law{3e4};
-  for (double delta : {1e-4, 7e-4, 2e-3})
-    EXPECT_NEAR(law.wall(0.05, 2.0 * delta).force, 2.0 * law.wall(0.05, delta).force, 1e-12 * law.wall(0.05, delta).force);
-  const double delta = 3e-3;
-  const int n = 2000;  // Simpson on F(delta') from 0 to delta (exact for a linear F)
-  double sum = 0.0;
-  for (int k = 0; k <= n; ++k) sum += ((k == 0 || k == n) ? 1 : (k % 2 ? 4 : 2)) * law.wall(0.05, delta * k / n).force;
-  EXPECT_NEAR(law.wall_energy(0.05, delta), sum * delta / (3 * n), 1e-12 * law.wall_energy(0.05, delta));
-  EXPECT_EQ(law.wall_energy(0.05, -1e-3), 0.0);
-}
-
 TEST(Dissipation, OpposesTheNormalApproachOnly) {
   const ds::ContactDashpot d{1e5};
   const ds::Vec3 n(0, 0, 1);
