@@ -1,4 +1,4 @@
-"""Reading depostress run.h5 / stress --from output for the paper figures (README "Output: run.h5")."""
+"""Reading depostress run.h5 / stress --from output for the paper figures (docs/user-guide.md "Outputs")."""
 import re
 import tomllib
 

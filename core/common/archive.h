@@ -1,4 +1,4 @@
-// A byte archive for checkpoints (README "Checkpoints and resume"): values are stored as their
+// A byte archive for checkpoints (docs/user-guide.md "Checkpoints and resume"): values are stored as their
 // exact bytes (doubles bit for bit, so a resumed run continues bit-identically), tagged by
 // section so a mismatch names what was being read, and closed by a checksum so a truncated or
 // damaged checkpoint is refused instead of read. The format is this build's own: a checkpoint

@@ -1,6 +1,6 @@
 // Adhesive bonding (16)-(17). In contact with |E| >= E* a normal bond pulls i toward j with
 // K_nb |E|^pb A n_ij and a rotational bond of stick form K_rb |v_tau,rel| A dt tau acts.
-// Persistence rule ([choice], README): a bond that formed stays active while the bodies stay in
+// Persistence rule ([choice], docs/MODEL.md): a bond that formed stays active while the bodies stay in
 // contact even if |E| falls below E* again (hysteresis), and breaks when they separate (delta <= 0),
 // where law (16) carries no force anyway (A = 0). Bond state is updated only at accepted states.
 #pragma once

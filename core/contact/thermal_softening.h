@@ -1,5 +1,5 @@
 // Thermal softening (35)-(37): K_p,i = max(K_p0 exp(-a (theta_i/theta* - 1)), K_p,lim),
-// pair value K_p,ij = (K_p,i + K_p,j)/2. Without softening K_p,i = K_p0 ([choice], README).
+// pair value K_p,ij = (K_p,i + K_p,j)/2. Without softening K_p,i = K_p0 ([choice], docs/MODEL.md).
 #pragma once
 
 #include <algorithm>

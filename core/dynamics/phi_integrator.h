@@ -44,7 +44,7 @@ class PhiIntegrator {
   // forces become non-finite.
   // `travel_cap` [m]: no particle may move farther than this within the step (the neighbour
   // lists stay valid); an iterate that does, or that moves a particle more than
-  // max_travel * R_i, restarts the step at half the size ([choice], README).
+  // max_travel * R_i, restarts the step at half the size ([choice], docs/MODEL.md).
   StepResult step(ParticleSet& p, double t, double dt, double dt_cap, double travel_cap,
                   const ForceEvaluator& evaluate, ForceLoads& buf);
 

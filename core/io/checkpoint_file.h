@@ -1,4 +1,4 @@
-// The checkpoint file of a run (README "Checkpoints and resume"): DIR/checkpoint.h5 is a copy of
+// The checkpoint file of a run (docs/user-guide.md "Checkpoints and resume"): DIR/checkpoint.h5 is a copy of
 // DIR/run.h5 as it was at a frame boundary, plus /checkpoint/state (the bytes of the run's
 // state, common/archive.h) and its time, realization and frame as attributes. It is written to
 // checkpoint.h5.tmp and renamed over the last one, so a kill at any moment leaves either the old

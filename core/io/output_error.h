@@ -1,7 +1,7 @@
 // An output the system refuses to take: no space left, a quota, an I/O error, a file size limit
 // (ulimit -f), a folder removed under the run. Not bad input and not a bug of depostress: the
 // command stops with one line naming the path and the system's own reason (strerror) and exit code
-// 4 (README "When things go wrong"); what was on disk before stays readable.
+// 4 (docs/user-guide.md "When things go wrong"); what was on disk before stays readable.
 #pragma once
 
 #include <cerrno>

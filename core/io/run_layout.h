@@ -1,4 +1,4 @@
-// The layout of run.h5 in one place (README "Output: run.h5"): the names of the realization and
+// The layout of run.h5 in one place (docs/user-guide.md "Outputs"): the names of the realization and
 // frame groups, and the contact-load record of a frame: its datasets, their shapes and units.
 // The writer, the reader (and through it `stress --from` and the FEM comparison) and the
 // checkpoints go through these functions only.

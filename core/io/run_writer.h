@@ -1,4 +1,4 @@
-// Writes run.h5 (layout in README "Output") and its XDMF sidecar for ParaView. The file is
+// Writes run.h5 (layout in docs/user-guide.md "Outputs") and its XDMF sidecar for ParaView. The file is
 // flushed with every time-series write (the run writes the series at most once a second and on
 // an interrupt), so an interrupted run keeps every completed frame readable.
 #pragma once

@@ -1,5 +1,5 @@
 // The validated scene: every parameter of docs/MODEL.md with its unit, after defaults are applied.
-// One struct per TOML section; README "Scene file (TOML)" lists every key, default and range.
+// One struct per TOML section; docs/scene-reference.md (from scene_keys.cpp) lists every key, default and range.
 #pragma once
 
 #include "common/types.h"
@@ -216,7 +216,7 @@ struct OutputParams {
   std::string patch_profile = "uniform";  // uniform | hertz (kernel = patch)
   std::string plane_method = "auto";     // auto | direct | fft
   double fft_correction_radius = 6.0;    // [grid spacings] exact near field within this rho
-  // Checkpoints (README "Checkpoints and resume"): at the first frame after this much simulated
+  // Checkpoints (docs/user-guide.md "Checkpoints and resume"): at the first frame after this much simulated
   // time [s] (0: not by simulated time), or after this much wall time [s] (0: not by wall time;
   // the default keeps runs shorter than ten minutes free of checkpoints).
   double checkpoint_interval = 0.0;

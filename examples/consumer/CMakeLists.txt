@@ -1,5 +1,5 @@
-# A project of its own that uses the installed depostress package (README "Using depostress as a
-# library"). Build it against an install prefix:
+# A project of its own that uses the installed depostress package (docs/user-guide.md "Using
+# depostress as a library"). Build it against an install prefix:
 #   cmake --install build --prefix /tmp/depostress
 #   cmake -S examples/consumer -B /tmp/consumer -DCMAKE_PREFIX_PATH=/tmp/depostress && cmake --build /tmp/consumer
 cmake_minimum_required(VERSION 3.22)

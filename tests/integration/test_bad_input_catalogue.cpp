@@ -1,6 +1,6 @@
 // The malformed-input catalogue (issue 17): each row runs the real depostress executable (and
-// depostress-fem, when it is built) on one malformed input and checks the three things README
-// "Command line" promises for bad input: exit code 2, a message "error: FILE:LINE: key: what is
+// depostress-fem, when it is built) on one malformed input and checks the three things docs/user-guide.md
+// "Exit codes" promises for bad input: exit code 2, a message "error: FILE:LINE: key: what is
 // wrong" that names the file, the key and the problem, and no output left behind. One row per
 // case (INSTANTIATE_TEST_SUITE_P), so ctest lists and counts them.
 #include "command_runner.h"

@@ -1,4 +1,4 @@
-// Checkpoints and resume (README "Checkpoints and resume"): a run killed with SIGKILL at a random
+// Checkpoints and resume (docs/user-guide.md "Checkpoints and resume"): a run killed with SIGKILL at a random
 // moment and continued with `depostress run --resume DIR` ends with a run.h5 identical, bit for
 // bit in every dataset and attribute, to the run that was never stopped; for 1 and 2 threads and
 // with the kill in the first or the second realization. Also the refusals around it.

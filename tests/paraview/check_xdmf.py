@@ -1,5 +1,5 @@
 # Opens a run.xdmf with ParaView's XDMF3 reader (pvpython, headless) and checks what a user sees:
-# every grid of the sidecar is read at the last time step with the arrays the README lists: the
+# every grid of the sidecar is read at the last time step with the arrays docs/user-guide.md lists: the
 # particles (radius, velocity, angular velocity), the contact loads (force vectors pointing down
 # onto the surface z = 0, contact radius), and each evaluation set (||s'||, von Mises and the
 # 6-component stress tensor, equal to the tensor stored in run.h5).
