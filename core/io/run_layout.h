@@ -1,4 +1,4 @@
-// The layout of run.h5 in one place (README "Output: run.h5"): the names of its top-level
+// The layout of run.h5 in one place (docs/user-guide.md "Outputs"): the names of its top-level
 // objects, of the realization, frame, set, stress, time-series and statistics groups, and the
 // contact-load record of a frame: its datasets, their shapes and units.
 // The writer, the reader (and through it `stress --from` and the FEM comparison) and the
