@@ -3,7 +3,9 @@
 #include "common/types.h"
 #include "io/output_error.h"
 
+#include <cerrno>
 #include <cstdlib>
+#include <filesystem>
 
 #include <stdexcept>
 
@@ -88,7 +90,12 @@ Handle open_file(const std::string& path) {
 
 Handle open_file_rw(const std::string& path) {
   const hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
-  if (id < 0) throw InputError("error: " + path + ":0: (input): cannot open as an HDF5 file for writing");
+  if (id < 0) {
+    H5Eclear2(H5E_DEFAULT);
+    // Its folder removed under a running run (a checkpoint reopens run.h5): an output error, exit 4.
+    if (!std::filesystem::exists(std::filesystem::path(path).parent_path())) throw OutputError(path, system_reason(ENOENT));
+    throw InputError("error: " + path + ":0: (input): cannot open as an HDF5 file for writing");
+  }
   return Handle(id, H5Fclose);
 }
 
