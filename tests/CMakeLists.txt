@@ -41,6 +41,7 @@ depostress_test(test_deterministic_reduction unit unit/test_deterministic_reduct
 depostress_test(test_contact_response unit unit/test_contact_response.cpp)
 depostress_test(test_validity unit unit/test_validity.cpp)
 depostress_test(test_dem integration integration/test_dem.cpp)
+depostress_test(test_dem_locality integration integration/test_dem_locality.cpp)
 depostress_test(test_cli integration integration/test_cli.cpp)
 add_dependencies(test_cli depostress)
 depostress_test(test_resume integration integration/test_resume.cpp)

@@ -101,6 +101,27 @@ void add_pair_loads(const int* __restrict row, const int* __restrict col, const 
 
 }  // namespace
 
+void DeterministicReduction::add_body(const BodyEntries& body, double* force, double* moment) {
+  for (int m = 0; m < body.n; ++m) {
+    const int i = body.particle[m];
+    store3(force, i, load3(force, i) + load3(body.force, m));
+    if (moment) store3(moment, i, load3(moment, i) + load3(body.moment, m));
+  }
+}
+
+void DeterministicReduction::add_rows(const int* list, const int* row, const int* col, const double* force_c,
+                                      const double* moment_c, const double* radius, int a_begin, int a_end,
+                                      double* force, double* moment) {
+  RowSum r;
+  if (moment) {
+    walk_entries<true, false>(list, row, col, force_c, moment_c, radius, a_begin, a_end, 0, force, moment, r);
+    flush_row<true>(r, radius, force, moment);
+  } else {
+    walk_entries<false, false>(list, row, col, force_c, moment_c, radius, a_begin, a_end, 0, force, moment, r);
+    flush_row<false>(r, radius, force, moment);
+  }
+}
+
 void DeterministicReduction::add(const BodyEntries& body, const PairEntries& pairs, const double* radius,
                                  int n_particles, double* force, double* moment) {
   const int n = n_particles;

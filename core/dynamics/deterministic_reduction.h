@@ -47,6 +47,15 @@ class DeterministicReduction {
   void add(const BodyEntries& body, const PairEntries& pairs, const double* radius, int n_particles, double* force,
            double* moment);
 
+  // Serial pieces of the same order, for a sweep that finishes the particles block by block
+  // (ForceModel::add_contact_loads_then): step 1 for every body entry, then steps 2 and 3 for
+  // the list positions [a_begin, a_end) holding whole rows (list[a] = k). Run over the rows in
+  // order after add_body, they give add()'s sums bit for bit; once the rows of particles [0, p)
+  // are added, those particles' sums are complete (every entry naming p sits in a row <= p).
+  static void add_body(const BodyEntries& body, double* force, double* moment);
+  static void add_rows(const int* list, const int* row, const int* col, const double* force_c, const double* moment_c,
+                       const double* radius, int a_begin, int a_end, double* force, double* moment);
+
  private:
   std::vector<std::vector<int>> spills_;  // per thread: positions of its entries whose partner another thread owns
 };

@@ -225,6 +225,76 @@ void ForceModel::add_contact_loads(const ParticleSet& p, const StateRef& s, cons
                      rotation_ ? raw(out.moment) : nullptr);
 }
 
+int ForceModel::add_contact_loads_then(const ParticleSet& p, const StateRef& s, const NeighborList& nl,
+                                       const WallState& wall, double dt, ContactHistory& history,
+                                       ContactWorkspace& work, ForceLoads& out, const BlockPass& after) const {
+  const int n = static_cast<int>(p.size());
+  // Threads keep the two passes (their pieces are claimed in any order); the near field adds to
+  // every candidate after the listing.
+  if (!fused_sweep() || near_field_ || (n >= parallel_threshold() && omp_get_max_threads() > 1)) {
+    add_contact_loads(p, s, nl, wall, dt, history, work, out);
+    return for_blocks(n, after);
+  }
+  const contact_loops::StateView view{raw(s.x), raw(s.v), raw(s.w), p.radius.data(), p.stiffness.data()};
+  auto laws = [](const auto& normal, const auto& damping, const auto& friction, const auto& bond) {
+    return ContactLaws<std::decay_t<decltype(normal)>, std::decay_t<decltype(damping)>,
+                       std::decay_t<decltype(friction)>, std::decay_t<decltype(bond)>>{normal, damping, friction, bond};
+  };
+  double* const force = raw(out.force);
+  double* const moment = rotation_ ? raw(out.moment) : nullptr;
+
+  // The wall first: its loads come first in every particle's sum (deterministic_reduction.h).
+  const auto& cand = nl.wall_candidates();
+  const int n_wall = static_cast<int>(cand.size());
+  out.n_wall_contacts = std::visit(
+      [&](const auto&... law) {
+        return contact_loops::wall_contacts(laws(law...), view, cand.data(), 0, n_wall, wall.surface_z, wall.velocity,
+                                            dt, raw(out.wall_force), raw(out.wall_moment),
+                                            out.wall_contact_radius.data(), history.wall_bonded.data(),
+                                            history.wall_proposed.data());
+      },
+      normal_, damping_, wall_friction_, wall_bonding_);
+  DeterministicReduction::add_body({cand.data(), n_wall, raw(out.wall_force), raw(out.wall_moment)}, force, moment);
+
+  // Then the rows of each block of particles: listed, the laws, their sums, the block handed on.
+  const bool pair_tangential =
+      !std::holds_alternative<NoFriction>(friction_) || !std::holds_alternative<NoBonding>(bonding_);
+  const bool pair_bonding = !std::holds_alternative<NoBonding>(bonding_);
+  BondFlag* const pair_proposed = pair_bonding ? history.pair_proposed.data() : nullptr;
+  const bool prefetch = contact_loops::prefetch_partners(n);
+  const long nb = n_blocks(n);
+  work.list_chunks.resize(static_cast<std::size_t>(nb));
+  int handed = 0;
+  out.n_pair_contacts = std::visit(
+      [&](const auto&... law) {
+        const auto pair_laws = laws(law...);
+        int touching = 0;
+        for (long b = 0; b < nb; ++b) {
+          const int begin = static_cast<int>(b * kBlock), end = static_cast<int>(std::min<long>(n, (b + 1) * kBlock));
+          const int k_begin = nl.row_begin(begin), k_end = nl.row_begin(end);
+          const int listed = contact_loops::list_touching(view.x, nl.rows(), nl.cols(), nl.touch_distance_sq(), k_begin,
+                                                          k_end, false, prefetch, work.pair_list.data() + k_begin,
+                                                          pair_proposed);
+          work.list_chunks[b] = {k_begin, listed};
+          touching += contact_loops::pair_contacts(
+              pair_laws, view, nl.rows(), nl.cols(), work.pair_list.data(), k_begin, k_begin + listed, dt,
+              raw(work.list_force), pair_tangential ? raw(work.list_moment) : nullptr, history.pair_bonded.data(),
+              work.list_bonded.data());
+          if (pair_bonding)
+            contact_loops::scatter_bonds(work.pair_list.data(), k_begin, k_begin + listed, work.list_bonded.data(),
+                                         pair_proposed);
+          DeterministicReduction::add_rows(work.pair_list.data(), nl.rows(), nl.cols(), raw(work.list_force),
+                                           rotation_ && pair_tangential ? raw(work.list_moment) : nullptr,
+                                           p.radius.data(), k_begin, k_begin + listed, force,
+                                           rotation_ ? moment : nullptr);
+          handed += after(static_cast<int>(b), begin, end);
+        }
+        return touching;
+      },
+      normal_, damping_, friction_, bonding_);
+  return handed;
+}
+
 void ForceModel::accept_bonds(const NeighborList& nl, ContactHistory& history) const {
   if (!std::holds_alternative<NoBonding>(bonding_)) history.accept_pairs();
   if (!std::holds_alternative<NoBonding>(wall_bonding_)) history.accept_wall(nl.wall_candidates());
@@ -232,8 +302,8 @@ void ForceModel::accept_bonds(const NeighborList& nl, ContactHistory& history) c
 
 void ForceModel::resize_after_rebuild(const NeighborList& old_nl, const NeighborList& new_nl,
                                       std::size_t n_particles, ContactHistory& history, ContactWorkspace& work,
-                                      ForceLoads& out) const {
-  history.rebuild(old_nl, new_nl, n_particles, !std::holds_alternative<NoBonding>(bonding_));
+                                      ForceLoads& out, const std::vector<int>* renumbered) const {
+  history.rebuild(old_nl, new_nl, n_particles, !std::holds_alternative<NoBonding>(bonding_), renumbered);
   size_workspace(new_nl, work);
   out.force.resize(n_particles);
   out.moment.assign(n_particles, Vec3::Zero());
@@ -250,8 +320,10 @@ void ForceModel::size_workspace(const NeighborList& nl, ContactWorkspace& work) 
   work.list_bonded.resize(n_pairs);
 }
 
-ContactLoads ForceModel::contact_loads(const ParticleSet& p, const NeighborList& nl, const ForceLoads& buf) const {
+ContactLoads ForceModel::contact_loads(const ParticleSet& p, const NeighborList& nl, const ForceLoads& buf,
+                                       std::vector<int>* particle) const {
   ContactLoads loads;
+  if (particle) particle->clear();
   const auto& cand = nl.wall_candidates();
   for (std::size_t m = 0; m < cand.size(); ++m) {
     if (buf.wall_contact_radius[m] <= 0.0) continue;
@@ -263,6 +335,7 @@ ContactLoads ForceModel::contact_loads(const ParticleSet& p, const NeighborList&
     l.force = substrate_load_from_wall_force(f);
     l.contact_radius = buf.wall_contact_radius[m];
     loads.push_back(l);
+    if (particle) particle->push_back(i);
   }
   return loads;
 }

@@ -19,6 +19,7 @@
 #include "scene/scene.h"
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <utility>
@@ -60,6 +61,13 @@ struct ForceLoads {
 void save_state(const ForceLoads& b, ArchiveWriter& a);
 void load_state(ForceLoads& b, ArchiveReader& a);
 
+// Benchmarks: false keeps add_contact_loads_then's two passes on one thread too (the reference
+// the fused sweep is measured against; the numbers are the same either way).
+inline bool& fused_sweep() {
+  static bool on = true;
+  return on;
+}
+
 class ForceModel {
  public:
   explicit ForceModel(const Scene& scene);
@@ -83,17 +91,33 @@ class ForceModel {
   void add_contact_loads(const ParticleSet& p, const StateRef& state, const NeighborList& nl, const WallState& wall,
                          double dt, ContactHistory& history, ContactWorkspace& work, ForceLoads& out) const;
 
+  // add_contact_loads, then after(b, begin, end) -> int on every block of particles (common/
+  // parallel.h's for_blocks) in order; returns the sum of what `after` returned. On one thread
+  // the two are one sweep: the pair candidates are taken row block by row block, and a block's
+  // particles are handed to `after` as soon as their sums are complete (every pair naming a
+  // particle sits in a row at or before its own), while its state, loads and candidates are
+  // still in cache; `after` may then change the block's state (the integrator's update), as no
+  // later row reads it. The same numbers as the two calls in turn (tested).
+  using BlockPass = std::function<int(int block, int begin, int end)>;
+  int add_contact_loads_then(const ParticleSet& p, const StateRef& state, const NeighborList& nl,
+                             const WallState& wall, double dt, ContactHistory& history, ContactWorkspace& work,
+                             ForceLoads& out, const BlockPass& after) const;
+
   // At an accepted state, after its evaluation: the proposed bond state becomes the state.
   void accept_bonds(const NeighborList& nl, ContactHistory& history) const;
 
   // After a neighbour rebuild: bond flags carried over, the workspace and the loads sized.
+  // `renumbered`: see ContactHistory::rebuild.
   void resize_after_rebuild(const NeighborList& old_nl, const NeighborList& new_nl, std::size_t n_particles,
-                            ContactHistory& history, ContactWorkspace& work, ForceLoads& out) const;
+                            ContactHistory& history, ContactWorkspace& work, ForceLoads& out,
+                            const std::vector<int>* renumbered = nullptr) const;
   // The workspace sized for `nl` (also after a checkpoint is loaded: it is not stored).
   void size_workspace(const NeighborList& nl, ContactWorkspace& work) const;
 
   // The loads the particles apply to the substrate, from the last evaluation.
-  ContactLoads contact_loads(const ParticleSet& p, const NeighborList& nl, const ForceLoads& out) const;
+  // `particle`, if given, receives the particle (its place in p) of each load.
+  ContactLoads contact_loads(const ParticleSet& p, const NeighborList& nl, const ForceLoads& out,
+                             std::vector<int>* particle = nullptr) const;
 
   bool rotation_active() const { return rotation_; }
   double pair_cutoff() const { return near_field_ ? near_field_->cutoff : 0.0; }

@@ -126,32 +126,33 @@ StepResult PhiIntegrator::step(ParticleSet& p, double t, double dt, double dt_ca
     bool converged = false;
     for (; k <= params_.kd; ++k) {
       // (30): forces at the previous iterate; K = 1 uses Psi(t) as the first guess of Psi(t+Dt).
-      const std::vector<Vec3>* fk = &f0_;
-      const std::vector<Vec3>* mk = &m0_;
-      if (k > 1) {
-        evaluate.contacts(StateRef{xk_, vk_, w_iter}, t + h, h, buf);
-        ++result.evaluations;
-        fk = &buf.force;
-        mk = &buf.moment;
-      }
+      const std::vector<Vec3>* fk = k > 1 ? &buf.force : &f0_;
+      const std::vector<Vec3>* mk = k > 1 ? &buf.moment : &m0_;
       const UpdateView view{raw(x0), raw(v0), raw(f0_), raw(*fk), p.inv_mass.data(), p.radius.data(),
                             k == 1 ? raw(x0) : raw(xk_), raw(xk_), raw(vk_), h, phi, travel_cap, params_.max_travel};
       // One pass over blocks: the error terms of a block go to scratch in L1 and are summed at
       // once (fixed order within and across blocks: the error, and so every decision on Dt, is
       // identical for any thread count), then the block's spins, then the body forces at the new
-      // iterate (fk of this block is consumed by then).
+      // iterate (fk of this block is consumed by then). For K > 1 the blocks follow the forces at
+      // the previous iterate block by block (ForceEvaluator::contacts_then).
       const StateRef next{xk_, vk_, w_iter};
-      const bool jumped = for_blocks(n, [&](int b, int begin, int end) {
-                            double err_num[kBlock], err_den[kBlock];
-                            const int far = phi_update(view, begin, end, err_num, err_den);
-                            block_num_[b] = fixed_order_sum(err_num, end - begin);
-                            block_den_[b] = fixed_order_sum(err_den, end - begin);
-                            if (rotation_)
-                              spin_update(raw(w0), raw(m0_), raw(*mk), p.inv_inertia.data(), raw(wk_), h, phi,
-                                          begin, end);
-                            evaluate.body(next, begin, end, buf);
-                            return far;
-                          }) > 0;
+      const ForceEvaluator::BlockPass update = [&](int b, int begin, int end) {
+        double err_num[kBlock], err_den[kBlock];
+        const int far = phi_update(view, begin, end, err_num, err_den);
+        block_num_[b] = fixed_order_sum(err_num, end - begin);
+        block_den_[b] = fixed_order_sum(err_den, end - begin);
+        if (rotation_) spin_update(raw(w0), raw(m0_), raw(*mk), p.inv_inertia.data(), raw(wk_), h, phi, begin, end);
+        evaluate.body(next, begin, end, buf);
+        return far;
+      };
+      int far = 0;
+      if (k > 1) {
+        far = evaluate.contacts_then(StateRef{xk_, vk_, w_iter}, t + h, h, buf, update);
+        ++result.evaluations;
+      } else {
+        far = for_blocks(n, update);
+      }
+      const bool jumped = far > 0;
       const double num = fixed_order_sum(block_num_.data(), n_blocks(n));
       const double den = fixed_order_sum(block_den_.data(), n_blocks(n));
       eps = den > 0.0 ? num / den : (num > 0.0 ? 1.0 : 0.0);

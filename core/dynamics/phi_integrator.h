@@ -26,9 +26,15 @@ struct StepResult {
 // of particles [begin, end) to their body forces (moments to zero), called block by block right
 // after the block's update while its state is in cache; `contacts` adds the contact loads once
 // every block is done (ForceModel::body_loads and add_contact_loads).
+// `contacts_then` adds the contact loads and then runs `after` on every block of particles in
+// order (ForceModel::add_contact_loads_then: on one thread one sweep, each block handed over as
+// soon as its loads are complete); it returns the sum of what `after` returned.
 struct ForceEvaluator {
+  using BlockPass = std::function<int(int block, int begin, int end)>;
   std::function<void(const StateRef& state, int begin, int end, ForceLoads& buf)> body;
   std::function<void(const StateRef& state, double time, double dt, ForceLoads& buf)> contacts;
+  std::function<int(const StateRef& state, double time, double dt, ForceLoads& buf, const BlockPass& after)>
+      contacts_then;
 };
 
 // Phi_K of A3; exposed for tests. Returns +inf when eps_K == 0 (no change at all: grow to Dt_lim).

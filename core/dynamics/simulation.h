@@ -42,6 +42,21 @@ class SimulationObserver {
   virtual void after_frame(int /*frame*/, const Simulation&) {}
 };
 
+// When the particles are rearranged in memory (Morton order of the neighbour cells, so that
+// touching spheres sit close together and a step's passes find partners in cache): at every
+// `every_builds`-th neighbour rebuild of a scene with at least `min_particles` particles. A pure
+// function of the state (the rebuild count is part of it), so runs stay reproducible and resume
+// exactly; below the threshold the state fits the caches and nothing moves (bit for bit the
+// arithmetic of before). Tests lower the threshold to exercise it.
+struct Reorder {
+  long min_particles = 20000;
+  int every_builds = 4;
+};
+inline Reorder& reorder_policy() {
+  static Reorder policy;
+  return policy;
+}
+
 class Simulation {
  public:
   Simulation(const Scene& scene, std::uint64_t seed);
@@ -63,7 +78,12 @@ class Simulation {
 
   double time() const { return t_; }
   double dt() const { return dt_; }
+  // The particles as they sit in memory: every few neighbour rebuilds of a large scene they are
+  // rearranged in Morton order (see Reorder), so a particle's place changes; its id does not.
   const ParticleSet& particles() const { return particles_; }
+  // The particles in the order a run that never rearranges them would hold them (the order of
+  // every frame handed to the observer): particles() itself until the first rearrangement.
+  const ParticleSet& frame_particles() const;
   ParticleSet& particles_mutable() { return particles_; }  // tests: set up states by hand
   // Re-evaluates the forces at the accepted state (after editing it by hand).
   void refresh();
@@ -72,7 +92,8 @@ class Simulation {
   const ContactHistory& contact_history() const { return history_; }
   const ForceModel& model() const { return model_; }
   const NeighborList& neighbors() const { return nl_; }
-  ContactLoads contact_loads() const { return model_.contact_loads(particles_, nl_, loads_); }
+  // The substrate loads of the accepted state, in the order of frame_particles().
+  ContactLoads contact_loads() const;
   StepRecord record(const StepResult* step) const;
   std::int64_t evaluations() const { return evaluations_; }
   std::int64_t steps() const { return steps_; }
@@ -90,6 +111,9 @@ class Simulation {
   // means the time integration is unstable.
   void check_energy() const;
   void rebuild_lists(double surface_z);
+  // Rearranges the particles and everything held per particle in Morton order; returns the new
+  // place of each old one.
+  const std::vector<int>& rearrange();
   // Kinetic energy (kept for record) and largest |v|^2 [m^2/s^2] of the accepted state.
   double measure_state();
 
@@ -117,6 +141,11 @@ class Simulation {
   // so more kinetic energy than this is instability (e.g. phi < 0.5 on stiff contacts). +inf otherwise.
   double energy_bound_ = 0.0;
   std::vector<double> block_energy_, block_speed_sq_;  // per block of particles
+  double sort_cell_ = 0.0;  // [m] the Morton cube: a neighbour cell (2 R_max + skin)
+  // Per place in memory: the particle's place in frame order (empty: never rearranged, identity).
+  std::vector<std::int64_t> frame_rank_;
+  std::vector<int> renumbered_;        // scratch of rearrange()
+  mutable ParticleSet frame_copy_;     // scratch of frame_particles()
 };
 
 }  // namespace depostress

@@ -20,6 +20,15 @@ struct ParticleProperties {
   int source = 0;             // index of the emitting source
 };
 
+// a rearranged so that place k holds what place order[k] held (order a permutation of a's places).
+template <typename T>
+void permute(std::vector<T>& a, const std::vector<std::size_t>& order) {
+  std::vector<T> out;
+  out.reserve(a.size());
+  for (std::size_t k : order) out.push_back(a[k]);
+  a.swap(out);
+}
+
 struct ParticleSet {
   // state
   std::vector<Vec3> position;          // [m] world frame, z up
@@ -52,6 +61,11 @@ struct ParticleSet {
   // touch sit close in memory and the pair loop's gathers hit the cache (2.5x per particle-step at
   // 100 000 randomly placed particles otherwise). Ids travel with their particles.
   void sort_spatially(double cell);
+  // The Morton order of sort_spatially without moving anything: order[k] = the particle that
+  // goes to place k (ties by index, so a pure function of the positions).
+  std::vector<std::size_t> spatial_order(double cell) const;
+  // Every array rearranged so that place k holds what place order[k] held.
+  void permute(const std::vector<std::size_t>& order);
 
   // Every array, bit for bit (checkpoints).
   void save_state(ArchiveWriter& a) const;

@@ -23,3 +23,11 @@ target_link_libraries(depostress_bench_layer PRIVATE depostress_core)
 depostress_target_defaults(depostress_bench_layer)
 add_test(NAME bench_layer COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_layer.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(bench_layer PROPERTIES LABELS bench TIMEOUT 1800)
+# Issue 23: per-core O(N) of the DEM, ns per particle-step over a window of the landing stream
+# (bench_scale.sh prints the table: 2 000 / 100 000 / 1 000 000 particles, 1 and 2 threads).
+add_executable(depostress_bench_scale bench_scale.cpp)
+target_link_libraries(depostress_bench_scale PRIVATE depostress_core depostress_huge_pages)
+target_compile_definitions(depostress_bench_scale PRIVATE DEPOSTRESS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+depostress_target_defaults(depostress_bench_scale)
+add_test(NAME bench_scale COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_scale.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(bench_scale PROPERTIES LABELS bench TIMEOUT 3600)

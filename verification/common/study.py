@@ -79,6 +79,13 @@ class Bands:
             sys.exit(1)
 
 
+def dominates(a, b, wall_tol=0.15, error_tol=0.10):
+    """(wall, error) a dominates b: at least `wall_tol` cheaper and no less accurate, or at least
+    `error_tol` more accurate and no more than `wall_tol` dearer (see pareto)."""
+    (wa, ea), (wb, eb) = a, b
+    return (wa < (1 - wall_tol) * wb and ea <= eb) or (ea < (1 - error_tol) * eb and wa <= (1 + wall_tol) * wb)
+
+
 def pareto(points, wall_tol=0.15, error_tol=0.10):
     """Indices of the (wall, error) pairs no other point dominates. Wall times on this 2-core VM
     move by ~15-30 % between identical runs, so a point dominates another only when it is at least

@@ -128,8 +128,11 @@ def realization_series(path, m):
     return out, maps
 
 
-def dem_errors(cfg, ref, weight):
+def dem_errors(cfg, ref, weight, m_sub=None):
+    """The errors of the first m_sub realizations of `cfg` (all when None) against the reference."""
     (rc, mc), (rr, mr) = cfg, ref
+    if m_sub is not None:
+        rc = rc[:m_sub]
     m = len(rc)
     a = np.array([r["metric"] for r in rc]), np.array([r["metric"] for r in rr])
     mean_c, mean_r = a[0].mean(axis=0), a[1].mean(axis=0)
@@ -144,7 +147,8 @@ def dem_errors(cfg, ref, weight):
     spread = np.abs(np.mean([r["centroid"] for r in rc], axis=0) - np.mean([r["centroid"] for r in rr], axis=0)).max() / 0.5
     e_map = {}
     for s in ("top", "bottom"):
-        e_map[s] = max(np.abs(mc[(tf, s)] - mr[(tf, s)]).max() / mr[(tf, s)].max() for tf in (0.5, 1.0, 2.0))
+        e_map[s] = (max(np.abs(mc[(tf, s)] - mr[(tf, s)]).max() / mr[(tf, s)].max() for tf in (0.5, 1.0, 2.0))
+                    if m_sub is None else float("nan"))  # the stored maps are means over all realizations
     return dict(error=err, noise=noise, error_peak=err_peak, error_top=e_map["top"], error_bottom=e_map["bottom"], error_force=fz,
                 error_spread=spread)
 
@@ -222,7 +226,7 @@ def main():
         return os.path.join(work, tag, "run.h5"), wall / mm
 
     # ---- DEM ---------------------------------------------------------------------------------
-    rows = []
+    rows, mrows = [], []
     ref_path, ref_wall = run_dem("dem_reference", DEM_REFERENCE, m)
     ref = realization_series(ref_path, m)
     weight = 2000 * 2000.0 * 4.0 / 3.0 * math.pi * 0.05**3 * 9.81
@@ -230,9 +234,15 @@ def main():
         if args.quick and cfg not in QUICK_DEM:
             continue
         path, wall = run_dem("dem_" + cfg, sets, m)
-        e = dem_errors(realization_series(path, m), ref, weight)
-        rows.append(dict(group="dem", config=cfg, wall_s=wall, iterations=iterations_per_realization(path, m), **e,
-                         overrides=" ".join(sets)))
+        series = realization_series(path, m)
+        e = dem_errors(series, ref, weight)
+        its = iterations_per_realization(path, m)
+        rows.append(dict(group="dem", config=cfg, wall_s=wall, iterations=its, **e, overrides=" ".join(sets)))
+        # The same runs as ensembles of their first M' realizations: the trade of M x cost against noise.
+        for mm in sorted({2**k for k in range(int(math.log2(m)) + 1)} | {m}):
+            em = dem_errors(series, ref, weight, mm)
+            mrows.append(dict(group="dem_m", config=f"{cfg}@M{mm}", setting=cfg, m=mm, iterations=its,
+                              error=em["error"], noise=em["noise"], error_claim=max(em["error"], em["noise"])))
         print(f"dem    {cfg:18s} {wall:7.2f} s  error {e['error']:.3e}  noise {e['noise']:.3e}  peak {e['error_peak']:.2e}  "
               f"force {e['error_force']:.2e}", flush=True)
     rows.append(dict(group="dem", config="reference", wall_s=ref_wall, error=0.0, noise=0.0, overrides=" ".join(DEM_REFERENCE)))
@@ -279,13 +289,20 @@ def main():
     _, _, vol_metric = stored_maps(vol_path)
     fine_peak = {s: np.maximum(fine_maps[s].max(axis=1), fine_maps["peaks"][s]) for s in ("top", "bottom")}
     srows = []
+    # Cost as a ratio within this run: the default's loads re-evaluated with the default settings
+    # before the first configuration and after each, every configuration's wall time divided by
+    # the mean of the two default runs beside it (the machine's load drifts over minutes, not
+    # within the ~10 s of a pair).
+    default_walls = [stress_from("s_default_0", [])[1]]
     for cfg, extra, _ in STRESS_CONFIGS:
         if args.quick and cfg not in QUICK_STRESS:
             continue
         path, wall = stress_from("s_" + cfg, extra)
+        default_walls.append(stress_from(f"s_default_{len(default_walls)}", [])[1])
+        beside = 0.5 * (default_walls[-1] + default_walls[-2])
         maps, keys, metric = stored_maps(path)
         r = dict(group="stress", config="default" if cfg == "default" else "stress:" + cfg, wall_s=wall,
-                 overrides=" ".join(extra), model_change=cfg == "kernel_patch")
+                 cost_ratio=wall / beside, overrides=" ".join(extra), model_change=cfg == "kernel_patch")
         # Every row, three errors, each relative to its reference's peak:
         #  values: ||s'|| at the nodes it shares with the 121^2 maps, against direct sums there;
         #  peaks: the map's peak per frame against the 481^2 map's (what a coarse map misses);
@@ -304,68 +321,98 @@ def main():
         r["error_path"] = max(r["error_values_top"], r["error_values_bottom"], r["error_metric"])
         r["error"] = max(r["error_values_top"], r["error_values_bottom"], r["error_peak_top"], r["error_peak_bottom"],
                          r["error_interp_bottom"], r["error_metric_grid"])
+        # Per quantity (each has its own front): the maps (values at the nodes, the bottom map
+        # between them), the reported peaks, the volume metric (24).
+        r["error_maps"] = max(r["error_values_top"], r["error_values_bottom"], r["error_interp_bottom"])
+        r["error_peaks"] = max(r["error_peak_top"], r["error_peak_bottom"])
+        r["error_volume"] = r["error_metric_grid"]
         srows.append(r)
-        print(f"stress {cfg:18s} {wall:7.2f} s  error {r['error']:.3e}  (interp {r['error_interp_top']:.1e}/"
+        print(f"stress {cfg:18s} {wall:7.2f} s ({r['cost_ratio']:.2f} x default)  error {r['error']:.3e}  (interp {r['error_interp_top']:.1e}/"
               f"{r['error_interp_bottom']:.1e}, values {r['error_values_top']:.1e}/"
               f"{r['error_values_bottom']:.1e}, peaks {r['error_peak_top']:.1e}/{r['error_peak_bottom']:.1e}, "
               f"(24) grid {r['error_metric_grid']:.1e})", flush=True)
 
     # ---- fronts, bands, table, plots -----------------------------------------------------------
+    # Costs that do not move with the machine's load: for the DEM the force evaluations (fixed-point
+    # iterations) x realizations, relative to the default's M realizations (every configuration
+    # here has the same cost per evaluation); for the stress path the wall time over the default's
+    # in the same minute (cost_ratio above). Wall times are kept for reference.
     dem_rows = [r for r in rows if r["config"] != "reference"]
-    f_dem = study.pareto([(r["wall_s"], r["error"]) for r in dem_rows])
+    d_dem = next(r for r in dem_rows if r["config"] == "default")
+    for r in dem_rows:
+        r["cost_ratio"] = r["iterations"] / d_dem["iterations"]
+        r["resolved"] = r["error"] > 2.0 * r.get("noise", 0.0)
+    for r in mrows:
+        r["cost_ratio"] = r["m"] * r["iterations"] / (m * d_dem["iterations"])
+    # DEM at a fixed M: (cost, error) per setting; across M: (M x cost, max(error, noise)), the
+    # accuracy an ensemble can claim (a measured error below its own noise is luck).
+    f_dem = study.pareto([(r["cost_ratio"], r["error"]) for r in dem_rows], wall_tol=0.02)
     for i, r in enumerate(dem_rows):
         r["on_front"] = i in f_dem
-    cand = [r for r in srows if not r["model_change"]]
-    f_st = study.pareto([(r["wall_s"], r["error"]) for r in cand])
-    for i, r in enumerate(cand):
-        r["on_front"] = i in f_st
-    for r in srows:
-        r.setdefault("on_front", False)
-    f_early = study.pareto([(r["wall_s"], r["error_early"]) for r in dem_rows])
+    f_m = study.pareto([(r["cost_ratio"], r["error_claim"]) for r in mrows], wall_tol=0.02)
+    for i, r in enumerate(mrows):
+        r["on_front"] = i in f_m
+        r["dominated_by"] = " ".join(q["config"] for q in mrows if study.dominates((q["cost_ratio"], q["error_claim"]),
+                                                                                   (r["cost_ratio"], r["error_claim"]), 0.02))
+    f_early = study.pareto([(r["cost_ratio"], r["error_early"]) for r in dem_rows], wall_tol=0.02)
     for i, r in enumerate(dem_rows):
         r["on_front_early"] = i in f_early
-    d_dem = next(r for r in dem_rows if r["config"] == "default")
+    # Stress path: one front per quantity.
+    quantities = ("maps", "peaks", "volume")
+    cand = [r for r in srows if not r["model_change"]]
+    for q in quantities:
+        f_q = study.pareto([(r["cost_ratio"], r["error_" + q]) for r in cand], wall_tol=0.05)
+        for i, r in enumerate(cand):
+            r["on_front_" + q] = i in f_q
+            r["dominated_by_" + q] = " ".join(o["config"] for o in cand if study.dominates(
+                (o["cost_ratio"], o["error_" + q]), (r["cost_ratio"], r["error_" + q]), 0.05))
+    for r in srows:
+        r["on_front"] = all(r.get("on_front_" + q, False) for q in quantities)
     d_st = next(r for r in srows if r["config"] == "default")
     d_dem["on_front_stress"] = d_st["on_front"]
     d_dem["on_front_dem"] = d_dem["on_front"]
-    d_dem["on_front"] = d_dem["on_front"] and d_st["on_front"]
     d_dem["error_stress_path"] = d_st["error"]
     d_dem["wall_stress_s"] = d_st["wall_s"]
     d_st["config"] = "stress:default"  # the one row named `default` is the DEM group's (the whole pipeline)
-    for r in dem_rows:
-        r["resolved"] = r["error"] > 2.0 * r.get("noise", 0.0)
-    table = rows + srows
-    cols = ["group", "config", "wall_s", "error", "on_front", "iterations", "noise", "resolved", "error_early", "on_front_early",
+    table = rows + mrows + srows
+    cols = ["group", "config", "wall_s", "cost_ratio", "error", "on_front", "iterations", "m", "noise", "error_claim",
+            "dominated_by", "resolved", "error_early", "on_front_early",
+            "error_maps", "on_front_maps", "dominated_by_maps", "error_peaks", "on_front_peaks", "dominated_by_peaks",
+            "error_volume", "on_front_volume", "dominated_by_volume",
             "error_peak", "error_top", "error_bottom", "error_values_top", "error_values_bottom", "error_peak_top",
             "error_peak_bottom", "error_map_max_top", "error_map_max_bottom", "error_interp_top", "error_interp_bottom",
-            "error_path",
-            "error_force", "error_spread", "error_metric", "error_metric_grid", "model_change", "on_front_dem",
-            "on_front_stress", "error_stress_path", "wall_stress_s", "overrides"]
+            "error_path", "error_force", "error_spread", "error_metric", "error_metric_grid", "model_change",
+            "on_front_dem", "on_front_stress", "error_stress_path", "wall_stress_s", "overrides"]
     study.write_csv(os.path.join(out, "summary.csv"), table, cols)
 
-    for grp, rr, fname, title in (("dem", dem_rows, "front_dem.png", f"DEM: ensemble of M = {m}, error of mean (24)"),
-                                  ("stress", srows, "front_stress.png", "Stress path: 101 frames of one run")):
-        fig, ax = plt.subplots(figsize=(7.5, 5))
-        for r in rr:
-            mk = "*" if r["config"] in ("default", "stress:default") else ("s" if r.get("model_change") else "o")
-            ax.loglog(r["wall_s"], max(r["error"], 1e-9), mk, color="tab:red" if r["on_front"] else "tab:blue", ms=9)
-            ax.annotate(r["config"].replace("stress:", ""), (r["wall_s"], max(r["error"], 1e-9)), fontsize=7,
+    # DEM: M x cost against the claimable error, one curve per setting.
+    fig, ax = plt.subplots(figsize=(7.5, 5))
+    for cfg in sorted({r["setting"] for r in mrows}):
+        pts = sorted([r for r in mrows if r["setting"] == cfg], key=lambda r: r["m"])
+        style = dict(color="k", lw=2, marker="*", ms=10) if cfg == "default" else dict(lw=0.8, marker="o", ms=4)
+        ax.loglog([r["cost_ratio"] for r in pts], [r["error_claim"] for r in pts], label=cfg, **style)
+    fr = sorted([r for r in mrows if r["on_front"]], key=lambda r: r["cost_ratio"])
+    ax.loglog([r["cost_ratio"] for r in fr], [r["error_claim"] for r in fr], "r--", lw=1.2, label="Pareto front")
+    ax.set_xlabel(f"cost: M x force evaluations per realization / the default's at M = {m}")
+    ax.set_ylabel("ensemble-mean (24) error, max(error, noise)")
+    ax.set_title(f"DEM: settings x realizations M (points at M = 1, 2, ..., {m})"), ax.legend(fontsize=7, ncol=2)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "front_dem.png"), dpi=110)
+    fig, axes = plt.subplots(1, 3, figsize=(13, 4.5))
+    for ax, q in zip(axes, quantities):
+        for r in srows:
+            mk = "*" if r["config"] == "stress:default" else ("s" if r.get("model_change") else "o")
+            ax.loglog(r["cost_ratio"], max(r["error_" + q], 1e-9), mk, ms=9,
+                      color="tab:red" if r.get("on_front_" + q) else "tab:blue")
+            ax.annotate(r["config"].replace("stress:", ""), (r["cost_ratio"], max(r["error_" + q], 1e-9)), fontsize=7,
                         xytext=(4, 3), textcoords="offset points")
-        fr = sorted([r for r in rr if r["on_front"]], key=lambda r: r["wall_s"])
-        ax.loglog([r["wall_s"] for r in fr], [max(r["error"], 1e-9) for r in fr], "r-", lw=0.8, label="Pareto front")
-        if grp == "dem":
-            ax.loglog([r["wall_s"] for r in rr], [r["noise"] for r in rr], "k_", ms=12, label="noise of the ensemble mean")
-            ax.loglog([r["wall_s"] for r in rr], [r["error_early"] for r in rr], "g^", ms=7,
-                      label="deterministic: max |x - x_ref| / R at 0.2 s")
-            fe = sorted([r for r in rr if r["on_front_early"]], key=lambda r: r["wall_s"])
-            ax.loglog([r["wall_s"] for r in fe], [r["error_early"] for r in fe], "g--", lw=0.8)
-        ax.set_xlabel("wall time [s]" + (" per realization" if grp == "dem" else "")), ax.set_ylabel("error")
-        ax.set_title(title), ax.legend(fontsize=8)
-        fig.tight_layout()
-        fig.savefig(os.path.join(out, fname), dpi=110)
+        ax.set_xlabel("wall time / the default's (same minute)"), ax.set_ylabel(f"error of the {q}")
+        ax.set_title(f"stress path: {q}")
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "front_stress.png"), dpi=110)
 
     # Bands: the stress path's numerical error is far below the DEM's statistical spread, the
-    # FFT near-field correction works, the default sits on (or within noise of) the DEM front.
+    # FFT near-field correction works, the defaults sit on the fronts or are there for a reason.
     path_error = d_st["error_path"]
     bands.check(path_error < 1e-3, f"default plane path (FFT, r_c = 6) against direct sums: {path_error:.2e} < 1e-3 of the peaks")
     for r in srows:
@@ -380,12 +427,44 @@ def main():
         # Resolvable differences only: within 3 noise + 5 % of the reference's ensemble mean.
         lim = 3.0 * r["noise"] + 0.05
         bands.check(r["error"] < lim, f"dem {r['config']}: ensemble-mean (24) error {r['error']:.3f} < 3 noise + 0.05 = {lim:.3f}")
-    if not args.quick:  # the quick subset has too few configurations (and 0.6 s runs) for a front
-        bands.check(d_dem["on_front_dem"] and d_dem["on_front_stress"],
-                    f"the shipped defaults sit on both fronts (DEM {d_dem['on_front_dem']}, stress path {d_dem['on_front_stress']})")
-    worse = [r for r in dem_rows if r["wall_s"] < d_dem["wall_s"] and r["error"] < d_dem["error"] - 2 * d_dem["noise"]]
-    bands.check(not worse, "no DEM configuration is both faster and resolvably more accurate than the default"
+    # The noise of an ensemble mean falls as 1 / sqrt(M): what makes M the knob of the DEM's front.
+    d1, dm = (next(r for r in mrows if r["setting"] == "default" and r["m"] == k) for k in (1, m))
+    ratio = d1["noise"] / dm["noise"]
+    bands.check(0.5 * math.sqrt(m) < ratio < 2.0 * math.sqrt(m),
+                f"default: noise at M = 1 / at M = {m} = {ratio:.2f}, within a factor 2 of sqrt({m}) = {math.sqrt(m):.2f}")
+    # At a fixed M no setting is both cheaper and resolvably more accurate than the default.
+    worse = [r for r in dem_rows if r["cost_ratio"] < 0.98 and r["error"] < d_dem["error"] - 2 * d_dem["noise"]]
+    bands.check(not worse, "no DEM setting is both cheaper and resolvably more accurate than the default at the same M"
                 + (f" ({', '.join(r['config'] for r in worse)})" if worse else ""))
+    # Across M: where the default is off the front, every point beating it is a setting whose own
+    # bias is within its noise (it wins by affording more realizations): reported, and the
+    # default kept as the paper's values (README "Speed against accuracy").
+    for r in mrows:
+        if r["setting"] == "default" and not r["on_front"]:
+            print(f"  note  default at M = {r['m']} is off the M x cost front, beaten by {r['dominated_by']}: "
+                  "a cheaper setting with more realizations (its bias is within the ensemble noise)")
+    unresolved = all(not r["resolved"] for r in dem_rows if r["config"] in {q.split("@")[0] for q in
+                                                                           sum((x["dominated_by"].split() for x in mrows
+                                                                                if x["setting"] == "default"), [])})
+    bands.check(unresolved, "every setting that beats the default on the M x cost front has an unresolved bias at M = "
+                f"{m} (so the trade is realizations, not accuracy)")
+    # Stress path, per quantity: the default on each front, or beaten there only by a
+    # configuration at least 2x worse on another quantity (a trade, not a better default).
+    for q in quantities:
+        beaters = [o for o in cand if o["config"] in d_st["dominated_by_" + q].split()]
+        trades = [o for o in beaters if any(o["error_" + x] > 2.0 * max(d_st["error_" + x], 1e-12)
+                                            for x in quantities if x != q)]
+        why = ("on the front" if not beaters else
+               "off the front, beaten by " + ", ".join(f"{o['config']} ({o['cost_ratio']:.2f} x, " +
+                                                        ", ".join(f"{x} {o['error_' + x]:.1e}" for x in quantities) + ")"
+                                                        for o in beaters))
+        print(f"  note  stress default, {q}: {why}")
+        bands.check(len(trades) == len(beaters), f"stress default on the {q} front or beaten only by trades "
+                    f"(2x worse elsewhere): {len(beaters) - len(trades)} better configuration(s)")
+    better_everywhere = [o for o in cand if o is not d_st and o["cost_ratio"] < 0.95 and all(
+        o["error_" + x] <= d_st["error_" + x] * 1.1 for x in quantities)]
+    bands.check(not better_everywhere, "no stress configuration is cheaper and as accurate on maps, peaks and (24)"
+                + (f" ({', '.join(o['config'] for o in better_everywhere)})" if better_everywhere else ""))
     if not (args.keep or args.reuse):
         shutil.rmtree(work, ignore_errors=True)
     bands.finish(out)

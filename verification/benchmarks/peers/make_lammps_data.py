@@ -16,7 +16,11 @@ with h5py.File(run, "r") as f:
 density = m / (4.0 / 3.0 * np.pi * r**3)
 with open(out, "w") as o:
     o.write(f"depostress stream from {run}\n\n{len(x)} atoms\n1 atom types\n\n")
-    o.write("-5.0 5.0 xlo xhi\n-5.0 5.0 ylo yhi\n-0.5 8.0 zlo zhi\n\nAtoms # sphere\n\n")
+    # Fixed walls 2 m beyond the stream (at least +-5 m, the paper stream's box): the pile's
+    # spread stays inside over the runs benchmarked.
+    half = max(5.0, float(np.abs(x[:, :2]).max()) + 2.0)
+    o.write(f"{-half} {half} xlo xhi\n{-half} {half} ylo yhi\n-0.5 {max(8.0, float(x[:, 2].max()) + 2.0)} zlo zhi\n\n")
+    o.write("Atoms # sphere\n\n")
     for k in range(len(x)):
         o.write(f"{k + 1} 1 {2 * r[k]:.10g} {density[k]:.10g} {x[k, 0]:.10g} {x[k, 1]:.10g} {x[k, 2]:.10g}\n")
 print(f"{len(x)} particles written to {out}")

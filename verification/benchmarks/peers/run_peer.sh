@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# Runs the peer comparison on this machine: depostress (DEM only, and the whole pipeline) and
-# LAMMPS on the same initial stream. Needs `apt-get install lammps` (binary lmp) and a build.
+# Runs the peer comparison on this machine, one thread each: depostress (DEM only, and the whole
+# pipeline) and LAMMPS on the same initial stream, the paper scene (2 000 particles, 2 s) and its
+# stream widened to 100 000 particles at the same density (0.6 s, DEM only; PEER_LARGE=0 skips it).
+# Needs `apt-get install lammps` (binary lmp) and a build.
 # Usage: run_peer.sh [work-dir] [build-dir]. Exit 77 (ctest: skipped) when lmp is not installed.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/../../.." && pwd)
@@ -11,36 +13,55 @@ if ! command -v lmp >/dev/null; then
   exit 77
 fi
 mkdir -p "$work"
+export OMP_NUM_THREADS=1  # like for like: LAMMPS runs as one serial process
 calc() { awk "BEGIN { print $1 }"; }
 exe="$build/core/depostress"
 scene="$root/paper_figures/scenes/zohdi2016.toml"
 # The LAMMPS deck starts the stream at rest (its data file carries positions only): so does
 # depostress here, whatever initial velocity the paper scene uses.
 at_rest=(--set "sources[0].velocity=[0.0, 0.0, 0.0]")
+large=(--set sources[0].count=100000 --set sources[0].cylinder_radius=3.181980515 --set sources[0].max_attempts=50000000
+       --set simulation.duration=0.6 --set output.frame_interval=0.3 --set output.particles=false --no-stress)
 # Wall time in seconds of a command whose output goes to the file $1.
 timed() { local log=$1 t0 t1; shift; t0=$(date +%s.%N); "$@" > "$log"; t1=$(date +%s.%N); calc "$t1 - $t0"; }
 min() { calc "$1 < $2 ? $1 : $2"; }
 "$exe" run "$scene" "${at_rest[@]}" -o "$work/dem" --no-stress -q > "$work/dem.txt"
 /usr/bin/python3 "$root/verification/benchmarks/peers/make_lammps_data.py" "$work/dem/run.h5" "$work/stream.data" >/dev/null
 cp "$root/verification/benchmarks/peers/in.stream" "$work/"
-# This VM's speed drifts by tens of per cent within minutes: the five runs take turns, three
-# rounds, and each keeps its fastest (the least disturbed) time.
+large_on=${PEER_LARGE:-1}
+if [ "$large_on" = 1 ]; then
+  # Frame 0 of the widened stream (particles written at frame 0 only: the frame interval is 0.3 s).
+  "$exe" run "$scene" "${at_rest[@]}" "${large[@]}" --set output.particles=true --set simulation.duration=0.001 \
+    -o "$work/large0" -q > /dev/null
+  /usr/bin/python3 "$root/verification/benchmarks/peers/make_lammps_data.py" "$work/large0/run.h5" "$work/large.data" >/dev/null
+  sed 's/read_data       stream.data/read_data       large.data/' "$work/in.stream" > "$work/in.large"
+fi
+# This VM's speed drifts by tens of per cent within minutes: the runs take turns, three rounds,
+# and each keeps its fastest (the least disturbed) time.
 # Like for like: LAMMPS as the deck is (no output), and writing the particle state every 80 steps
 # (depostress's 0.02 s frames) as a binary dump.
 rounds=${PEER_ROUNDS:-3}
-dem_s=1e9 bare_s=1e9 full_s=1e9 lmp_s=1e9 lmp_frames_s=1e9
+dem_s=1e9 bare_s=1e9 full_s=1e9 lmp_s=1e9 lmp_frames_s=1e9 big_s=1e9 lmp_big_s=1e9
 for _ in $(seq "$rounds"); do
   dem_s=$(min "$dem_s" "$(timed "$work/dem.txt" "$exe" run "$scene" "${at_rest[@]}" -o "$work/dem" --no-stress -q)")
   lmp_frames_s=$(min "$lmp_frames_s" "$(cd "$work" && timed /dev/null lmp -var frames 1 -in in.stream -log lammps_frames.log -screen none)")
   bare_s=$(min "$bare_s" "$(timed "$work/bare.txt" "$exe" run "$scene" "${at_rest[@]}" -o "$work/bare" --no-stress -q --set output.particles=false)")
   lmp_s=$(min "$lmp_s" "$(cd "$work" && timed /dev/null lmp -in in.stream -log lammps.log -screen none)")
   full_s=$(min "$full_s" "$(timed "$work/full.txt" "$exe" run "$scene" "${at_rest[@]}" -o "$work/full" -q)")
+  if [ "$large_on" = 1 ]; then
+    big_s=$(min "$big_s" "$(timed "$work/big.txt" "$exe" run "$scene" "${at_rest[@]}" "${large[@]}" -o "$work/big" -q)")
+    lmp_big_s=$(min "$lmp_big_s" "$(cd "$work" && timed /dev/null lmp -var steps 2400 -in in.large -log lammps_large.log -screen none)")
+  fi
 done
-echo "fastest of $rounds interleaved rounds"
-printf "%-58s %8s %10s\n" "run" "wall [s]" "/ LAMMPS"
-printf "%-58s %8.2f %10.2f\n" "LAMMPS gran/hooke/history, no output" "$lmp_s" 1
-printf "%-58s %8.2f %10.2f\n" "LAMMPS, particle dump every 80 steps" "$lmp_frames_s" "$(calc "$lmp_frames_s / $lmp_s")"
-printf "%-58s %8.2f %10.2f\n" "depostress --no-stress, particle frames (vs LAMMPS + dump)" "$dem_s" "$(calc "$dem_s / $lmp_frames_s")"
-printf "%-58s %8.2f %10.2f\n" "depostress --no-stress, no particle frames" "$bare_s" "$(calc "$bare_s / $lmp_s")"
-printf "%-58s %8.2f %10.2f\n" "depostress full pipeline (vs LAMMPS DEM, no output)" "$full_s" "$(calc "$full_s / $lmp_s")"
+echo "fastest of $rounds interleaved rounds, one thread each, $(date -u +%Y-%m-%d), $(lscpu | sed -n 's/^Model name: *//p' | head -1), load average $(cut -d' ' -f1-3 /proc/loadavg)"
+printf "%-66s %8s %10s\n" "run" "wall [s]" "/ LAMMPS"
+printf "%-66s %8.2f %10.2f\n" "LAMMPS gran/hooke/history, no output" "$lmp_s" 1
+printf "%-66s %8.2f %10.2f\n" "LAMMPS, particle dump every 80 steps" "$lmp_frames_s" "$(calc "$lmp_frames_s / $lmp_s")"
+printf "%-66s %8.2f %10.2f\n" "depostress --no-stress, particle frames (vs LAMMPS + dump)" "$dem_s" "$(calc "$dem_s / $lmp_frames_s")"
+printf "%-66s %8.2f %10.2f\n" "depostress --no-stress, no particle frames" "$bare_s" "$(calc "$bare_s / $lmp_s")"
+printf "%-66s %8.2f %10.2f\n" "depostress full pipeline (vs LAMMPS DEM, no output)" "$full_s" "$(calc "$full_s / $lmp_s")"
+if [ "$large_on" = 1 ]; then
+  printf "%-66s %8.2f %10.2f\n" "LAMMPS, 100 000 particles, 0.6 s, no output" "$lmp_big_s" 1
+  printf "%-66s %8.2f %10.2f\n" "depostress --no-stress, 100 000 particles, 0.6 s, no particle frames" "$big_s" "$(calc "$big_s / $lmp_big_s")"
+fi
 grep -E "Loop time" "$work/lammps.log" || true

@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# Per-core O(N) of the DEM (issue 23): depostress_bench_scale at 2 000, 100 000 and 1 000 000
+# particles on one thread, 100 000 on two, each timed over the same window of the landing
+# stream (0.3-0.6 s: the same stream density and the same phase of the run), rows taking turns
+# for ROUNDS rounds (default 2), the fastest CPU time of each kept. Ends with the ratios to the
+# 2 000-particle figure and the serial fraction of a step at 100 000 (Amdahl).
+#   verification/benchmarks/bench_scale.sh [build-dir] [--quick]   (--quick: no 10^6 row)
+set -euo pipefail
+build=${1:-build}
+quick=${2:-}
+exe=$build/verification/benchmarks/depostress_bench_scale
+rounds=${ROUNDS:-2}
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+cases=("2000 1" "100000 1" "100000 2")
+[ "$quick" = "--quick" ] || cases+=("1000000 1")
+echo "DEM per particle-step, window 0.3-0.6 s of the paper stream widened to N at the same density;"
+echo "$(date -u +%Y-%m-%d), $(nproc) cores, $(lscpu | sed -n 's/^Model name: *//p' | head -1), load average $(cut -d' ' -f1-3 /proc/loadavg),"
+echo "fastest of $rounds round(s); command: $0 $build $quick"
+echo
+for _ in $(seq "$rounds"); do
+  for c in "${cases[@]}"; do
+    set -- $c
+    line=$("$exe" "$1" "$2" 0.3 0.6)
+    key="$1_$2"
+    cpu=$(echo "$line" | awk -F'|' '{ print $8 }')
+    if [ ! -f "$tmp/$key" ] || awk -v a="$cpu" -v b="$(awk -F'|' '{ print $8 }' "$tmp/$key")" 'BEGIN { exit !(a < b) }'; then
+      echo "$line" > "$tmp/$key"
+    fi
+  done
+done
+echo "| particles | threads | window | reorder | steps | neighbour builds | ns per particle-step (CPU) | ns per particle-step (wall) | peak RSS [MB] | peak RSS per particle [B] |"
+echo "|---|---|---|---|---|---|---|---|---|---|"
+for c in "${cases[@]}"; do set -- $c; cat "$tmp/$1_$2"; done
+col() { awk -F'|' -v k="$2" '{ print $k }' "$tmp/$1"; }
+echo
+for k in 100000_1 1000000_1; do
+  [ -f "$tmp/$k" ] || continue
+  awk -v a="$(col "$k" 8)" -v b="$(col 2000_1 8)" -v wa="$(col "$k" 9)" -v wb="$(col 2000_1 9)" -v k="${k%_1}" \
+    'BEGIN { printf "%s particles / 2 000, one thread: %.2f (CPU), %.2f (wall)\n", k, a / b, wa / wb }'
+done
+# Amdahl from the CPU-clock figures would hide idle waits: the wall figures of 1 and 2 threads.
+awk -v t1="$(col 100000_1 9)" -v t2="$(col 100000_2 9)" 'BEGIN {
+  s = t1 / t2; printf "100 000 particles, 2 threads: speed-up %.2f (wall), serial fraction of a step 2 / S - 1 = %.2f\n", s, 2 / s - 1 }'
