@@ -110,13 +110,18 @@ const std::vector<int>& Simulation::rearrange() {
   return renumbered_;
 }
 
-const ParticleSet& Simulation::frame_particles() const {
-  if (frame_rank_.empty()) return particles_;
+ParticleSet Simulation::frame_particles() const {
+  ParticleSet copy = particles_;
+  if (frame_rank_.empty()) return copy;
   std::vector<std::size_t> order(particles_.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[static_cast<std::size_t>(frame_rank_[i])] = i;
-  frame_copy_ = particles_;
-  frame_copy_.permute(order);
-  return frame_copy_;
+  copy.permute(order);
+  return copy;
+}
+
+void Simulation::emit_frame(SimulationObserver& observer, int frame) const {
+  if (frame_rank_.empty()) observer.on_frame(frame, t_, particles_, contact_loads());
+  else observer.on_frame(frame, t_, frame_particles(), contact_loads());  // the copy lives for the call only
 }
 
 ContactLoads Simulation::contact_loads() const {
@@ -264,7 +269,7 @@ void Simulation::run(SimulationObserver& observer) {
 
   if (next_frame_ == 0) {
     observer.on_step(record(nullptr));
-    observer.on_frame(0, t_, frame_particles(), contact_loads());
+    emit_frame(observer, 0);
     next_frame_ = 1;
   }
   for (std::size_t f = static_cast<std::size_t>(next_frame_); f < frame_times.size(); ++f) {
@@ -277,7 +282,7 @@ void Simulation::run(SimulationObserver& observer) {
       if (const auto v = stall_.after_step(t_, r.dt_used, r.iterations, r.restarts, steps_)) fail_stalled(*v, stall_.budget());
       check_energy();
     }
-    observer.on_frame(static_cast<int>(f), t_, frame_particles(), contact_loads());
+    emit_frame(observer, static_cast<int>(f));
     next_frame_ = static_cast<int>(f) + 1;
     observer.after_frame(static_cast<int>(f), *this);
   }

@@ -81,9 +81,10 @@ class Simulation {
   // The particles as they sit in memory: every few neighbour rebuilds of a large scene they are
   // rearranged in Morton order (see Reorder), so a particle's place changes; its id does not.
   const ParticleSet& particles() const { return particles_; }
-  // The particles in the order a run that never rearranges them would hold them (the order of
-  // every frame handed to the observer): particles() itself until the first rearrangement.
-  const ParticleSet& frame_particles() const;
+  // A copy of the particles in the order a run that never rearranges them would hold them (the
+  // order of every frame handed to the observer, which gets particles() itself until the first
+  // rearrangement).
+  ParticleSet frame_particles() const;
   ParticleSet& particles_mutable() { return particles_; }  // tests: set up states by hand
   // Re-evaluates the forces at the accepted state (after editing it by hand).
   void refresh();
@@ -106,6 +107,7 @@ class Simulation {
   // update_bonds: `s` is accepted, its proposed bond state becomes the state.
   void evaluate_at(const StateRef& s, double t, double dt, bool update_bonds, bool body_done);
   void after_accept();  // emit from nozzles, rebuild lists when needed, forces at the new state
+  void emit_frame(SimulationObserver& observer, int frame) const;
   [[noreturn]] void fail_stalled(const StallGuard::Verdict& v, std::int64_t budget) const;
   // The energy a closed, gravity-driven scene can ever have (see energy_bound_); a state beyond it
   // means the time integration is unstable.
@@ -144,8 +146,7 @@ class Simulation {
   double sort_cell_ = 0.0;  // [m] the Morton cube: a neighbour cell (2 R_max + skin)
   // Per place in memory: the particle's place in frame order (empty: never rearranged, identity).
   std::vector<std::int64_t> frame_rank_;
-  std::vector<int> renumbered_;        // scratch of rearrange()
-  mutable ParticleSet frame_copy_;     // scratch of frame_particles()
+  std::vector<int> renumbered_;  // scratch of rearrange()
 };
 
 }  // namespace depostress

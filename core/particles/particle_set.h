@@ -5,6 +5,7 @@
 #include "common/archive.h"
 #include "common/types.h"
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -21,12 +22,14 @@ struct ParticleProperties {
 };
 
 // a rearranged so that place k holds what place order[k] held (order a permutation of a's places).
+// Through a scratch array kept per element type and copied back: a keeps its block, so repeated
+// rearrangements of large arrays do not leave the heap holding freed blocks of every size.
 template <typename T>
 void permute(std::vector<T>& a, const std::vector<std::size_t>& order) {
-  std::vector<T> out;
-  out.reserve(a.size());
-  for (std::size_t k : order) out.push_back(a[k]);
-  a.swap(out);
+  static thread_local std::vector<T> scratch;
+  scratch.resize(a.size());
+  for (std::size_t k = 0; k < order.size(); ++k) scratch[k] = a[order[k]];
+  std::copy(scratch.begin(), scratch.begin() + static_cast<std::ptrdiff_t>(a.size()), a.begin());
 }
 
 struct ParticleSet {

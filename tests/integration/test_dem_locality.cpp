@@ -97,12 +97,12 @@ TEST(DemLocality, RearrangedRunMatchesTheRunInPlace) {
   };
   const auto in_place = run(1000000);
   const auto moved = run(0);
-  const ds::ParticleSet& a = in_place->frame_particles();
-  const ds::ParticleSet& b = moved->frame_particles();
+  const ds::ParticleSet a = in_place->frame_particles();
+  const ds::ParticleSet b = moved->frame_particles();
   ASSERT_EQ(a.size(), b.size());
   EXPECT_EQ(a.id, b.id);                                  // frame order restored
   EXPECT_NE(moved->particles().id, b.id);                 // ... although the memory order moved
-  EXPECT_EQ(&in_place->frame_particles(), &in_place->particles());  // no copy when nothing moved
+  EXPECT_EQ(in_place->frame_particles().id, in_place->particles().id);  // nothing moved in place
   EXPECT_GT(moved->neighbor_builds(), 10);
   double gap = 0.0;
   for (std::size_t i = 0; i < a.size(); ++i) gap = std::max(gap, (a.position[i] - b.position[i]).norm());
