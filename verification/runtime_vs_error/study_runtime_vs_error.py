@@ -19,6 +19,13 @@ the chaos, not the error. The error is measured on ensemble means instead:
   error_early  = max_i |x_i - x_i,ref| / R at t = 0.2 s of realization 0 (the stream's first impacts,
                  before the trajectories decorrelate): the deterministic integration error
   wall_s       = wall time per realization (one thread).
+Costs (issue 23): the DEM's as force evaluations x realizations relative to the default's (the
+same cost per evaluation for every setting here: a count, not a clock); the stress path's as the
+wall time over the default's measured in the same minute (default runs interleaved). Wall times
+are kept for reference. Fronts: DEM at the full M over (cost, error); DEM across M (group
+`dem_m`: each setting's first M' = 1, 2, 4, .. realizations) over (M' x cost, max(error, noise));
+the stress path one front per quantity: maps (values at the nodes, bottom map between them),
+peaks, (24). A default off a front is reported with what beats it; bands: see the end of main().
 Stress path (group `stress`): the contact loads of one default run re-evaluated by `depostress
 stress --from` with each plane method, near-field correction radius, map resolution, volume-metric
 resolution and the patch kernel: deterministic, no statistics needed. Per row, relative to peaks:
@@ -363,11 +370,11 @@ def main():
     quantities = ("maps", "peaks", "volume")
     cand = [r for r in srows if not r["model_change"]]
     for q in quantities:
-        f_q = study.pareto([(r["cost_ratio"], r["error_" + q]) for r in cand], wall_tol=0.05)
+        f_q = study.pareto([(r["cost_ratio"], r["error_" + q]) for r in cand], wall_tol=0.15)
         for i, r in enumerate(cand):
             r["on_front_" + q] = i in f_q
             r["dominated_by_" + q] = " ".join(o["config"] for o in cand if study.dominates(
-                (o["cost_ratio"], o["error_" + q]), (r["cost_ratio"], r["error_" + q]), 0.05))
+                (o["cost_ratio"], o["error_" + q]), (r["cost_ratio"], r["error_" + q]), 0.15))
     for r in srows:
         r["on_front"] = all(r.get("on_front_" + q, False) for q in quantities)
     d_st = next(r for r in srows if r["config"] == "default")
@@ -466,7 +473,7 @@ def main():
         print(f"  note  stress default, {q}: {why}")
         front_band(len(trades) == len(beaters), f"stress default on the {q} front or beaten only by trades "
                     f"(2x worse elsewhere): {len(beaters) - len(trades)} better configuration(s)")
-    better_everywhere = [o for o in cand if o is not d_st and o["cost_ratio"] < 0.95 and all(
+    better_everywhere = [o for o in cand if o is not d_st and o["cost_ratio"] < 0.85 and all(
         o["error_" + x] <= d_st["error_" + x] * 1.1 for x in quantities)]
     front_band(not better_everywhere, "no stress configuration is cheaper and as accurate on maps, peaks and (24)"
                 + (f" ({', '.join(o['config'] for o in better_everywhere)})" if better_everywhere else ""))

@@ -25,14 +25,14 @@ large=(--set sources[0].count=100000 --set sources[0].cylinder_radius=3.18198051
 # Wall time in seconds of a command whose output goes to the file $1.
 timed() { local log=$1 t0 t1; shift; t0=$(date +%s.%N); "$@" > "$log"; t1=$(date +%s.%N); calc "$t1 - $t0"; }
 min() { calc "$1 < $2 ? $1 : $2"; }
-"$exe" run "$scene" "${at_rest[@]}" -o "$work/dem" --no-stress -q > "$work/dem.txt"
+"$exe" run "$scene" "${at_rest[@]}" -o "$work/dem" --overwrite --no-stress -q > "$work/dem.txt"
 /usr/bin/python3 "$root/verification/benchmarks/peers/make_lammps_data.py" "$work/dem/run.h5" "$work/stream.data" >/dev/null
 cp "$root/verification/benchmarks/peers/in.stream" "$work/"
 large_on=${PEER_LARGE:-1}
 if [ "$large_on" = 1 ]; then
   # Frame 0 of the widened stream (particles written at frame 0 only: the frame interval is 0.3 s).
   "$exe" run "$scene" "${at_rest[@]}" "${large[@]}" --set output.particles=true --set simulation.duration=0.001 \
-    -o "$work/large0" -q > /dev/null
+    -o "$work/large0" --overwrite -q > /dev/null
   /usr/bin/python3 "$root/verification/benchmarks/peers/make_lammps_data.py" "$work/large0/run.h5" "$work/large.data" >/dev/null
   sed 's/read_data       stream.data/read_data       large.data/' "$work/in.stream" > "$work/in.large"
 fi
@@ -43,13 +43,13 @@ fi
 rounds=${PEER_ROUNDS:-3}
 dem_s=1e9 bare_s=1e9 full_s=1e9 lmp_s=1e9 lmp_frames_s=1e9 big_s=1e9 lmp_big_s=1e9
 for _ in $(seq "$rounds"); do
-  dem_s=$(min "$dem_s" "$(timed "$work/dem.txt" "$exe" run "$scene" "${at_rest[@]}" -o "$work/dem" --no-stress -q)")
+  dem_s=$(min "$dem_s" "$(timed "$work/dem.txt" "$exe" run "$scene" "${at_rest[@]}" -o "$work/dem" --overwrite --no-stress -q)")
   lmp_frames_s=$(min "$lmp_frames_s" "$(cd "$work" && timed /dev/null lmp -var frames 1 -in in.stream -log lammps_frames.log -screen none)")
-  bare_s=$(min "$bare_s" "$(timed "$work/bare.txt" "$exe" run "$scene" "${at_rest[@]}" -o "$work/bare" --no-stress -q --set output.particles=false)")
+  bare_s=$(min "$bare_s" "$(timed "$work/bare.txt" "$exe" run "$scene" "${at_rest[@]}" -o "$work/bare" --overwrite --no-stress -q --set output.particles=false)")
   lmp_s=$(min "$lmp_s" "$(cd "$work" && timed /dev/null lmp -in in.stream -log lammps.log -screen none)")
-  full_s=$(min "$full_s" "$(timed "$work/full.txt" "$exe" run "$scene" "${at_rest[@]}" -o "$work/full" -q)")
+  full_s=$(min "$full_s" "$(timed "$work/full.txt" "$exe" run "$scene" "${at_rest[@]}" -o "$work/full" --overwrite -q)")
   if [ "$large_on" = 1 ]; then
-    big_s=$(min "$big_s" "$(timed "$work/big.txt" "$exe" run "$scene" "${at_rest[@]}" "${large[@]}" -o "$work/big" -q)")
+    big_s=$(min "$big_s" "$(timed "$work/big.txt" "$exe" run "$scene" "${at_rest[@]}" "${large[@]}" -o "$work/big" --overwrite -q)")
     lmp_big_s=$(min "$lmp_big_s" "$(cd "$work" && timed /dev/null lmp -var steps 2400 -in in.large -log lammps_large.log -screen none)")
   fi
 done
