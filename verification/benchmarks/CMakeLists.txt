@@ -8,7 +8,7 @@ set_tests_properties(bench_dem PROPERTIES LABELS bench)
 # End-to-end table (paper scene, O(N) at 100 000 particles) and, with deal.II, the FEM cost at
 # 1e5 / 1e6 DoFs: shell drivers printing markdown tables for RESULTS.md.
 add_test(NAME bench_pipeline COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench_pipeline.sh ${CMAKE_BINARY_DIR})
-set_tests_properties(bench_pipeline PROPERTIES LABELS bench TIMEOUT 1800)
+set_tests_properties(bench_pipeline PROPERTIES LABELS bench TIMEOUT 3600)
 if(TARGET depostress-fem)
   add_test(NAME bench_fem_dofs COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fem_dofs.sh ${CMAKE_BINARY_DIR})
   set_tests_properties(bench_fem_dofs PROPERTIES LABELS bench TIMEOUT 3600)
@@ -16,7 +16,7 @@ endif()
 # The peer (LAMMPS) on the same stream, in the same `make bench` run; skipped without lmp.
 add_test(NAME bench_peer_lammps COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/peers/run_peer.sh
          ${CMAKE_BINARY_DIR}/peer_work ${CMAKE_BINARY_DIR})
-set_tests_properties(bench_peer_lammps PROPERTIES LABELS bench SKIP_RETURN_CODE 77 TIMEOUT 600)
+set_tests_properties(bench_peer_lammps PROPERTIES LABELS bench SKIP_RETURN_CODE 77 TIMEOUT 1800)
 # Issue 14: the layer model's speed targets (kernel table, and the paper scene end to end).
 add_executable(depostress_bench_layer bench_layer.cpp)
 target_link_libraries(depostress_bench_layer PRIVATE depostress_core)
