@@ -4,7 +4,7 @@ JOBS      ?= $(shell nproc)
 SCENE     ?= paper_figures/scenes/zohdi2016.toml
 DEMO_OUT  ?= results/demo
 
-.PHONY: deps configure build demo test test-sanitize fuzz study bench figures clean
+.PHONY: deps configure build demo test test-sanitize fuzz study bench figures figure-coated clean
 
 deps:
 	@scripts/install-deps.sh
@@ -38,6 +38,14 @@ figures: build
 	@mkdir -p docs/figures && cp results/figures/fig8_deposit.png results/figures/volume_metric_band.png docs/figures/
 	@echo "figures: results/figures/ (README's copies in docs/figures/)"
 
+# The coated paper scene (three layers over a half-space) and the stress at its top coat's base
+# under the half-space, one layer on a rigid base and the layered model (docs/layer_model.md).
+COATED_OUT ?= results/figures/coated
+figure-coated: build
+	@[ -f $(COATED_OUT)/run.h5 ] || $(BUILD_DIR)/core/depostress run paper_figures/scenes/zohdi2016_coated.toml \
+	    -o $(COATED_OUT) --set output.particles=false --quiet
+	@/usr/bin/python3 paper_figures/plot_coated.py $(COATED_OUT)/run.h5 -o $(COATED_OUT) --exe $(BUILD_DIR)/core/depostress
+
 # The unit and integration tests under AddressSanitizer + UndefinedBehaviorSanitizer (GCC, Debug
 # at -O1, no FEM: cmake/sanitize.cmake) in their own folder; prints the time of build + tests.
 # Left out: study_runtime_vs_error_quick, a timing study that runs the 2000-particle paper scene
@@ -45,14 +53,18 @@ figures: build
 # whose wall times mean nothing instrumented; the paths it drives (run, stress --from) are run
 # under the sanitizers by test_cli and the bad-input catalogue, and it stays in make test. And
 # consumer_package, which checks that the installed executables name no source path: a Debug
-# build with UBSan's checks embeds them by design.
+# build with UBSan's checks embeds them by design. And three fault tests whose premise
+# instrumentation breaks (they stay in make test): the memory estimate against the measured peak
+# (ASan's shadow memory and redzones are not the scene's), the folder removed under a run and the
+# sweep's file-size fault (their moments are timed for the uninstrumented speed; under ASan the
+# folder went before run.h5 was created, a different, correctly reported error).
 SANITIZE_DIR ?= build-sanitize
 test-sanitize: deps
 	@start=$$(date +%s); \
 	  { cmake -S . -B $(SANITIZE_DIR) -DCMAKE_BUILD_TYPE=Debug -DDEPOSTRESS_SANITIZE=ON -DDEPOSTRESS_FEM=OFF \
 	      -DDEPOSTRESS_BUILD_BENCH=OFF >/dev/null && cmake --build $(SANITIZE_DIR) -j $(JOBS) && \
 	    cd $(SANITIZE_DIR) && UBSAN_OPTIONS=print_stacktrace=1 \
-	      ctest --output-on-failure -j $(JOBS) -L 'unit|integration' -E '^(study_runtime_vs_error_quick|consumer_package)$$'; }; rc=$$?; \
+	      ctest --output-on-failure -j $(JOBS) -L 'unit|integration' -E '^(study_runtime_vs_error_quick|consumer_package|Memory\.EstimateIsWithinThirtyPercentOfTheMeasuredPeak|FolderRemoved\..*|FileSizeLimit\.SweepReportsTheFailedTaskAndTheOthersGoOn)$$'; }; rc=$$?; \
 	  echo "make test-sanitize: $$(( $$(date +%s) - start )) s (build + tests)"; exit $$rc
 
 # libFuzzer targets (tests/fuzz) built with Debian's clang-14 + ASan + UBSan in their own folder,

@@ -20,6 +20,8 @@ add_library(depostress_core
   substrate/fft_plane.cpp
   substrate/patch_kernels.cpp
   substrate/layer_kernels.cpp
+  substrate/layer_stack.cpp
+  substrate/stack_kernels.cpp
   substrate/layer_plane.cpp
   io/hdf5_file.cpp
   io/csv.cpp
@@ -28,11 +30,15 @@ add_library(depostress_core
   io/output_path.cpp
   io/checkpoint_file.cpp
   io/run_layout.cpp
+  io/disk_room.cpp
   pipeline/validity.cpp
   pipeline/evaluation_sets.cpp
   pipeline/frame_stress.cpp
+  substrate/substrate_model.cpp
   pipeline/progress.cpp
   pipeline/run.cpp
+  pipeline/run_lock.cpp
+  pipeline/memory_estimate.cpp
   pipeline/restress.cpp
   sweep/sweep_spec.cpp
   sweep/sweep_runner.cpp

@@ -33,6 +33,8 @@ depostress_test(test_fft_plane unit unit/test_fft_plane.cpp)
 depostress_test(test_patch_kernels unit unit/test_patch_kernels.cpp)
 depostress_test(test_layer_kernels unit unit/test_layer_kernels.cpp ${PROJECT_SOURCE_DIR}/fem_reference/layer_solution.cpp)
 depostress_test(test_layer_plane unit unit/test_layer_plane.cpp)
+depostress_test(test_layer_stack unit unit/test_layer_stack.cpp)
+depostress_test(test_layered_reference unit unit/test_layered_reference.cpp)
 depostress_test(test_fields_and_sources unit unit/test_fields_and_sources.cpp)
 depostress_test(test_sweep_spec unit unit/test_sweep_spec.cpp)
 depostress_test(test_neighbor_list unit unit/test_neighbor_list.cpp)
@@ -46,6 +48,13 @@ depostress_test(test_cli integration integration/test_cli.cpp)
 add_dependencies(test_cli depostress)
 depostress_test(test_resume integration integration/test_resume.cpp)
 add_dependencies(test_resume depostress)
+# Real faults (issue 25): a tmpfs mounted where the test runs as root, file size limits, signals,
+# concurrent runs, a scene beyond the machine's memory.
+depostress_test(test_faults integration integration/test_faults.cpp)
+add_dependencies(test_faults depostress)
+# GCC 12 at -O1 with ASan (make test-sanitize) reports std::regex's internal std::function as
+# maybe-uninitialized inside libstdc++ (a known false positive); -Werror would stop the build.
+target_compile_options(test_faults PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
 # The malformed-input catalogue (issue 17): one ctest case per row; the depostress-fem rows only
 # when that target is built.
 depostress_test(test_bad_input_catalogue integration integration/test_bad_input_catalogue.cpp)
@@ -85,6 +94,17 @@ if(TARGET depostress_fem)
   depostress_fem_test(test_fem_single_patch fem/test_fem_single_patch.cpp)
   depostress_fem_test(test_fem_mesh fem/test_fem_mesh.cpp)
   depostress_fem_test(test_fem_layer fem/test_fem_layer.cpp)
+  depostress_fem_test(test_fem_layered fem/test_fem_layered.cpp)
+  target_compile_definitions(test_fem_layered PRIVATE DEPOSTRESS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # tests/reference/layered
+  # The stack reader and depostress-fem --substrate-file run as a user would: not an MPI process.
+  add_executable(test_fem_substrate_file fem/test_fem_substrate_file.cpp ${PROJECT_SOURCE_DIR}/fem_reference/substrate_file.cpp)
+  target_include_directories(test_fem_substrate_file PRIVATE ${PROJECT_SOURCE_DIR}/fem_reference)
+  target_link_libraries(test_fem_substrate_file PRIVATE depostress_core GTest::gtest_main)
+  target_compile_definitions(test_fem_substrate_file PRIVATE DEPOSTRESS_FEM_EXE="$<TARGET_FILE:depostress-fem>")
+  depostress_target_defaults(test_fem_substrate_file)
+  add_dependencies(test_fem_substrate_file depostress-fem)
+  gtest_discover_tests(test_fem_substrate_file PROPERTIES LABELS fem)
+  depostress_test_environment(test_fem_substrate_file "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")
   # Runs depostress-fem itself (as a user would): not an MPI process.
   add_executable(test_fem_estimate fem/test_fem_estimate.cpp)
   target_link_libraries(test_fem_estimate PRIVATE GTest::gtest_main)
@@ -119,3 +139,14 @@ if(DEPOSTRESS_PVPYTHON AND DEPOSTRESS_XVFB_RUN)
                    "$<TARGET_FILE:depostress> run ${PROJECT_SOURCE_DIR}/tests/integration/scenes/resume.toml -o $TMPDIR/depostress_paraview_xdmf --overwrite -q --set realizations.count=1 >/dev/null && ${DEPOSTRESS_XVFB_RUN} -a ${DEPOSTRESS_PVPYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/paraview/check_xdmf.py $TMPDIR/depostress_paraview_xdmf/run.xdmf plane:1089,line:8")
   set_tests_properties(paraview_xdmf PROPERTIES LABELS integration TIMEOUT 300 ENVIRONMENT "TMPDIR=/tmp")
 endif()
+# The independent extended-precision reference for layered substrates (issue 22,
+# verification/layered_reference/README.md): closed forms for the homogeneous stack, the
+# rigid-base limits, Burmister's chart value and the shipped tests/reference/layered/*.csv
+# reproduced row by row (label unit); the whole tables regenerated and every setting doubled on
+# demand (label study, minutes).
+add_test(NAME layered_reference_selfcheck
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/verification/layered_reference/layered_reference.py selfcheck)
+set_tests_properties(layered_reference_selfcheck PROPERTIES LABELS unit TIMEOUT 300)
+add_test(NAME layered_reference_full
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/verification/layered_reference/layered_reference.py selfcheck --full --converge)
+set_tests_properties(layered_reference_full PROPERTIES LABELS study TIMEOUT 7200)

@@ -3,16 +3,18 @@
 //   validate SCENE  check a scene without doing any work
 //   stress          superpose contact loads from a CSV onto points from a CSV
 //   sweep SWEEP     a parameter study x M realizations, tasks spread over MPI ranks
-// Exit codes: 0 ok, 2 bad input, 3 numerical failure, 1 internal error.
+// Exit codes: 0 ok, 2 bad input, 3 numerical failure, 4 output error (io/output_error.h), 1 internal error.
 #include "common/interrupt.h"
 #include "common/types.h"
 #include "io/checkpoint_file.h"
 #include "io/csv.h"
+#include "io/output_error.h"
 #include "io/output_path.h"
 #include "io/run_reader.h"
 #include "io/run_writer.h"
 #include "pipeline/evaluation_sets.h"
 #include "pipeline/frame_stress.h"
+#include "pipeline/memory_estimate.h"
 #include "pipeline/restress.h"
 #include "pipeline/run.h"
 #include "scene/scene_parser.h"
@@ -67,23 +69,43 @@ std::string format_seconds(double s) {
 void print_validity(const ds::Scene& scene, const ds::RunSummary& s) {
   if (s.validity.empty()) return;
   const double h = scene.substrate.thickness;
-  std::cout << std::setprecision(2) << "  validity       : largest contact radius " << s.max_contact_radius * 1e3
-            << " mm, substrate.thickness " << h
-            << " m on a bonded base, the frame of the largest load (expected errors of ||s'||, 5 % flagged)\n";
+  const bool modelled = s.validity.front().finite_depth == ds::FiniteDepth::Modelled;
+  std::cout << std::setprecision(2) << "  validity       : largest contact radius " << s.max_contact_radius * 1e3 << " mm, "
+            << ds::describe_finite_depth(ds::stack_of(scene.substrate), h)
+            << ", the frame of the largest load (expected errors of ||s'||, the worst over each set's depths, 5 % flagged)\n";
+  bool reaches_base = false;
   for (const ds::SetValidity& v : s.validity) {
     std::ostringstream line;
-    line << std::setprecision(2) << "    " << std::left << std::setw(8) << v.name << std::right << " depth " << v.depth
-         << " m: point kernel ";
+    // Two significant digits, no exponent (a point kernel far above its region reads 580 %).
+    const auto percent = [](double f) {
+      std::ostringstream o;
+      if (100.0 * f >= 100.0) o << std::fixed << std::setprecision(0);
+      else o << std::setprecision(2);
+      o << 100.0 * f;
+      return o.str();
+    };
+    const bool range = v.depth_max > v.depth;
+    line << std::setprecision(2) << "    " << std::left << std::setw(10) << v.name << std::right
+         << (range ? " depths " : " depth ") << v.depth;
+    if (range) line << "-" << v.depth_max;
+    line << " m: point kernel ";
+    // Over a range of depths: where the worst was found.
+    const auto at = [&](double z) { return range ? " (at " + format_seconds(z) + " m)" : std::string(); };
     if (scene.output.kernel == ds::KernelKind::Patch) line << "n/a (patch kernel)";
-    else line << 100.0 * v.point_kernel_error << " %";
-    line << ", half-space (finite depth) " << 100.0 * v.halfspace_error << " %";
+    else line << percent(v.point_kernel_error) << " %" << at(v.point_kernel_depth);
+    line << ", finite depth ";
+    if (modelled) line << "modelled";
+    else if (v.halfspace_depth > v.depth_max * (1.0 + 1e-12))  // a stack's bound (pipeline/validity.h)
+      line << "<= " << percent(v.halfspace_error) << " % (taken at " << format_seconds(v.halfspace_depth) << " m)";
+    else line << percent(v.halfspace_error) << " %" << at(v.halfspace_depth);
     if (v.point_kernel_error > 0.05 || v.halfspace_error > 0.05) line << "  <- outside the 5 % region";
     std::cout << line.str() << "\n";
-    if (v.depth >= h * (1.0 - 1e-9))
-      std::cout << "      (at depth >= substrate.thickness: the half-space has no bottom, so this map is the field of\n"
-                   "       an infinitely deep solid at that depth, not the stress on the bottom face of a block\n"
-                   "       that thick, which a bonded base makes larger by the half-space error above)\n";
+    reaches_base = reaches_base || (!modelled && v.depth_max >= h * (1.0 - 1e-9));
   }
+  if (reaches_base)
+    std::cout << "      (at depth >= substrate.thickness the model has no bottom: a set there shows the field of an\n"
+                 "       infinitely deep solid at that depth, not the stress on the bottom face of a block that\n"
+                 "       thick, from which a bonded base makes it differ by the finite-depth error above)\n";
 }
 
 int print_run(const std::string& scene_path, const ds::Scene& scene, const ds::RunSummary& s);
@@ -131,20 +153,43 @@ int print_run(const std::string& scene_path, const ds::Scene& scene, const ds::R
                     ? " on a second thread alongside the DEM, " + format_seconds(s.stress_wait_seconds) + " s waited for"
                     : std::string())
             << ", output " << s.output_seconds << " s)\n";
+  std::cout << "  memory         : " << ds::format_bytes(s.memory_estimate) << " estimated before the run, "
+            << ds::format_bytes(s.memory_peak) << " peak (VmHWM)\n";
   return ds::kExitOk;
 }
 
-int cmd_stress(const std::string& loads_path, const std::string& points_path, double nu, const std::string& kernel,
-               const std::string& profile, const std::string& components, double tolerance, const std::string& out_path,
-               bool overwrite, const std::string& substrate, double thickness, const std::string& base) {
+// The whole text or nothing: a write the system refuses removes the part written (exit 4); a
+// file that cannot even be created is a bad -o (exit 2).
+void write_output_file(const std::string& path, const std::string& text) {
+  std::ofstream f(path, std::ios::binary);
+  if (!f) throw ds::InputError("error: " + path + ":0: -o: cannot create the output file (" + ds::system_reason(errno) + ")");
+  f << text;
+  f.close();
+  if (f.fail()) {
+    const int err = errno;
+    std::remove(path.c_str());
+    ds::throw_output_error(path, err);
+  }
+}
+
+// The substrate of `stress` on CSV points: a --substrate-file's [substrate] table (the scene's keys),
+// else --substrate / --nu / --thickness / --base.
+ds::SubstrateParams stress_substrate(const std::string& substrate_file, const std::string& substrate, double nu,
+                                     double thickness, const std::string& base) {
+  if (!substrate_file.empty()) return ds::load_substrate_file(substrate_file);
   if (substrate == "layer" && !(thickness > 0.0 && std::isfinite(thickness)))
     throw ds::InputError("error: --thickness:0: thickness: " + std::to_string(thickness) +
                          " (expected the layer thickness H > 0 in m with --substrate layer)");
-  if (substrate == "layer" && base == "smooth" && components == "all")
-    throw ds::InputError("error: --base:0: base: a smooth base with tangential loads is not supported by the planes; "
-                         "use --components normal or --base bonded");
   if (!(nu > -1.0 && nu < 0.5))
     throw ds::InputError("error: --nu:0: nu: value " + std::to_string(nu) + " is out of range (expected (-1, 0.5))");
+  ds::SubstrateParams s;
+  s.model = substrate, s.poisson = nu, s.thickness = thickness, s.base = base;
+  return s;
+}
+
+int cmd_stress(const std::string& loads_path, const std::string& points_path, const std::string& kernel,
+               const std::string& profile, const std::string& components, double tolerance, const std::string& out_path,
+               bool overwrite, const ds::SubstrateParams& substrate, const std::string& substrate_source) {
   const ds::CsvTable lt = ds::read_csv(loads_path, {"x", "y", "fx", "fy", "fz"}, {"a"});
   const ds::CsvTable pt = ds::read_csv(points_path, {"x", "y", "z"}, {});
   if (kernel == "patch" && lt.column("a") < 0)
@@ -158,38 +203,52 @@ int cmd_stress(const std::string& loads_path, const std::string& points_path, do
     ds::ContactLoad l;
     l.position = ds::Vec2(r[lt.column("x")], r[lt.column("y")]);
     l.force = ds::Vec3(r[lt.column("fx")], r[lt.column("fy")], r[lt.column("fz")]);
-    if (lt.column("a") >= 0) l.contact_radius = r[lt.column("a")];
+    if (lt.column("a") >= 0 && kernel == "patch") l.contact_radius = r[lt.column("a")];
     loads.push_back(l);
+  }
+  // The substrate model: the one the run uses for its lines and probes.
+  ds::SubstrateOptions options;
+  options.stack = ds::stack_of(substrate);
+  if (kernel == "patch") {
+    ds::PatchKernelOptions patch;
+    patch.profile = profile == "hertz" ? ds::PatchProfile::Hertz : ds::PatchProfile::Uniform;
+    patch.tolerance = tolerance;
+    options.patch = patch;
+  }
+  options.normal_only = components == "normal";
+  std::unique_ptr<ds::SubstrateModel> model;
+  try {
+    model = std::make_unique<ds::SubstrateModel>(options, std::vector<ds::EvaluationSet>{}, std::nullopt);
+  } catch (const std::invalid_argument& e) {
+    throw ds::InputError("error: " + substrate_source + ":0: substrate: " + e.what());
   }
   std::vector<ds::Vec3> points;
   int line = 1;
   for (const auto& r : pt.rows) {
     ++line;
     const bool surface_ok = kernel == "patch" && components == "normal";
-    if (r[pt.column("z")] < 0.0 || (r[pt.column("z")] == 0.0 && !surface_ok))
+    const ds::Vec3 p(r[pt.column("x")], r[pt.column("y")], r[pt.column("z")]);
+    if (p.z() < 0.0 || (p.z() == 0.0 && !surface_ok))
       throw ds::InputError("error: " + points_path + ":" + std::to_string(line) +
                            ": z: depth must be > 0 (the point field is singular at the surface; depth 0 needs "
                            "--kernel patch --components normal)");
-    if (substrate == "layer" && r[pt.column("z")] > thickness)
-      throw ds::InputError("error: " + points_path + ":" + std::to_string(line) + ": z: depth " +
-                           std::to_string(r[pt.column("z")]) + " lies below the layer's base (expected z <= --thickness " +
-                           std::to_string(thickness) + ")");
-    points.emplace_back(r[pt.column("x")], r[pt.column("y")], r[pt.column("z")]);
+    try {
+      model->check_point(p);
+    } catch (const std::invalid_argument& e) {
+      throw ds::InputError("error: " + points_path + ":" + std::to_string(line) + ": z: " + e.what() + " (" +
+                           substrate_source + ")");
+    }
+    points.push_back(p);
   }
-  ds::PatchKernelOptions patch;
-  patch.profile = profile == "hertz" ? ds::PatchProfile::Hertz : ds::PatchProfile::Uniform;
-  patch.tolerance = tolerance;
+  if (!options.normal_only) {
+    try {
+      model->check_loads(loads);
+    } catch (const std::invalid_argument& e) {
+      throw ds::InputError("error: " + loads_path + ":0: fx, fy: " + e.what() + " (--components normal)");
+    }
+  }
   ds::prepare_output_file(out_path, overwrite);  // after the inputs: their errors come first
-  if (components == "normal") loads = ds::normal_part(loads);
-  std::vector<ds::Stress> stress;
-  if (substrate == "layer") {
-    const ds::LayerSpec layer{thickness, nu, base == "smooth" ? ds::LayerSpec::Base::Smooth : ds::LayerSpec::Base::Bonded};
-    if (kernel != "patch")
-      for (ds::ContactLoad& l : loads) l.contact_radius = 0.0;  // point loads
-    stress = ds::superpose_layer_loads(loads, points, patch.profile, layer);
-  } else {
-    stress = kernel == "patch" ? ds::superpose_patch_loads(loads, points, nu, patch) : ds::superpose_point_loads(loads, points, nu);
-  }
+  const std::vector<ds::Stress> stress = model->at_points(loads, points);
   const auto derived = ds::derive_fields(stress);
   for (double v : derived.dev_norm)
     if (!std::isfinite(v)) throw ds::NumericalError("stress: a non-finite stress was computed");
@@ -201,9 +260,7 @@ int cmd_stress(const std::string& loads_path, const std::string& points_path, do
         << ',' << s.xy << ',' << s.yz << ',' << s.zx << ',' << derived.dev_norm[i] << ',' << derived.von_mises[i]
         << '\n';
   }
-  std::ofstream f(out_path);
-  if (!f) throw ds::InputError("error: " + out_path + ":0: -o: cannot create the output file");
-  f << out.str();
+  write_output_file(out_path, out.str());
   return ds::kExitOk;
 }
 
@@ -314,7 +371,7 @@ int main(int argc, char** argv) {
   stress->add_option("--set", sets, "With --from: override a key of the stored scene (e.g. output.planes[0].depth=0.1)");
   std::vector<std::string> only_sets;
   stress->add_option("--sets", only_sets, "With --from: evaluate only these sets (names, comma-separated)")->delimiter(',');
-  stress->add_option("--nu", nu, "Poisson ratio of the substrate");
+  auto* nu_opt = stress->add_option("--nu", nu, "Poisson ratio of the substrate");
   stress->add_option("--kernel", kernel,
                      "Load kernel: point, or patch (each load over its contact radius a); default point, with --from the run's")
       ->check(CLI::IsMember({"point", "patch"}));
@@ -330,11 +387,21 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1e-14, 1e-1));
   stress->add_option("-o,--output", out_path, "Output CSV (or .h5 with --from)")->required();
   stress->add_flag("--overwrite", overwrite, "Replace an existing output file");
-  stress->add_option("--substrate", substrate, "CSV: halfspace (default) or layer (an elastic layer on a rigid base)")
-      ->check(CLI::IsMember({"halfspace", "layer"}));
-  stress->add_option("--thickness", thickness, "CSV with --substrate layer: its thickness H [m] (points need z <= H)");
-  stress->add_option("--base", base, "CSV with --substrate layer: bonded (u = 0) or smooth (no shear) base")
-      ->check(CLI::IsMember({"bonded", "smooth"}));
+  auto* substrate_opt =
+      stress->add_option("--substrate", substrate, "CSV: halfspace (default) or layer (an elastic layer on a rigid base)")
+          ->check(CLI::IsMember({"halfspace", "layer"}));
+  auto* thickness_opt =
+      stress->add_option("--thickness", thickness, "CSV with --substrate layer: its thickness H [m] (points need z <= H)");
+  auto* base_opt = stress->add_option("--base", base, "CSV with --substrate layer: bonded (u = 0) or smooth (no shear) base")
+                       ->check(CLI::IsMember({"bonded", "smooth"}));
+  std::string substrate_file;
+  stress->add_option("--substrate-file", substrate_file,
+                     "CSV: a TOML file with a [substrate] table in the scene's keys (e.g. model = \"layered\" and its "
+                     "[[substrate.layers]]); replaces --substrate, --nu, --thickness and --base")
+      ->excludes(substrate_opt)
+      ->excludes(thickness_opt)
+      ->excludes(base_opt)
+      ->excludes(nu_opt);
 
   std::string sweep_path;
   bool no_plot = false;
@@ -356,6 +423,7 @@ int main(int argc, char** argv) {
   }
   if (threads > 0) omp_set_num_threads(threads);
 
+  ds::ignore_file_size_signal();
   if (*sweep) {
     MpiSession mpi(argc, argv);
     const bool root = MpiSession::rank() == 0;  // same input, same verdict: rank 0 speaks
@@ -364,6 +432,9 @@ int main(int argc, char** argv) {
     } catch (const ds::InputError& e) {
       if (root) report(e);
       return ds::kExitBadInput;
+    } catch (const ds::OutputError& e) {  // the sweep's own summary files
+      std::cerr << e.what() << "\n";
+      return ds::kExitOutput;
     } catch (const std::exception& e) {
       std::cerr << "error: internal: " << e.what() << "\n";
       MPI_Abort(MPI_COMM_WORLD, ds::kExitInternal);
@@ -386,9 +457,10 @@ int main(int argc, char** argv) {
     if (*stress && loads_path.empty())
       throw ds::InputError("error: (command line):0: stress: give --loads and --points, or --from RUN.h5");
     if (*stress)
-      return cmd_stress(loads_path, points_path, nu, kernel.empty() ? "point" : kernel,
-                        profile.empty() ? "uniform" : profile, components.empty() ? "all" : components, tolerance,
-                        out_path, overwrite, substrate, thickness, base);
+      return cmd_stress(loads_path, points_path, kernel.empty() ? "point" : kernel, profile.empty() ? "uniform" : profile,
+                        components.empty() ? "all" : components, tolerance, out_path, overwrite,
+                        stress_substrate(substrate_file, substrate, nu, thickness, base),
+                        substrate_file.empty() ? "--substrate" : substrate_file);
   } catch (const ds::InputError& e) {
     return report(e);
   } catch (const ds::NumericalError& e) {
@@ -397,6 +469,9 @@ int main(int argc, char** argv) {
   } catch (const ds::Interrupted& e) {
     std::cerr << "depostress: " << e.what() << "\n";
     return 128 + e.signal();
+  } catch (const ds::OutputError& e) {
+    std::cerr << e.what() << "\n";
+    return ds::kExitOutput;
   } catch (const std::exception& e) {
     std::cerr << "error: internal: " << e.what() << "\n";
     return ds::kExitInternal;

@@ -1,9 +1,12 @@
 #include "io/run_writer.h"
 
+#include "io/disk_room.h"
+#include "io/output_error.h"
 #include "io/run_layout.h"
 
 #include "substrate/statistics.h"
 
+#include <cerrno>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -88,10 +91,27 @@ void RunWriter::load_state(ArchiveReader& a) {
   }
 }
 
-void RunWriter::write_set_validity(const std::string& set, double point_kernel_error, double halfspace_error) {
+namespace {
+void set_validity_attributes(hid_t object, double point_kernel_error, double halfspace_error,
+                             const std::string& finite_depth) {
+  h5::set_attribute(object, "validity_point_kernel_error", point_kernel_error);
+  h5::set_attribute(object, "validity_halfspace_error", halfspace_error);
+  h5::set_attribute(object, "validity_finite_depth", finite_depth);
+}
+}  // namespace
+
+void RunWriter::write_set_validity(const std::string& set, double point_kernel_error, double halfspace_error,
+                                   const std::string& finite_depth) {
   h5::Handle g = h5::open_group(file_.id(), "sets/" + set);
-  h5::set_attribute(g.id(), "validity_point_kernel_error", point_kernel_error);
-  h5::set_attribute(g.id(), "validity_halfspace_error", halfspace_error);
+  set_validity_attributes(g.id(), point_kernel_error, halfspace_error, finite_depth);
+}
+
+void RunWriter::write_volume_validity(double point_kernel_error, double halfspace_error, const std::string& finite_depth) {
+  const std::string path = "timeseries/volume_metric";
+  const hid_t id = H5Dopen2(file_.id(), path.c_str(), H5P_DEFAULT);
+  if (id < 0) throw std::runtime_error("HDF5: opening " + path + " for its validity attributes failed");
+  h5::Handle d(id, H5Dclose);
+  set_validity_attributes(d.id(), point_kernel_error, halfspace_error, finite_depth);
 }
 
 void RunWriter::write_load_model(const LoadModel& model) {
@@ -103,13 +123,45 @@ void RunWriter::write_load_model(const LoadModel& model) {
   h5::set_attribute(g.id(), "substrate", model.substrate);
   h5::set_attribute(g.id(), "thickness", model.thickness);
   h5::set_attribute(g.id(), "base", model.base);
+  if (!model.stack.empty()) h5::set_attribute(g.id(), "stack", model.stack);
 }
 
 std::string RunWriter::base(int realization) const { return realization_base(realization); }
 
+std::uintmax_t RunWriter::frame_bytes(std::size_t n_particles, std::size_t n_loads, bool stress) const {
+  // Raw data: 12 numbers per particle (id, position, velocity, spin, radius, mass), 13 per load
+  // (run_layout.h's columns with their display copies), 8 per stress point (tensor, ||s'||, von
+  // Mises); and about 2 kB of HDF5 metadata (object header, heap, B-tree node) per object.
+  std::uintmax_t raw = 13 * 8 * n_loads, objects = 8;
+  if (write_particles_) raw += 12 * 8 * n_particles, objects += 7;
+  if (stress)
+    for (const EvaluationSet& s : sets_) raw += 8 * 8 * s.points.size(), objects += 5;
+  return raw + 2048 * objects;
+}
+
 void RunWriter::write_frame(int realization, int frame, double time, const ParticleSet& p, const ContactLoads& loads,
                             const FrameStress* stress) {
-  h5::Handle fg = ensure_group(file_.id(), frame_path(realization, frame));
+  // A frame that does not fit is not begun (io/disk_room.h); one the system refuses half-way is
+  // unlinked again, so run.h5 holds complete frames only.
+  const std::uintmax_t bytes = frame_bytes(p.size(), loads.size(), stress != nullptr);
+  const std::uintmax_t size = h5::file_size(file_.id());
+  if (const int err = room_for(h5_path_, size, bytes))
+    throw OutputError(h5_path_, system_reason(err) + " (before frame " + std::to_string(frame) + ": " +
+                                    room_detail(h5_path_, size, bytes) + ")");
+  const std::string path = frame_path(realization, frame);
+  try {
+    write_frame_data(path, p, loads, stress, time);
+  } catch (...) {
+    if (h5::exists(file_.id(), path)) H5Ldelete(file_.id(), path.c_str(), H5P_DEFAULT);
+    H5Eclear2(H5E_DEFAULT);
+    throw;
+  }
+  if (realization == 0) frames0_.push_back({frame, time, p.size(), loads.size(), stress != nullptr});
+}
+
+void RunWriter::write_frame_data(const std::string& path, const ParticleSet& p, const ContactLoads& loads,
+                                 const FrameStress* stress, double time) {
+  h5::Handle fg = ensure_group(file_.id(), path);
   h5::set_attribute(fg.id(), "time", time);
   if (write_particles_) {
     h5::Handle pg = h5::create_group(fg.id(), "particles");
@@ -139,7 +191,6 @@ void RunWriter::write_frame(int realization, int frame, double time, const Parti
       h5::write_doubles(g.id(), "von_mises", s.derived.von_mises, s.tensor.size(), 1, "Pa");
     }
   }
-  if (realization == 0) frames0_.push_back({frame, time, p.size(), loads.size(), stress != nullptr});
 }
 
 void RunWriter::write_timeseries(int realization, const std::vector<TimeseriesRow>& steps,
@@ -150,36 +201,39 @@ void RunWriter::write_timeseries(int realization, const std::vector<TimeseriesRo
   if (steps_done == 0 && frames_done == 0 && !h5::exists(g.id(), "time"))
     h5::set_attribute(g.id(), "rows", std::string("one row per accepted step (row 0: initial state); frame_* per output frame"));
   std::vector<double> time, dt, it, rs, ke, sf, nw, np, npart;
-  for (std::size_t k = steps_done; k < steps.size(); ++k) {
+  // Rows from where the last complete write ended (or the end of a shorter series: the file's
+  // is cut to it): a write the system refused half-way is written again whole by the next call.
+  const std::size_t s0 = std::min(steps_done, steps.size()), f0 = std::min(frames_done, frames.size());
+  for (std::size_t k = s0; k < steps.size(); ++k) {
     const TimeseriesRow& r = steps[k];
     time.push_back(r.time), dt.push_back(r.dt), it.push_back(r.iterations), rs.push_back(r.restarts);
     ke.push_back(r.kinetic_energy);
     sf.insert(sf.end(), {r.substrate_force.x(), r.substrate_force.y(), r.substrate_force.z()});
     nw.push_back(r.n_wall_contacts), np.push_back(r.n_pair_contacts), npart.push_back(r.n_particles);
   }
-  h5::append_doubles(g.id(), "time", time, 1, "s");
-  h5::append_doubles(g.id(), "dt", dt, 1, "s");
-  h5::append_doubles(g.id(), "iterations", it, 1, "1");
-  h5::append_doubles(g.id(), "restarts", rs, 1, "1");
-  h5::append_doubles(g.id(), "kinetic_energy", ke, 1, "J");
-  h5::append_doubles(g.id(), "substrate_force", sf, 3, "N");
-  h5::append_doubles(g.id(), "n_wall_contacts", nw, 1, "1");
-  h5::append_doubles(g.id(), "n_pair_contacts", np, 1, "1");
-  h5::append_doubles(g.id(), "n_particles", npart, 1, "1");
+  h5::write_rows(g.id(), "time", time, 1, s0, "s");
+  h5::write_rows(g.id(), "dt", dt, 1, s0, "s");
+  h5::write_rows(g.id(), "iterations", it, 1, s0, "1");
+  h5::write_rows(g.id(), "restarts", rs, 1, s0, "1");
+  h5::write_rows(g.id(), "kinetic_energy", ke, 1, s0, "J");
+  h5::write_rows(g.id(), "substrate_force", sf, 3, s0, "N");
+  h5::write_rows(g.id(), "n_wall_contacts", nw, 1, s0, "1");
+  h5::write_rows(g.id(), "n_pair_contacts", np, 1, s0, "1");
+  h5::write_rows(g.id(), "n_particles", npart, 1, s0, "1");
   std::vector<double> ft, vm, nl;
-  for (std::size_t k = frames_done; k < frames.size(); ++k)
+  for (std::size_t k = f0; k < frames.size(); ++k)
     ft.push_back(frames[k].time), vm.push_back(frames[k].volume_metric), nl.push_back(frames[k].n_loads);
-  h5::append_doubles(g.id(), "frame_time", ft, 1, "s");
-  h5::append_doubles(g.id(), "volume_metric", vm, 1, "Pa");
-  h5::append_doubles(g.id(), "frame_n_loads", nl, 1, "1");
+  h5::write_rows(g.id(), "frame_time", ft, 1, f0, "s");
+  h5::write_rows(g.id(), "volume_metric", vm, 1, f0, "Pa");
+  h5::write_rows(g.id(), "frame_n_loads", nl, 1, f0, "1");
   for (std::size_t s = 0; s < sets_.size(); ++s) {
     std::vector<double> peak;
-    for (std::size_t k = frames_done; k < frames.size(); ++k)
+    for (std::size_t k = f0; k < frames.size(); ++k)
       peak.push_back(s < frames[k].peak_dev_norm.size() ? frames[k].peak_dev_norm[s] : 0.0);
-    h5::append_doubles(g.id(), "peak_dev_norm_" + sets_[s].name, peak, 1, "Pa");
+    h5::write_rows(g.id(), "peak_dev_norm_" + sets_[s].name, peak, 1, f0, "Pa");
   }
-  steps_done = steps.size(), frames_done = frames.size();
   flush();
+  steps_done = steps.size(), frames_done = frames.size();
 }
 
 void RunWriter::write_statistics(const std::vector<double>& frame_times,
@@ -233,8 +287,35 @@ std::string hdf_item(const std::string& dims, const std::string& path) {
 }  // namespace
 
 void RunWriter::write_xdmf(const std::string& xdmf_path) const {
+  // Written beside and renamed over the last one: a write the system refuses leaves that one.
+  const std::string tmp = xdmf_path + ".tmp";
+  {
+    std::ofstream x(tmp);
+    if (!x) throw_output_error(tmp, errno);
+    write_xdmf_text(x);
+    x.flush();
+    if (!x) {
+      const int err = errno;
+      x.close();
+      std::remove(tmp.c_str());
+      throw_output_error(tmp, err);
+    }
+    x.close();
+    if (x.fail()) {
+      const int err = errno;
+      std::remove(tmp.c_str());
+      throw_output_error(tmp, err);
+    }
+  }
+  if (std::rename(tmp.c_str(), xdmf_path.c_str()) != 0) {
+    const int err = errno;
+    std::remove(tmp.c_str());
+    throw_output_error(xdmf_path, err);
+  }
+}
+
+void RunWriter::write_xdmf_text(std::ostream& x) const {
   const std::string h5 = std::filesystem::path(h5_path_).filename().string();
-  std::ofstream x(xdmf_path);
   x << std::setprecision(17);
   x << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n<Domain>\n";
   const auto attribute = [&](const std::string& name, const char* type, const std::string& item) {

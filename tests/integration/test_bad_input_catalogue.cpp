@@ -7,6 +7,7 @@
 #include "io/hdf5_file.h"
 
 #include <gtest/gtest.h>
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -96,6 +97,17 @@ void truncated_golden(const fs::path& to, std::size_t bytes) {
   std::string data(bytes, '\0');
   in.read(data.data(), static_cast<std::streamsize>(bytes));
   std::ofstream(to, std::ios::binary).write(data.data(), in.gcount());
+}
+
+// Locks DIR/run.lock as a run writing DIR does (pipeline/run_lock.h), for as long as this test
+// process lives.
+void hold_run_lock(const fs::path& dir) {
+  fs::create_directories(dir);
+  const int fd = ::open((dir / "run.lock").c_str(), O_RDWR | O_CREAT, 0644);
+  flock l{};
+  l.l_type = F_WRLCK;
+  l.l_whence = SEEK_SET;
+  ASSERT_EQ(::fcntl(fd, F_SETLK, &l), 0);
 }
 
 const std::string kSweepScene = "[[sources]]\ncount = 10\n[simulation]\nduration = 0.05\n";
@@ -283,6 +295,47 @@ std::vector<BadInput> catalogue() {
        {{"scene.toml", kSweepScene},
         {"sweep.toml", "scene = \"scene.toml\"\n[[parameter]]\nkey = \"integrator.phi\"\nvalue = [0.5]\n"}},
        {"error: {D}/sweep.toml:4: parameter[0].value: unknown key (did you mean 'values'?)"}, "{D}/out", {}, false, true},
+      // ---- a scene the machine's memory cannot hold; a folder another run is writing (issue 25) -----
+      scene("scene_cannot_fit_in_memory", kSource + "[output.volume]\nenabled = true\nnx = 4096\nny = 4096\nnz = 4096\n",
+            {"error: {D}/s.toml:0: (memory): the run needs about ", "available (MemAvailable, /proc/meminfo)"}),
+      {"run_folder_in_use_by_another_run", "run {D}/s.toml -q -o {D}/out --overwrite", {{"s.toml", kSource}},
+       {"error: {D}/out:0: -o: another depostress run (pid " + std::to_string(::getpid()) + ") is writing this folder"},
+       "{D}/out/run.h5", [](const fs::path& d) { hold_run_lock(d / "out"); }},
+      // ---- layered substrates (issue 22): scenes and stress --substrate-file -----------------------
+      scene("layered_without_layers", kSource + "[substrate]\nmodel = \"layered\"\nbase = \"bonded\"\n",
+            {"error: {D}/s.toml:3: substrate.layers: model = \"layered\" needs at least one [[substrate.layers]] table"}),
+      scene("layered_thickness_zero",
+            kSource + "[substrate]\nmodel = \"layered\"\nbase = \"bonded\"\n[[substrate.layers]]\nthickness = 0.0\nyoungs = 1e9\n",
+            {"error: {D}/s.toml:7: substrate.layers[0].thickness: value 0 is out of range (expected a number in (0, inf))"}),
+      scene("layered_modulus_negative",
+            kSource + "[substrate]\nmodel = \"layered\"\nbase = \"bonded\"\n[[substrate.layers]]\nthickness = 0.1\nyoungs = -1e9\n",
+            {"error: {D}/s.toml:8: substrate.layers[0].youngs: value -1e+09 is out of range (expected a number in (0, inf))"}),
+      scene("layered_poisson_half",
+            kSource + "[substrate]\nmodel = \"layered\"\nbase = \"bonded\"\n[[substrate.layers]]\nthickness = 0.1\nyoungs = 1e9\n"
+                      "poisson = 0.5\n",
+            {"error: {D}/s.toml:9: substrate.layers[0].poisson: value 0.5 is out of range (expected a number in (-1, 0.5))"}),
+      scene("layered_point_below_rigid_base",
+            kSource + "[substrate]\nmodel = \"layered\"\nbase = \"bonded\"\n[[substrate.layers]]\nthickness = 0.1\nyoungs = 1e9\n"
+                      "[[output.probes]]\nname = \"p\"\npoints = [[0.0, 0.0, 0.2]]\n",
+            {"output.probes[0].points: lies below the rigid base"}),
+      scene("layered_frictionless_with_tangential_loads",
+            kSource + "[substrate]\nmodel = \"layered\"\nbase_youngs = 1e9\n[[substrate.layers]]\nthickness = 0.1\nyoungs = 1e9\n"
+                      "interface = \"frictionless\"\n[output]\nload_components = \"all\"\n",
+            {"substrate.layers: the frictionless interface under layer 1 carries no shear", "would make them slide"}),
+      {"stress_substrate_file_net_tangential_on_frictionless",
+       "stress --loads {D}/loads.csv --points {D}/points.csv --substrate-file {D}/s.toml -o {D}/out.csv",
+       {{"loads.csv", kLoads}, {"points.csv", kPoints},
+        {"s.toml", "[substrate]\nmodel = \"layered\"\nbase_youngs = 1e9\n[[substrate.layers]]\nthickness = 0.05\n"
+                   "youngs = 1e10\ninterface = \"frictionless\"\n"}},
+       {"error: {D}/loads.csv:0: fx, fy: tangential loads", "would slide"}, "{D}/out.csv"},
+      {"stress_substrate_file_unknown_key",
+       "stress --loads {D}/loads.csv --points {D}/points.csv --substrate-file {D}/s.toml -o {D}/out.csv",
+       {{"loads.csv", kLoads}, {"points.csv", kPoints}, {"s.toml", "[substrate]\nmodel = \"layered\"\nlayres = 1\n"}},
+       {"error: {D}/s.toml:", "substrate.layres: unknown key"}, "{D}/out.csv"},
+      {"stress_substrate_file_other_table",
+       "stress --loads {D}/loads.csv --points {D}/points.csv --substrate-file {D}/s.toml -o {D}/out.csv",
+       {{"loads.csv", kLoads}, {"points.csv", kPoints}, {"s.toml", "[simulation]\nduration = 1.0\n"}},
+       {"error: {D}/s.toml:", "substrate: missing required section"}, "{D}/out.csv"},
   };
 #ifdef DEPOSTRESS_FEM_EXE
   // ---- depostress-fem (built with deal.II only) ------------------------------------------------------
