@@ -120,8 +120,8 @@ MemoryEstimate estimate_memory(const Scene& scene, bool stress, bool worker) {
       points += p.points.size(), e.maps += p.points.size() * (kResultBytesPerPoint + kPointBytes);
     if (o.volume.enabled) {
       const std::uintmax_t layer = std::uintmax_t(o.volume.nx) * o.volume.ny, cells = layer * o.volume.nz;
-      const bool fft = o.volume.nx >= 4 && o.volume.ny >= 4 && o.plane_method != "direct" &&
-                       (o.plane_method == "fft" || layer >= 1024);
+      // Only plane_method = "fft" puts the volume on FFT planes (SubstrateModel::evaluate_loads).
+      const bool fft = o.volume.nx >= 4 && o.volume.ny >= 4 && o.plane_method == "fft";
       // One FFT plane per cell layer, or the direct sums' midpoints, stresses and energies.
       e.volume = fft ? std::uintmax_t(o.volume.nz) * fft_plane_bytes(o.volume.nx, o.volume.ny) : cells * (24 + 48 + 8);
     }

@@ -325,11 +325,11 @@ FrameStress SubstrateModel::evaluate_loads(const ContactLoads& loads) {
     fs.sets.push_back(std::move(s));
   }
   if (volume_) {
-    // Auto judges by one layer: a small layer gains nothing from the FFT (the near-field
-    // correction alone touches ~100 nodes per load).
-    const std::size_t layer = static_cast<std::size_t>(volume_->nx) * volume_->ny;
-    const bool fft = volume_->nx >= 4 && volume_->ny >= 4 &&
-                     (method == PlaneMethod::Fft || (method == PlaneMethod::Auto && auto_uses_fft(loads.size(), layer)));
+    // Auto takes the direct sums (exact): the layers' FFT planes, each extended over the maps'
+    // extent and with a near field of ~100 nodes x 16 stencil samples per load and layer, cost
+    // more than the sums at every box measured (paper scene's loads, one thread: 20 x 20 x 9
+    // 7.9 s against 0.21 s, 40 x 40 x 18 49.8 s against 2.1 s). plane_method = "fft" still takes them.
+    const bool fft = volume_->nx >= 4 && volume_->ny >= 4 && method == PlaneMethod::Fft;
     if (fft) {
       fs.volume_metric = volume_metric_fft(loads);
     } else {

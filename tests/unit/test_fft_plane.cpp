@@ -207,3 +207,53 @@ TEST(StressEvaluator, LayerPlanesAreTheHalfspacePlanePlusTheLayerCorrection) {
   const std::size_t centre = 12 * 25 + 12;
   EXPECT_GT(std::abs(f.sets[0].tensor[centre].zz), 1.1 * std::abs(hs.evaluate(loads).sets[0].tensor[centre].zz));
 }
+
+namespace {
+// The paper scene's sets (paper_figures/scenes/zohdi2016.toml): two 121^2 maps over +-3 m at
+// depths 0.05 and 0.5 m, the volume box 20 x 20 x 9 cells over +-1 m, 0.05-0.5 m deep.
+std::vector<ds::EvaluationSet> paper_sets() {
+  ds::OutputParams out;
+  for (const double depth : {0.05, 0.5}) {
+    ds::PlaneSet plane;
+    plane.name = depth < 0.1 ? "top" : "bottom", plane.depth = depth;
+    plane.x_min = plane.y_min = -3.0, plane.x_max = plane.y_max = 3.0, plane.nx = plane.ny = 121;
+    out.planes.push_back(plane);
+  }
+  return ds::build_evaluation_sets(out);
+}
+}  // namespace
+
+// Issue 23: the volume metric (24) on FFT planes (plane_method = "fft") against the direct sums
+// on the paper scene's box, 400 normal loads spread over the pile's footprint, near-field radius 6
+// spacings (the scene default). Measured: -5.7e-5 relative here (either grid extent); on the
+// paper run's own 101 frames (stress --from, --method fft against direct) 1.5e-5 of the largest
+// (24), 3.0e-5 of a frame's own at worst.
+TEST(StressEvaluator, VolumeMetricOnFftPlanesMatchesTheDirectSumOnThePaperBox) {
+  const ds::BoxZone box{-1.0, 1.0, -1.0, 1.0, 0.05, 0.5, 20, 20, 9};
+  const ds::PlaneGrid footprint{-1.0, -1.0, 0.05, 0.05, 41, 41, 0.05};
+  const auto loads = random_loads(400, footprint, false, 23, 0.1);
+  ds::StressEvaluator fft({}, box, 0.3, ds::PlaneMethod::Fft, 6.0, std::nullopt, ds::LoadComponents::Normal);
+  ds::StressEvaluator direct({}, box, 0.3, ds::PlaneMethod::Direct, 6.0, std::nullopt, ds::LoadComponents::Normal);
+  ds::StressEvaluator fft_maps(paper_sets(), box, 0.3, ds::PlaneMethod::Fft, 6.0, std::nullopt, ds::LoadComponents::Normal);
+  const double ref = direct.evaluate(loads).volume_metric;
+  const double a = fft.evaluate(loads).volume_metric, b = fft_maps.evaluate(loads).volume_metric;
+  std::printf("(24) on FFT planes / direct - 1: %.2e (box alone), %.2e (layers over the maps' extent)\n", a / ref - 1.0,
+              b / ref - 1.0);
+  EXPECT_NEAR(a / ref, 1.0, 1.5e-4);
+  EXPECT_NEAR(b / ref, 1.0, 1.5e-4);
+}
+
+// Auto sums the volume metric directly at any box size (the FFT layers cost more, see
+// SubstrateModel::evaluate_loads), while a map of as many nodes takes the FFT.
+TEST(StressEvaluator, AutoSumsTheVolumeMetricDirectlyEvenOnLargeLayers) {
+  const ds::BoxZone box{-1.0, 1.0, -1.0, 1.0, 0.05, 0.5, 40, 40, 3};  // 1600 nodes per layer
+  const ds::PlaneGrid footprint{-1.0, -1.0, 0.05, 0.05, 41, 41, 0.05};
+  const auto loads = random_loads(200, footprint, false, 5, 0.1);
+  ASSERT_TRUE(ds::StressEvaluator::auto_uses_fft(loads.size(), 40 * 40));
+  ds::StressEvaluator autom({}, box, 0.3, ds::PlaneMethod::Auto, 6.0, std::nullopt, ds::LoadComponents::Normal);
+  ds::StressEvaluator direct({}, box, 0.3, ds::PlaneMethod::Direct, 6.0, std::nullopt, ds::LoadComponents::Normal);
+  ds::StressEvaluator fft({}, box, 0.3, ds::PlaneMethod::Fft, 6.0, std::nullopt, ds::LoadComponents::Normal);
+  const double a = autom.evaluate(loads).volume_metric, d = direct.evaluate(loads).volume_metric;
+  EXPECT_EQ(a, d);
+  EXPECT_NE(fft.evaluate(loads).volume_metric, d);  // the FFT's round-off shows: the paths differ
+}
