@@ -1,26 +1,19 @@
 #include "dynamics/contact_history.h"
 
-#include <algorithm>
 #include <cstdint>
 
 namespace depostress {
 
 void ContactHistory::rebuild(const NeighborList& old_nl, const NeighborList& new_nl, std::size_t n_particles,
-                             bool carry_pairs, const std::vector<int>* renumbered) {
+                             bool carry_pairs) {
   const std::size_t n_pairs = new_nl.n_pairs();
   std::vector<BondFlag> bonded(n_pairs, 0);
   if (carry_pairs && !pair_bonded.empty()) {
     // Rows are sorted by partner: a binary search finds (i, j) in the new row.
-    for (std::size_t i_old = 0; i_old < old_nl.n_particles(); ++i_old)
-      for (int k = old_nl.row_begin(i_old); k < old_nl.row_end(i_old); ++k) {
-        if (!pair_bonded[k]) continue;
-        std::size_t i = i_old;
-        int j = old_nl.col(k);
-        if (renumbered) {
-          const int a = (*renumbered)[i_old], b = (*renumbered)[static_cast<std::size_t>(j)];
-          i = static_cast<std::size_t>(std::min(a, b)), j = std::max(a, b);
-        }
-        if (i >= new_nl.n_particles()) continue;
+    for (std::size_t i = 0; i < old_nl.n_particles(); ++i)
+      for (int k = old_nl.row_begin(i); k < old_nl.row_end(i); ++k) {
+        if (!pair_bonded[k] || i >= new_nl.n_particles()) continue;
+        const int j = old_nl.col(k);
         int lo = new_nl.row_begin(i), hi = new_nl.row_end(i);
         while (lo < hi) {
           const int mid = (lo + hi) / 2;

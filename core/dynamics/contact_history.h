@@ -19,11 +19,8 @@ struct ContactHistory {
   std::vector<BondFlag> wall_proposed;  // per wall candidate, rewritten by every evaluation
 
   // After a neighbour rebuild: each bonded pair (i, j) moves to its slot in new_nl (carry_pairs),
-  // new particles start unbonded, the proposals are sized to the new lists. `renumbered`: the
-  // particles were rearranged between the two lists, particle i of old_nl is (*renumbered)[i] of
-  // new_nl (wall_bonded, per particle, is rearranged by the caller).
-  void rebuild(const NeighborList& old_nl, const NeighborList& new_nl, std::size_t n_particles, bool carry_pairs,
-               const std::vector<int>* renumbered = nullptr);
+  // new particles start unbonded, the proposals are sized to the new lists.
+  void rebuild(const NeighborList& old_nl, const NeighborList& new_nl, std::size_t n_particles, bool carry_pairs);
   void accept_pairs() { pair_bonded.swap(pair_proposed); }
   void accept_wall(const std::vector<int>& wall_candidates);
 };

@@ -302,8 +302,8 @@ void ForceModel::accept_bonds(const NeighborList& nl, ContactHistory& history) c
 
 void ForceModel::resize_after_rebuild(const NeighborList& old_nl, const NeighborList& new_nl,
                                       std::size_t n_particles, ContactHistory& history, ContactWorkspace& work,
-                                      ForceLoads& out, const std::vector<int>* renumbered) const {
-  history.rebuild(old_nl, new_nl, n_particles, !std::holds_alternative<NoBonding>(bonding_), renumbered);
+                                      ForceLoads& out) const {
+  history.rebuild(old_nl, new_nl, n_particles, !std::holds_alternative<NoBonding>(bonding_));
   size_workspace(new_nl, work);
   out.force.resize(n_particles);
   out.moment.assign(n_particles, Vec3::Zero());
@@ -320,10 +320,8 @@ void ForceModel::size_workspace(const NeighborList& nl, ContactWorkspace& work) 
   work.list_bonded.resize(n_pairs);
 }
 
-ContactLoads ForceModel::contact_loads(const ParticleSet& p, const NeighborList& nl, const ForceLoads& buf,
-                                       std::vector<int>* particle) const {
+ContactLoads ForceModel::contact_loads(const ParticleSet& p, const NeighborList& nl, const ForceLoads& buf) const {
   ContactLoads loads;
-  if (particle) particle->clear();
   const auto& cand = nl.wall_candidates();
   for (std::size_t m = 0; m < cand.size(); ++m) {
     if (buf.wall_contact_radius[m] <= 0.0) continue;
@@ -335,7 +333,6 @@ ContactLoads ForceModel::contact_loads(const ParticleSet& p, const NeighborList&
     l.force = substrate_load_from_wall_force(f);
     l.contact_radius = buf.wall_contact_radius[m];
     loads.push_back(l);
-    if (particle) particle->push_back(i);
   }
   return loads;
 }

@@ -107,17 +107,13 @@ class ForceModel {
   void accept_bonds(const NeighborList& nl, ContactHistory& history) const;
 
   // After a neighbour rebuild: bond flags carried over, the workspace and the loads sized.
-  // `renumbered`: see ContactHistory::rebuild.
   void resize_after_rebuild(const NeighborList& old_nl, const NeighborList& new_nl, std::size_t n_particles,
-                            ContactHistory& history, ContactWorkspace& work, ForceLoads& out,
-                            const std::vector<int>* renumbered = nullptr) const;
+                            ContactHistory& history, ContactWorkspace& work, ForceLoads& out) const;
   // The workspace sized for `nl` (also after a checkpoint is loaded: it is not stored).
   void size_workspace(const NeighborList& nl, ContactWorkspace& work) const;
 
   // The loads the particles apply to the substrate, from the last evaluation.
-  // `particle`, if given, receives the particle (its place in p) of each load.
-  ContactLoads contact_loads(const ParticleSet& p, const NeighborList& nl, const ForceLoads& out,
-                             std::vector<int>* particle = nullptr) const;
+  ContactLoads contact_loads(const ParticleSet& p, const NeighborList& nl, const ForceLoads& out) const;
 
   bool rotation_active() const { return rotation_; }
   double pair_cutoff() const { return near_field_ ? near_field_->cutoff : 0.0; }

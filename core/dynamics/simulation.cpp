@@ -7,7 +7,6 @@
 #include <cmath>
 #include <iomanip>
 #include <limits>
-#include <numeric>
 #include <sstream>
 #include <string>
 
@@ -30,10 +29,6 @@ Simulation::Simulation(const Scene& scene, std::uint64_t seed)
     }
   }
   // The pre-placed stream in Morton order of the neighbour cells (placement order is random).
-  double r_max = 0.0;
-  for (const SourceParams& src : scene.sources) r_max = std::max(r_max, src.radius.largest());
-  for (const double r : particles_.radius) r_max = std::max(r_max, r);
-  sort_cell_ = 2.0 * r_max + scene.neighbors.skin;
   if (!particles_.radius.empty())
     particles_.sort_spatially(2.0 * *std::max_element(particles_.radius.begin(), particles_.radius.end()) +
                               scene.neighbors.skin);
@@ -90,63 +85,10 @@ void Simulation::evaluate_at(const StateRef& s, double t, double dt, bool update
 // The previous lists stay in nl_scratch_ for one rebuild: bond flags are carried over from them.
 void Simulation::rebuild_lists(double surface_z) {
   std::swap(nl_scratch_, nl_);
-  const Reorder& policy = reorder_policy();
-  const bool rearranging = builds_ > 0 && static_cast<long>(particles_.size()) >= policy.min_particles &&
-                           builds_ % std::max(1, policy.every_builds) == 0;
-  const std::vector<int>* renumbered = rearranging ? &rearrange() : nullptr;
   nl_.build(particles_.position, particles_.radius, scene_.neighbors.skin, model_.pair_cutoff(), surface_z);
-  model_.resize_after_rebuild(nl_scratch_, nl_, particles_.size(), history_, work_, loads_, renumbered);
+  model_.resize_after_rebuild(nl_scratch_, nl_, particles_.size(), history_, work_, loads_);
   ++builds_;
   drift_ = {};
-}
-
-const std::vector<int>& Simulation::rearrange() {
-  const std::size_t n = particles_.size();
-  const std::vector<std::size_t> order = particles_.spatial_order(sort_cell_);
-  particles_.permute(order);
-  // Held per particle between steps: the loads (body forces of the accepted state; those of
-  // particles just emitted are recomputed), the wall bond state, the frame order.
-  loads_.force.resize(n), permute(loads_.force, order);
-  if (!loads_.moment.empty()) loads_.moment.resize(n), permute(loads_.moment, order);
-  history_.wall_bonded.resize(n, 0), permute(history_.wall_bonded, order);
-  if (frame_rank_.empty()) {
-    frame_rank_.resize(n);
-    for (std::size_t i = 0; i < n; ++i) frame_rank_[i] = static_cast<std::int64_t>(i);
-  }
-  permute(frame_rank_, order);
-  renumbered_.resize(n);
-  for (std::size_t k = 0; k < n; ++k) renumbered_[order[k]] = static_cast<int>(k);
-  return renumbered_;
-}
-
-ParticleSet Simulation::frame_particles() const {
-  ParticleSet copy = particles_;
-  if (frame_rank_.empty()) return copy;
-  std::vector<std::size_t> order(particles_.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[static_cast<std::size_t>(frame_rank_[i])] = i;
-  copy.permute(order);
-  return copy;
-}
-
-void Simulation::emit_frame(SimulationObserver& observer, int frame) const {
-  if (frame_rank_.empty()) observer.on_frame(frame, t_, particles_, contact_loads());
-  else observer.on_frame(frame, t_, frame_particles(), contact_loads());  // the copy lives for the call only
-}
-
-ContactLoads Simulation::contact_loads() const {
-  if (frame_rank_.empty()) return model_.contact_loads(particles_, nl_, loads_);
-  std::vector<int> at;
-  const ContactLoads loads = model_.contact_loads(particles_, nl_, loads_, &at);
-  // A run never rearranged lists them by the place of their particle, which is the frame rank.
-  std::vector<std::size_t> order(loads.size());
-  std::iota(order.begin(), order.end(), std::size_t{0});
-  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return frame_rank_[static_cast<std::size_t>(at[a])] < frame_rank_[static_cast<std::size_t>(at[b])];
-  });
-  ContactLoads sorted;
-  sorted.reserve(loads.size());
-  for (const std::size_t k : order) sorted.push_back(loads[k]);
-  return sorted;
 }
 
 void Simulation::refresh() {
@@ -176,9 +118,6 @@ void Simulation::after_accept() {
   const std::size_t before = particles_.size();
   for (auto& nz : nozzles_) nz.emit_until(t_, particles_);
   if (particles_.size() != before) model_.initialize_particles(particles_, before);
-  // New particles come last, where a run never rearranged would hold them too.
-  if (!frame_rank_.empty())
-    for (std::size_t i = before; i < particles_.size(); ++i) frame_rank_.push_back(static_cast<std::int64_t>(i));
   const double zs = scene_.substrate.surface_at(t_);
   const double v_max = std::sqrt(std::max(measure_state(), scene_.substrate.velocity_at(t_).squaredNorm()));
   const double reach = scene_.integrator.dt_lim;
@@ -278,7 +217,7 @@ void Simulation::run(SimulationObserver& observer) {
 
   if (next_frame_ == 0) {
     observer.on_step(record(nullptr));
-    emit_frame(observer, 0);
+    observer.on_frame(0, t_, particles_, contact_loads());
     next_frame_ = 1;
   }
   for (std::size_t f = static_cast<std::size_t>(next_frame_); f < frame_times.size(); ++f) {
@@ -291,7 +230,7 @@ void Simulation::run(SimulationObserver& observer) {
       if (const auto v = stall_.after_step(t_, r.dt_used, r.iterations, r.restarts, steps_)) fail_stalled(*v, stall_.budget());
       check_energy();
     }
-    emit_frame(observer, static_cast<int>(f));
+    observer.on_frame(static_cast<int>(f), t_, particles_, contact_loads());
     next_frame_ = static_cast<int>(f) + 1;
     observer.after_frame(static_cast<int>(f), *this);
   }
@@ -301,7 +240,6 @@ void Simulation::save_state(ArchiveWriter& a) const {
   a.section("simulation");
   a.put(t_), a.put(dt_), a.put(evaluations_), a.put(steps_), a.put(restarts_), a.put(builds_), a.put(next_frame_);
   a.put(drift_), a.put(kinetic_energy_), a.put(energy_bound_);
-  a.put_vector(frame_rank_);
   particles_.save_state(a);
   nl_.save_state(a);
   depostress::save_state(history_, a);
@@ -315,9 +253,7 @@ void Simulation::load_state(ArchiveReader& a) {
   a.section("simulation");
   a.get(t_), a.get(dt_), a.get(evaluations_), a.get(steps_), a.get(restarts_), a.get(builds_), a.get(next_frame_);
   a.get(drift_), a.get(kinetic_energy_), a.get(energy_bound_);
-  a.get_vector(frame_rank_);
   particles_.load_state(a);
-  if (!frame_rank_.empty() && frame_rank_.size() != particles_.size()) a.fail("frame order of another length than the particles");
   nl_.load_state(a);
   depostress::load_state(history_, a);
   depostress::load_state(loads_, a);

@@ -42,21 +42,6 @@ class SimulationObserver {
   virtual void after_frame(int /*frame*/, const Simulation&) {}
 };
 
-// When the particles are rearranged in memory (Morton order of the neighbour cells, so that
-// touching spheres sit close together and a step's passes find partners in cache): at every
-// `every_builds`-th neighbour rebuild of a scene with at least `min_particles` particles. A pure
-// function of the state (the rebuild count is part of it), so runs stay reproducible and resume
-// exactly; below the threshold the state fits the caches and nothing moves (bit for bit the
-// arithmetic of before). Tests lower the threshold to exercise it.
-struct Reorder {
-  long min_particles = 20000;
-  int every_builds = 4;
-};
-inline Reorder& reorder_policy() {
-  static Reorder policy;
-  return policy;
-}
-
 class Simulation {
  public:
   Simulation(const Scene& scene, std::uint64_t seed);
@@ -78,13 +63,7 @@ class Simulation {
 
   double time() const { return t_; }
   double dt() const { return dt_; }
-  // The particles as they sit in memory: every few neighbour rebuilds of a large scene they are
-  // rearranged in Morton order (see Reorder), so a particle's place changes; its id does not.
   const ParticleSet& particles() const { return particles_; }
-  // A copy of the particles in the order a run that never rearranges them would hold them (the
-  // order of every frame handed to the observer, which gets particles() itself until the first
-  // rearrangement).
-  ParticleSet frame_particles() const;
   ParticleSet& particles_mutable() { return particles_; }  // tests: set up states by hand
   // Re-evaluates the forces at the accepted state (after editing it by hand).
   void refresh();
@@ -93,8 +72,7 @@ class Simulation {
   const ContactHistory& contact_history() const { return history_; }
   const ForceModel& model() const { return model_; }
   const NeighborList& neighbors() const { return nl_; }
-  // The substrate loads of the accepted state, in the order of frame_particles().
-  ContactLoads contact_loads() const;
+  ContactLoads contact_loads() const { return model_.contact_loads(particles_, nl_, loads_); }
   StepRecord record(const StepResult* step) const;
   std::int64_t evaluations() const { return evaluations_; }
   std::int64_t steps() const { return steps_; }
@@ -107,15 +85,11 @@ class Simulation {
   // update_bonds: `s` is accepted, its proposed bond state becomes the state.
   void evaluate_at(const StateRef& s, double t, double dt, bool update_bonds, bool body_done);
   void after_accept();  // emit from nozzles, rebuild lists when needed, forces at the new state
-  void emit_frame(SimulationObserver& observer, int frame) const;
   [[noreturn]] void fail_stalled(const StallGuard::Verdict& v, std::int64_t budget) const;
   // The energy a closed, gravity-driven scene can ever have (see energy_bound_); a state beyond it
   // means the time integration is unstable.
   void check_energy() const;
   void rebuild_lists(double surface_z);
-  // Rearranges the particles and everything held per particle in Morton order; returns the new
-  // place of each old one.
-  const std::vector<int>& rearrange();
   // Kinetic energy (kept for record) and largest |v|^2 [m^2/s^2] of the accepted state.
   double measure_state();
 
@@ -145,10 +119,6 @@ class Simulation {
   // of a bound that follows the work gravity does (dynamics/stall_guard.h).
   double energy_bound_ = 0.0;
   std::vector<double> block_energy_, block_speed_sq_;  // per block of particles
-  double sort_cell_ = 0.0;  // [m] the Morton cube: a neighbour cell (2 R_max + skin)
-  // Per place in memory: the particle's place in frame order (empty: never rearranged, identity).
-  std::vector<std::int64_t> frame_rank_;
-  std::vector<int> renumbered_;  // scratch of rearrange()
 };
 
 }  // namespace depostress

@@ -94,39 +94,33 @@ std::uint64_t spread_bits(std::uint64_t v) {
   return v;
 }
 
+template <typename T>
+void permute(std::vector<T>& a, const std::vector<std::size_t>& order) {
+  std::vector<T> out;
+  out.reserve(a.size());
+  for (std::size_t k : order) out.push_back(a[k]);
+  a.swap(out);
+}
+
 }  // namespace
-
-std::vector<std::size_t> ParticleSet::spatial_order(double cell) const {
-  std::vector<std::size_t> order(size());
-  std::iota(order.begin(), order.end(), std::size_t{0});
-  if (size() < 2 || !(cell > 0.0)) return order;
-  Vec3 lo = position[0];
-  for (const Vec3& x : position) lo = lo.cwiseMin(x);
-  // (key, index) pairs sorted: one array in cache order, ties broken by the index.
-  std::vector<std::pair<std::uint64_t, std::size_t>> key(size());
-  for (std::size_t i = 0; i < size(); ++i) {
-    const Vec3 c = (position[i] - lo) / cell;
-    key[i] = {spread_bits(static_cast<std::uint64_t>(c.x())) | spread_bits(static_cast<std::uint64_t>(c.y())) << 1 |
-                  spread_bits(static_cast<std::uint64_t>(c.z())) << 2,
-              i};
-  }
-  std::sort(key.begin(), key.end());
-  for (std::size_t k = 0; k < size(); ++k) order[k] = key[k].second;
-  return order;
-}
-
-void ParticleSet::permute(const std::vector<std::size_t>& order) {
-  depostress::permute(position, order), depostress::permute(velocity, order);
-  depostress::permute(angular_velocity, order), depostress::permute(id, order);
-  depostress::permute(radius, order), depostress::permute(mass, order), depostress::permute(inv_mass, order);
-  depostress::permute(inv_inertia, order), depostress::permute(temperature, order);
-  depostress::permute(charge, order), depostress::permute(magnetic_gamma, order);
-  depostress::permute(identifier, order), depostress::permute(stiffness, order), depostress::permute(source, order);
-}
 
 void ParticleSet::sort_spatially(double cell) {
   if (size() < 2 || !(cell > 0.0)) return;
-  permute(spatial_order(cell));
+  Vec3 lo = position[0];
+  for (const Vec3& x : position) lo = lo.cwiseMin(x);
+  std::vector<std::uint64_t> key(size());
+  for (std::size_t i = 0; i < size(); ++i) {
+    const Vec3 c = (position[i] - lo) / cell;
+    key[i] = spread_bits(static_cast<std::uint64_t>(c.x())) | spread_bits(static_cast<std::uint64_t>(c.y())) << 1 |
+             spread_bits(static_cast<std::uint64_t>(c.z())) << 2;
+  }
+  std::vector<std::size_t> order(size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return key[a] < key[b]; });
+  permute(position, order), permute(velocity, order), permute(angular_velocity, order), permute(id, order);
+  permute(radius, order), permute(mass, order), permute(inv_mass, order), permute(inv_inertia, order);
+  permute(temperature, order), permute(charge, order), permute(magnetic_gamma, order), permute(identifier, order), permute(stiffness, order);
+  permute(source, order);
 }
 
 void ParticleSet::save_state(ArchiveWriter& a) const {

@@ -5,7 +5,6 @@
 #include "common/archive.h"
 #include "common/types.h"
 
-#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -20,17 +19,6 @@ struct ParticleProperties {
   double identifier = 1.0;    // c_i of the near-field coefficients (47): +1 or -1
   int source = 0;             // index of the emitting source
 };
-
-// a rearranged so that place k holds what place order[k] held (order a permutation of a's places).
-// Through a scratch array kept per element type and copied back: a keeps its block, so repeated
-// rearrangements of large arrays do not leave the heap holding freed blocks of every size.
-template <typename T>
-void permute(std::vector<T>& a, const std::vector<std::size_t>& order) {
-  static thread_local std::vector<T> scratch;
-  scratch.resize(a.size());
-  for (std::size_t k = 0; k < order.size(); ++k) scratch[k] = a[order[k]];
-  std::copy(scratch.begin(), scratch.begin() + static_cast<std::ptrdiff_t>(a.size()), a.begin());
-}
 
 struct ParticleSet {
   // state
@@ -64,11 +52,6 @@ struct ParticleSet {
   // touch sit close in memory and the pair loop's gathers hit the cache (2.5x per particle-step at
   // 100 000 randomly placed particles otherwise). Ids travel with their particles.
   void sort_spatially(double cell);
-  // The Morton order of sort_spatially without moving anything: order[k] = the particle that
-  // goes to place k (ties by index, so a pure function of the positions).
-  std::vector<std::size_t> spatial_order(double cell) const;
-  // Every array rearranged so that place k holds what place order[k] held.
-  void permute(const std::vector<std::size_t>& order);
 
   // Every array, bit for bit (checkpoints).
   void save_state(ArchiveWriter& a) const;

@@ -2,7 +2,7 @@
 // same density, advanced to t_begin (the stream landing), then timed over [t_begin, t_end]: ns
 // per particle-step by the process's CPU clock (what the machine's other load moves least) and
 // by the wall clock. Particle placement and the stream's first fall are outside the window.
-//   depostress_bench_scale N [threads] [t_begin t_end] [reorder_every | off] [fused | plain]
+//   depostress_bench_scale N [threads] [t_begin t_end] [fused | plain]
 // Under `valgrind --tool=callgrind --instr-atstart=no --cache-sim=yes` only the window is
 // instrumented: its instruction and cache-miss counts are the bytes a particle-step moves.
 // Prints one markdown row; `verification/benchmarks/bench_scale.sh` runs the table.
@@ -48,18 +48,13 @@ long peak_rss_kb() {
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr, "usage: %s N [threads] [t_begin t_end] [reorder_every|off]\n", argv[0]);
+    std::fprintf(stderr, "usage: %s N [threads] [t_begin t_end] [fused|plain]\n", argv[0]);
     return 2;
   }
   const long n = std::stol(argv[1]);
   const int threads = argc > 2 ? std::stoi(argv[2]) : 1;
   const double t_begin = argc > 4 ? std::stod(argv[3]) : 0.3, t_end = argc > 4 ? std::stod(argv[4]) : 0.6;
-  if (argc > 5) {
-    const std::string r = argv[5];
-    if (r == "off") ds::reorder_policy().min_particles = 1L << 62;
-    else ds::reorder_policy().every_builds = std::stoi(r);
-  }
-  if (argc > 6) ds::fused_sweep() = std::string(argv[6]) != "plain";
+  if (argc > 5) ds::fused_sweep() = std::string(argv[5]) != "plain";
   omp_set_num_threads(threads);
   const double radius = 0.45 * std::sqrt(static_cast<double>(n) / 2000.0);
   const ds::Scene scene = ds::load_scene(DEPOSTRESS_SOURCE_DIR "/paper_figures/scenes/zohdi2016.toml",
@@ -78,7 +73,7 @@ int main(int argc, char** argv) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   const double particle_steps = static_cast<double>(n) * static_cast<double>(sim.steps() - steps0);
   std::printf("| %ld | %d | %.3f-%.3f s | %s%s | %lld | %lld | %.1f | %.1f | %.0f | %.0f |\n", n, threads, t_begin, t_end,
-              argc > 5 ? argv[5] : "default", argc > 6 ? (std::string(" ") + argv[6]).c_str() : "", static_cast<long long>(sim.steps() - steps0),
+              argc > 5 ? argv[5] : "fused", "", static_cast<long long>(sim.steps() - steps0),
               static_cast<long long>(sim.neighbor_builds() - builds0), 1e9 * cpu / particle_steps,
               1e9 * wall / particle_steps, peak_rss_kb() / 1024.0, peak_rss_kb() * 1024.0 / static_cast<double>(n));
   return 0;

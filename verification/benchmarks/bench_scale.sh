@@ -30,7 +30,7 @@ for _ in $(seq "$rounds"); do
     fi
   done
 done
-echo "| particles | threads | window | reorder | steps | neighbour builds | ns per particle-step (CPU) | ns per particle-step (wall) | peak RSS [MB] | peak RSS per particle [B] |"
+echo "| particles | threads | window | sweep | steps | neighbour builds | ns per particle-step (CPU) | ns per particle-step (wall) | peak RSS [MB] | peak RSS per particle [B] |"
 echo "|---|---|---|---|---|---|---|---|---|---|"
 for c in "${cases[@]}"; do set -- $c; cat "$tmp/$1_$2"; done
 col() { awk -F'|' -v k="$2" '{ print $k }' "$tmp/$1"; }
