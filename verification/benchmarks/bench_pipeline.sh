@@ -72,6 +72,10 @@ for round in $(seq "$rounds"); do
     # shellcheck disable=SC2046
     row 7 "O(N) 500x, 0.6 s" 1000000 1 "$scene" "${scale[@]}" $(widen 1000000)
     row 8 "10^6 scene (stream_1e6.toml), 0.2 s, full pipeline (5 frames, 2 planes 121^2, line, volume)" 1000000 2 "$big"
+    # Issue 23 target 3: the stress worker beside the DEM at 100 000 particles (two threads).
+    # shellcheck disable=SC2046
+    row 9 "100 000, 0.6 s, full pipeline (31 frames)" 100000 2 "$scene" --set simulation.duration=0.6 \
+      --set output.particles=false $(widen 100000)
   fi
 done
 echo "| run | particles | threads | wall [s] | DEM [s] | stress [s] | output [s] | CPU [s] | steps | evals/step | ns per particle-step (DEM wall) | ns per particle-step (CPU) | peak RSS [MB] | peak RSS per particle [B] |"
@@ -82,6 +86,14 @@ if [ -f "$tmp/rows.5" ] && [ -f "$tmp/rows.6" ]; then
   awk -v t1="$(dem_of 5)" -v t2="$(dem_of 6)" 'BEGIN {
     s = t1 / t2; f = 2 / s - 1
     printf "\n100 000 particles, DEM: 1 thread %.2f s, 2 threads %.2f s: speed-up %.2f, serial fraction of a step (Amdahl, 2 / S - 1) %.2f\n", t1, t2, s, f }'
+fi
+if [ -f "$tmp/rows.6" ] && [ -f "$tmp/rows.9" ]; then
+  awk -F'|' 'NR == FNR { alone = $6; next } { printf "100 000 particles, two threads: whole pipeline %.2f s against the DEM alone (--no-stress) %.2f s (%.2f x); stress on the worker %.2f s = %.2f x its run'"'"'s DEM time\n", $6, alone, $6 / alone, $8, $8 / $7 }' \
+    "$tmp/rows.6" "$tmp/rows.9"
+fi
+if [ -f "$tmp/rows.1" ] && [ -f "$tmp/rows.3" ]; then
+  awk -F'|' 'NR == FNR { wall = $6; cpu = $10; next } { printf "paper scene, one thread: whole pipeline / --no-stress = %.2f (wall), %.2f (CPU)\n", $6 / wall, $10 / cpu }' \
+    "$tmp/rows.3" "$tmp/rows.1"
 fi
 if [ -f "$tmp/rows.4" ]; then
   for k in 5 7; do
