@@ -139,7 +139,13 @@ StepResult Simulation::advance(double t_limit) {
   // a margin of the coming step's travel (see NeighborList::needs_rebuild).
   const ForceEvaluator eval{
       [this](const StateRef& s, int begin, int end, ForceLoads& out) { model_.body_loads(particles_, s, begin, end, out); },
-      [this](const StateRef& s, double t, double dt, ForceLoads&) { evaluate_at(s, t, dt, false, true); }};
+      [this](const StateRef& s, double t, double dt, ForceLoads&) { evaluate_at(s, t, dt, false, true); },
+      [this](const StateRef& s, double t, double dt, ForceLoads&, const ForceEvaluator::BlockPass& after) {
+        ++evaluations_;
+        return model_.add_contact_loads_then(particles_, s, nl_, WallState{scene_.substrate.surface_at(t),
+                                                                           scene_.substrate.velocity_at(t)},
+                                             dt, history_, work_, loads_, after);
+      }};
   // Wall motion eats into the same allowance as particle motion.
   const double wall_travel = scene_.substrate.velocity_at(t_).norm() * dt_;
   const double allowance = nl_.travel_allowance(drift_, scene_.substrate.surface_at(t_), wall_travel);
