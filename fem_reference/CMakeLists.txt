@@ -1,7 +1,8 @@
 # The deal.II FEM reference (optional: ON when deal.II is found). Never linked into core.
 find_package(deal.II 9.3 REQUIRED HINTS /usr/share/deal.II/cmake /usr/lib/x86_64-linux-gnu/cmake/deal.II)
 
-add_library(depostress_fem block_elasticity.cpp compare.cpp estimate.cpp layer_solution.cpp substrate_file.cpp)
+add_library(depostress_fem block_elasticity.cpp compare_metrics.cpp estimate.cpp layer_solution.cpp run_comparison.cpp
+            substrate_file.cpp)
 add_library(depostress::fem ALIAS depostress_fem)
 set_target_properties(depostress_fem PROPERTIES EXPORT_NAME fem)
 target_include_directories(depostress_fem PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>

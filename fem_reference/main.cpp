@@ -1,8 +1,8 @@
 // depostress-fem: the deal.II reference for the half-space superposition.
 //   single-patch  one traction patch at the centre of the top face; stresses along the axis
 //   compare       the FEM block under a run.h5's contact loads against its half-space superpositions
-// Both take --substrate-file S.toml: a layered stack for the block (substrate_file.h; bonded
-// interfaces only, block_elasticity.h).
+// Both take --substrate-file S.toml: the block's substrate, a [substrate] table read by core's
+// scene reader (substrate_file.h; bonded interfaces only, block_elasticity.h).
 // Exit codes as depostress: 0 ok, 2 bad input, 3 numerical failure, 1 internal error.
 #include "io/output_error.h"
 #include "block_elasticity.h"
@@ -52,15 +52,16 @@ struct SinglePatchOptions {
   fem::EstimateOptions estimate;
 };
 
-std::string describe_stack(const fem::SubstrateStack& stack) {
-  std::ostringstream s;
-  s << std::setprecision(4) << stack.layers.size() << " layer(s) from " << stack.file << ":";
-  for (const fem::Layer& l : stack.layers) s << " [" << l.thickness << " m, E " << l.youngs << " Pa, nu " << l.poisson << "]";
-  if (stack.base == fem::SubstrateBase::HalfSpace)
-    s << " on a half-space base (E " << stack.base_youngs << " Pa, nu " << stack.base_poisson << ") modelled by the block below";
+std::string describe_stack(const fem::SubstrateStack& s) {
+  std::ostringstream o;
+  const ds::LayerStack& stack = s.stack;
+  o << std::setprecision(4) << stack.layers.size() << " layer(s) from " << s.file << ":";
+  for (const ds::StackLayer& l : stack.layers) o << " [" << l.thickness << " m, E " << l.youngs << " Pa, nu " << l.poisson << "]";
+  if (!stack.rigid_base())
+    o << " on a half-space base (E " << stack.base_youngs << " Pa, nu " << stack.base_poisson << ") modelled by the block below";
   else
-    s << " on a rigid " << (stack.base == fem::SubstrateBase::RigidBonded ? "bonded (clamped)" : "smooth (rollers)") << " base";
-  return s.str();
+    o << " on a rigid " << (stack.base == ds::StackBase::RigidBonded ? "bonded (clamped)" : "smooth (rollers)") << " base";
+  return o.str();
 }
 
 // H/a outside [0.25, 200] is outside what the reference is tested for (tests/fem).
@@ -88,12 +89,9 @@ int single_patch(const SinglePatchOptions& o, const MeshOptions& mesh) {
   if (!mesh.substrate_file.empty()) {
     stack = std::make_unique<fem::SubstrateStack>(fem::read_substrate_file(mesh.substrate_file));
     fem::check_stack_options(*stack, o.depth_given, o.depth, o.bottom_given, asked_bottom);
-    // A half-space base: the file's substrate.thickness, else 10 a of base below the stack; a
-    // rigid base: the stack's depth.
-    if (!o.depth_given)
-      p.depth = stack->base != fem::SubstrateBase::HalfSpace ? stack->total_thickness()
-                : stack->block_depth > 0                     ? stack->block_depth
-                                                             : stack->total_thickness() + 10.0 * a;
+    // A rigid base: the stack's depth.
+    // A half-space base: the file's substrate.thickness (the scene's default 0.5 m when not written).
+    if (!o.depth_given) p.depth = stack->rigid_base() ? stack->total_thickness() : stack->block_depth;
   }
   p.width = o.width > 0 ? o.width : std::max(20.0 * a, 8.0 * p.depth);
   if (mesh.mesh_file.empty()) {
@@ -143,7 +141,7 @@ int single_patch(const SinglePatchOptions& o, const MeshOptions& mesh) {
   q.scale = std::abs(p_peak) > 0 ? std::abs(p_peak) : 1.0;
   // The references below are homogeneous: with a stack, for the top layer's nu (exact only when
   // every layer and the base are one material).
-  const double ref_nu = stack ? stack->layers.front().poisson : o.nu;
+  const double ref_nu = stack ? stack->stack.surface_poisson() : o.nu;
   const std::string bottom_name = p.bottom == fem::BottomSupport::Rollers ? "rollers" : "clamped";
   pcout << "depostress-fem single-patch: a = " << a << " m, H = " << h << " m (H/a = " << h / a << "), L = "
         << block.upper_corner().x() - block.lower_corner().x() << " m, bottom " << bottom_name << ", " << o.profile
@@ -261,14 +259,14 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(0.01, 1.0));
     cmd->add_option("--vtu", mesh.vtu_dir, "Write the FEM fields for ParaView (.pvtu + .vtu per rank) into this folder");
     return cmd->add_option("--substrate-file", mesh.substrate_file,
-                           "TOML file whose [substrate] table is a layered stack (model = \"layered\" or \"layer\"; "
-                           "bonded interfaces only)")
+                           "TOML file with a [substrate] table of the scene's keys (model = \"halfspace\", \"layer\" or "
+                           "\"layered\"; bonded interfaces only)")
         ->check(CLI::ExistingFile);
   };
   add_mesh_options(sp)->excludes(sp_nu)->excludes(sp_youngs);
   fem::CompareOptions copt;
   std::string cmp_bottom = "clamped", cmp_profile;
-  CLI::App* cmp = app.add_subcommand("compare", "FEM block vs half-space superpositions of a run.h5's loads, per evaluation set");
+  CLI::App* cmp = app.add_subcommand("compare", "FEM block under a run.h5's loads vs the run's own substrate model and the half-space, per evaluation set");
   cmp->add_option("run", copt.run_path, "run.h5 of a depostress run (with stresses)")->required()->check(CLI::ExistingFile);
   cmp->add_option("--frames", copt.frames, "Frame numbers (default: the last)");
   cmp->add_option("--depth", copt.depth, "Block depth [m] (default substrate.thickness; with a rigid-base --substrate-file, the stack's)")

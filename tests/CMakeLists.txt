@@ -119,8 +119,27 @@ if(TARGET depostress_fem)
   add_dependencies(test_fem_mpi depostress-fem)
   gtest_discover_tests(test_fem_mpi PROPERTIES LABELS fem)
   depostress_test_environment(test_fem_mpi "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")
+  # The FEM checks the run's own model (issue 22, section 3): depostress and depostress-fem run as a
+  # user would (not an MPI process). One ctest test per case: their labels differ (run times).
+  add_executable(test_fem_compare_model fem/test_fem_compare_model.cpp)
+  target_link_libraries(test_fem_compare_model PRIVATE depostress_core GTest::gtest_main)
+  target_compile_definitions(test_fem_compare_model PRIVATE DEPOSTRESS_FEM_EXE="$<TARGET_FILE:depostress-fem>"
+                             DEPOSTRESS_EXE="$<TARGET_FILE:depostress>" DEPOSTRESS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  depostress_target_defaults(test_fem_compare_model)
+  add_dependencies(test_fem_compare_model depostress-fem depostress)
+  foreach(case_label "PaperFramesOnALayerAgreeWithTheFemToItsEstimateWhereTheHalfSpaceIsOff:integration"
+                     "FilmOnSubstrateSinglePatchAxisStressesWithinOnePercentOfTheFem:integration")
+    string(REPLACE ":" ";" case_label "${case_label}")
+    list(GET case_label 0 case)
+    list(GET case_label 1 label)
+    add_test(NAME CompareModel.${case} COMMAND test_fem_compare_model --gtest_filter=CompareModel.${case})
+    set_tests_properties(CompareModel.${case} PROPERTIES LABELS "${label}" TIMEOUT 900
+                         ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=passive")
+  endforeach()
   # The validity studies (label study) need the FEM: registered here, built from verification/validity.
   add_subdirectory(${PROJECT_SOURCE_DIR}/verification/validity ${PROJECT_BINARY_DIR}/verification/validity)
+  # study_layered (label study): the paper stream on a coating, layered model vs FEM vs half-space.
+  add_subdirectory(${PROJECT_SOURCE_DIR}/verification/layered ${PROJECT_BINARY_DIR}/verification/layered)
 endif()
 
 # The installed package: cmake --install, then examples/consumer built against it (label

@@ -303,7 +303,8 @@ TEST(FemLayered, CompareTakesTheStackFromASubstrateFile) {
     }
     w.write_frame(0, 0, 0.0, ds::ParticleSet{}, loads, &fs_);
   }
-  std::ofstream(dir / "S.toml") << "[substrate]\nmodel = \"layered\"\nbase = \"halfspace\"\nbase_youngs = 70e9\n"
+  // substrate.thickness: the block's depth over the half-space base (the scene's key and default, 0.5 m).
+  std::ofstream(dir / "S.toml") << "[substrate]\nmodel = \"layered\"\nbase = \"halfspace\"\nthickness = 0.4\nbase_youngs = 70e9\n"
                                    "base_poisson = 0.3\n[[substrate.layers]]\nthickness = 0.1\nyoungs = 70e9\npoisson = 0.3\n"
                                    "[[substrate.layers]]\nthickness = 0.1\nyoungs = 70e9\npoisson = 0.3\n";
   std::ofstream(dir / "rigid.toml") << "[substrate]\nmodel = \"layer\"\nthickness = 0.3\nyoungs = 70e9\npoisson = 0.3\n";

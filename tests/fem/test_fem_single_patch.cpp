@@ -194,7 +194,18 @@ TEST(FemCompare, DeepBlockAgreesWithTheStoredSuperpositionAwayFromTheSurface) {
   std::ifstream summary(dir / "out" / "summary.csv");
   std::string header;
   std::getline(summary, header);
-  EXPECT_NE(header.find("fe_error,finite_depth_max,finite_depth_mean,near_field_max"), std::string::npos) << header;
+  // A column for the run's model and one for the half-space (the same patches as the FEM).
+  EXPECT_NE(header.find("peak_fem,peak_model,peak_patch,peak_point,peak_stored,fe_error,model_vs_fem_max,model_vs_fem_mean,"
+                        "model_vs_fem_peak,n_model_beyond_estimate,finite_depth_max,finite_depth_mean,near_field_max"),
+            std::string::npos)
+      << header;
+  // (m) the run's model (a half-space run without /load_model: the scene's point kernel) at the
+  // FEM's points is the map it stored, and its difference to the FEM is the point kernel's.
+  const auto model_dev = ds::h5::read_doubles(f.id(), "frames/000000/mid/model_dev_norm");
+  const auto rel_model = ds::h5::read_doubles(f.id(), "frames/000000/mid/rel_model");
+  ASSERT_EQ(model_dev.size(), 25u);
+  for (std::size_t i = 0; i < 25; ++i) EXPECT_NEAR(model_dev[i], an_dev[i], 1e-12 * an_dev[12]) << i;
+  EXPECT_NEAR(rel_model[12], std::abs(fem_dev[12] - an_dev[12]) / an_dev[12], 1e-9);
   fs::remove_all(dir);
 }
 

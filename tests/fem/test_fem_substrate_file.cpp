@@ -1,10 +1,12 @@
-// FEM reference (label fem): `--substrate-file S.toml` (fem_reference/substrate_file.h). The reader
-// on good and bad stacks, and depostress-fem single-patch run as a user would (this binary does not
-// initialize MPI): a two-layer stack on a bonded rigid base against the one-layer solution where
+// FEM reference (label fem): `--substrate-file S.toml` (fem_reference/substrate_file.h: core's
+// scene reader and stack_of, then the block's side). The file on good and bad stacks, and
+// depostress-fem single-patch run as a user would (this binary does not initialize MPI): a two-layer stack on a bonded rigid base against the one-layer solution where
 // both layers are one material, and every bad input one clear message and exit 2.
 #include "substrate_file.h"
 
 #include "common/types.h"
+#include "pipeline/frame_stress.h"
+#include "scene/scene_parser.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -25,11 +27,32 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string parse_error(const std::string& text) {
+// Writes `text` to a scratch S.toml and reads it as depostress-fem does (core's reader).
+struct ScratchFile {
+  std::filesystem::path dir, file;
+  explicit ScratchFile(const std::string& text) {
+    dir = fs::temp_directory_path() / ("depostress_fem_sfile_" + std::to_string(::getpid()));
+    fs::create_directories(dir);
+    file = dir / "S.toml";
+    std::ofstream(file) << text;
+  }
+  ~ScratchFile() { fs::remove_all(dir); }
+};
+
+fem::SubstrateStack read(const std::string& text) {
+  const ScratchFile f(text);
+  return fem::read_substrate_file(f.file.string());
+}
+
+// The message of reading `text`, with the scratch path shown as S.toml.
+std::string read_error(const std::string& text) {
+  const ScratchFile f(text);
   try {
-    fem::parse_substrate_text(text, "S.toml");
+    fem::read_substrate_file(f.file.string());
   } catch (const ds::InputError& e) {
-    return e.what();
+    std::string what = e.what();
+    for (std::size_t at; (at = what.find(f.file.string())) != std::string::npos;) what.replace(at, f.file.string().size(), "S.toml");
+    return what;
   }
   return "";
 }
@@ -55,28 +78,41 @@ poisson = 0.4
 }  // namespace
 
 TEST(SubstrateFile, ReadsALayeredStackTopDownAndItsBase) {
-  const fem::SubstrateStack s = fem::parse_substrate_text(kFilm, "S.toml");
-  EXPECT_EQ(s.base, fem::SubstrateBase::HalfSpace);
-  EXPECT_DOUBLE_EQ(s.base_youngs, 1e9);
-  EXPECT_DOUBLE_EQ(s.base_poisson, 0.3);
-  ASSERT_EQ(s.layers.size(), 2u);
-  EXPECT_DOUBLE_EQ(s.layers[0].thickness, 0.02);
-  EXPECT_DOUBLE_EQ(s.layers[0].youngs, 10e9);
-  EXPECT_DOUBLE_EQ(s.layers[0].poisson, 0.25);
-  EXPECT_DOUBLE_EQ(s.layers[1].poisson, 0.4);
-  EXPECT_EQ(s.layers[1].interface, fem::InterfaceContact::Bonded);  // the default
+  const fem::SubstrateStack s = read(kFilm);
+  EXPECT_EQ(s.stack.base, ds::StackBase::HalfSpace);
+  EXPECT_DOUBLE_EQ(s.stack.base_youngs, 1e9);
+  EXPECT_DOUBLE_EQ(s.stack.base_poisson, 0.3);
+  ASSERT_EQ(s.stack.layers.size(), 2u);
+  EXPECT_DOUBLE_EQ(s.stack.layers[0].thickness, 0.02);
+  EXPECT_DOUBLE_EQ(s.stack.layers[0].youngs, 10e9);
+  EXPECT_DOUBLE_EQ(s.stack.layers[0].poisson, 0.25);
+  EXPECT_DOUBLE_EQ(s.stack.layers[1].poisson, 0.4);
+  EXPECT_EQ(s.stack.layers[1].bottom, ds::LayerInterface::Bonded);  // the default
   EXPECT_NEAR(s.total_thickness(), 0.025, 1e-15);
-  EXPECT_EQ(s.block_depth, 0.0);  // no substrate.thickness: the caller's depth
-  EXPECT_EQ(s.layer_lines, (std::vector<int>{8, 13}));  // the [[substrate.layers]] lines
+  EXPECT_EQ(s.block_depth, 0.5);  // no substrate.thickness: the scene's default block depth
+  // The same stack as the scene reader and `depostress stress --substrate-file` build.
+  EXPECT_EQ(s.stack.describe(), ds::stack_of(ds::parse_substrate(kFilm, "S.toml")).describe());
   // Into a block: the layers over the base's material; depth and supports stay the caller's.
   fem::BlockParameters p;
   p.depth = 0.5;
   fem::apply_substrate(s, p);
-  EXPECT_EQ(p.layers.size(), 2u);
+  ASSERT_EQ(p.layers.size(), 2u);
+  EXPECT_DOUBLE_EQ(p.layers[0].youngs, 10e9);
+  EXPECT_EQ(p.layers[1].interface, fem::InterfaceContact::Bonded);
   EXPECT_DOUBLE_EQ(p.youngs, 1e9);
   EXPECT_DOUBLE_EQ(p.poisson, 0.3);
   EXPECT_DOUBLE_EQ(p.depth, 0.5);
   EXPECT_EQ(p.bottom, fem::BottomSupport::Clamped);
+  // model = "halfspace" (the scene's default): the homogeneous block of youngs, poisson.
+  const fem::SubstrateStack hs = read("[substrate]\nyoungs = 5e9\npoisson = 0.2\nthickness = 0.3\n");
+  EXPECT_TRUE(hs.stack.layers.empty());
+  EXPECT_FALSE(hs.rigid_base());
+  EXPECT_DOUBLE_EQ(hs.block_depth, 0.3);
+  fem::BlockParameters h;
+  fem::apply_substrate(hs, h);
+  EXPECT_TRUE(h.layers.empty());
+  EXPECT_DOUBLE_EQ(h.youngs, 5e9);
+  EXPECT_DOUBLE_EQ(h.poisson, 0.2);
 }
 
 TEST(SubstrateFile, RigidBasesSetTheDepthAndTheBottomSupport) {
@@ -93,83 +129,94 @@ thickness = 0.15
 youngs = 7e9
 poisson = 0.2
 )";
-  const fem::SubstrateStack s = fem::parse_substrate_text(two, "S.toml");
-  EXPECT_EQ(s.base, fem::SubstrateBase::RigidSmooth);
-  EXPECT_EQ(s.layers.back().interface, fem::InterfaceContact::Frictionless);  // the smooth base
+  const fem::SubstrateStack s = read(two);
+  EXPECT_EQ(s.stack.base, ds::StackBase::RigidSmooth);
   fem::BlockParameters p;
   fem::apply_substrate(s, p);
+  EXPECT_EQ(p.layers.back().interface, fem::InterfaceContact::Frictionless);  // the smooth base
   EXPECT_DOUBLE_EQ(p.depth, 0.2);
   EXPECT_EQ(p.bottom, fem::BottomSupport::Rollers);
   EXPECT_EQ(p.sides, fem::SideSupport::Rollers);
   // substrate.thickness over a half-space base is the block's depth; the scene's default poisson.
-  const fem::SubstrateStack deep = fem::parse_substrate_text(
-      "[substrate]\nmodel = \"layered\"\nthickness = 0.4\nbase_youngs = 1e9\n[[substrate.layers]]\nthickness = 0.1\n"
-      "youngs = 1e9\n",
-      "S.toml");
+  const fem::SubstrateStack deep =
+      read("[substrate]\nmodel = \"layered\"\nthickness = 0.4\nbase_youngs = 1e9\n[[substrate.layers]]\nthickness = 0.1\n"
+           "youngs = 1e9\n");
   EXPECT_DOUBLE_EQ(deep.block_depth, 0.4);
-  EXPECT_DOUBLE_EQ(deep.base_poisson, 0.3);
-  EXPECT_DOUBLE_EQ(deep.layers[0].poisson, 0.3);
+  EXPECT_DOUBLE_EQ(deep.stack.base_poisson, 0.3);
+  EXPECT_DOUBLE_EQ(deep.stack.layers[0].poisson, 0.3);
   // The one-layer shorthand of the scene.
-  const fem::SubstrateStack one =
-      fem::parse_substrate_text("[substrate]\nmodel = \"layer\"\nthickness = 0.1\nyoungs = 5e9\npoisson = 0.35\n", "S.toml");
-  ASSERT_EQ(one.layers.size(), 1u);
-  EXPECT_EQ(one.base, fem::SubstrateBase::RigidBonded);
+  const fem::SubstrateStack one = read("[substrate]\nmodel = \"layer\"\nthickness = 0.1\nyoungs = 5e9\npoisson = 0.35\n");
+  ASSERT_EQ(one.stack.layers.size(), 1u);
+  EXPECT_EQ(one.stack.base, ds::StackBase::RigidBonded);
   fem::BlockParameters q;
   fem::apply_substrate(one, q);
   EXPECT_DOUBLE_EQ(q.depth, 0.1);
+  EXPECT_DOUBLE_EQ(q.layers[0].youngs, 5e9);
   EXPECT_EQ(q.bottom, fem::BottomSupport::Clamped);
   // Command-line choices that contradict a rigid base, or leave no half-space base.
   EXPECT_THROW(fem::check_stack_options(s, true, 0.3, false, fem::BottomSupport::Rollers), ds::InputError);
   EXPECT_THROW(fem::check_stack_options(s, false, 0.0, true, fem::BottomSupport::Clamped), ds::InputError);
   EXPECT_NO_THROW(fem::check_stack_options(s, true, 0.2, true, fem::BottomSupport::Rollers));
-  const fem::SubstrateStack film = fem::parse_substrate_text(kFilm, "S.toml");
+  const fem::SubstrateStack film = read(kFilm);
   EXPECT_THROW(fem::check_stack_options(film, true, 0.025, false, fem::BottomSupport::Clamped), ds::InputError);
   EXPECT_NO_THROW(fem::check_stack_options(film, true, 0.5, false, fem::BottomSupport::Clamped));
+  EXPECT_NO_THROW(fem::check_stack_options(film, false, 0.0, false, fem::BottomSupport::Clamped));  // 0.5 m default
   EXPECT_THROW(fem::check_stack_depth(film, 0.02, "block.msh"), ds::InputError);
+  // A substrate.thickness not below the layers over a half-space base: named when no --depth is given.
+  const fem::SubstrateStack shallow =
+      read("[substrate]\nmodel = \"layered\"\nthickness = 0.1\nbase_youngs = 1e9\n[[substrate.layers]]\nthickness = 0.1\n"
+           "youngs = 1e9\n");
+  try {
+    fem::check_stack_options(shallow, false, 0.0, false, fem::BottomSupport::Clamped);
+    ADD_FAILURE() << "a block no deeper than its layers was accepted";
+  } catch (const ds::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(":0: substrate.thickness: the block depth 0.100000 m is not below the layers"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(SubstrateFile, EveryBadInputNamesTheFileTheLineAndTheKey) {
+  // Core's reader (scene_parser.h) reports them: the same messages as a scene's [substrate].
   const std::string head = "[substrate]\nmodel = \"layered\"\nbase = \"bonded\"\n";
   const std::string layer = "[[substrate.layers]]\nthickness = 0.1\nyoungs = 1e9\npoisson = 0.3\n";
   const std::vector<std::pair<std::string, std::string>> cases = {
-      {"model = \"layered\"\n", "error: S.toml:1: substrate: missing required table [substrate]"},
-      {"[substrate]\nbase = \"bonded\"\n", "error: S.toml:1: substrate.model: missing required key"},
-      {"[substrate]\nmodel = \"halfspace\"\n", "error: S.toml:2: substrate.model: \"halfspace\" is the FEM's homogeneous block"},
+      {"model = \"layered\"\n", "error: S.toml:1: model: unknown key"},
+      {"[other]\nx = 1\n", "substrate: missing required section"},
       {"[substrate]\nmodel = \"stack\"\n", "error: S.toml:2: substrate.model: unknown choice \"stack\""},
-      {head, "substrate.layers: missing: model = \"layered\" needs at least one [[substrate.layers]] table"},
+      {head, "substrate.layers: model = \"layered\" needs at least one [[substrate.layers]] table"},
       {head + "[[substrate.layers]]\nthickness = 0\nyoungs = 1e9\npoisson = 0.3\n", "error: S.toml:5: substrate.layers[0].thickness:"},
       {head + "[[substrate.layers]]\nthickness = 0.1\nyoungs = -1e9\npoisson = 0.3\n", "error: S.toml:6: substrate.layers[0].youngs:"},
       {head + "[[substrate.layers]]\nthickness = 0.1\nyoungs = 1e9\npoisson = 0.5\n", "error: S.toml:7: substrate.layers[0].poisson:"},
       {head + "[[substrate.layers]]\nyoungs = 1e9\npoisson = 0.3\n", "substrate.layers[0].thickness: missing required key"},
       {head + layer + "interface = \"glued\"\n" + layer, "substrate.layers[0].interface: unknown choice \"glued\""},
-      {head + layer + "thicknes = 0.2\n", "substrate.layers[0].thicknes: unknown key (did you mean \"thickness\"?)"},
-      {head + "base_youngs = 1e9\n" + layer, "error: S.toml:4: substrate.base_youngs: only with base = \"halfspace\""},
+      {head + layer + "thicknes = 0.2\n", "substrate.layers[0].thicknes: unknown key"},
+      {head + "base_youngs = 1e9\n" + layer, "error: S.toml:4: substrate.base_youngs: unknown key"},
       {head + layer + "interface = \"bonded\"\n",
        "error: S.toml:8: substrate.layers[0].interface: the last layer's bottom face is the rigid base"},
       {"[substrate]\nmodel = \"layered\"\nbase = \"halfspace\"\nbase_poisson = 0.3\n" + layer,
        "substrate.base_youngs: missing required key"},
       {head + "youngs = 1e9\n" + layer, "error: S.toml:4: substrate.youngs: with model = \"layered\" each layer has its own"},
-      {"[substrate]\nmodel = \"layered\"\nthickness = 0.1\nbase_youngs = 1e9\n" + layer,
-       "error: S.toml:3: substrate.thickness: the block depth 0.100000 m is not below the layers"},
       {"[substrate]\nmodel = \"layered\"\nbase = \"soft\"\n" + layer, "error: S.toml:3: substrate.base: unknown choice \"soft\""},
       {"[substrate]\nmodel = \"layered\"\nlayers = 3\n", "substrate.layers:"},
       {"[substrate\nmodel = 1\n", "error: S.toml:1: (toml):"},
   };
   for (const auto& [text, expected] : cases) {
-    const std::string what = parse_error(text);
+    const std::string what = read_error(text);
     EXPECT_NE(what.find(expected), std::string::npos) << "input:\n" << text << "\nmessage: " << what;
     EXPECT_EQ(what.rfind("error: S.toml:", 0), 0u) << what;
   }
   // A frictionless interface between two layers is read, and refused where it becomes a block.
-  const fem::SubstrateStack s = fem::parse_substrate_text(
-      "[substrate]\nmodel = \"layered\"\nbase = \"bonded\"\n" + layer + "interface = \"frictionless\"\n" + layer, "S.toml");
+  const fem::SubstrateStack s = read("[substrate]\nmodel = \"layered\"\nbase = \"bonded\"\n" + layer +
+                                     "interface = \"frictionless\"\n" + layer);
   fem::BlockParameters p;
   try {
     fem::apply_substrate(s, p);
     FAIL() << "a frictionless interface became a block";
   } catch (const ds::InputError& e) {
-    EXPECT_EQ(std::string(e.what()).rfind("error: S.toml:4: substrate.layers[0].interface: \"frictionless\" is not in the FEM", 0), 0u)
-        << e.what();
+    const std::string what = e.what();
+    EXPECT_EQ(what.rfind("error: " + s.file + ":0: substrate.layers[0].interface: \"frictionless\" is not in the FEM", 0), 0u)
+        << what;
   }
   EXPECT_TRUE(p.layers.empty());  // nothing applied
 }
@@ -284,7 +331,7 @@ TEST(SubstrateFile, BadStacksAndContradictingOptionsAreOneClearErrorAndExitTwo) 
        "youngs = 1e9\npoisson = 0.3\n",
        "--depth 0.1"},
   };
-  const std::vector<std::string> expected = {"substrate.layers: missing",
+  const std::vector<std::string> expected = {"substrate.layers: model = \"layered\" needs at least one",
                                              "substrate.layers[0].poisson:",
                                              "substrate.layers[0].interface: \"frictionless\" is not in the FEM",
                                              "--depth 0.300000 m differs from",

@@ -1,0 +1,213 @@
+// The FEM checks the run's own model (issue 22, section 3): `depostress-fem compare` against the
+// substrate model the run used (its /load_model and /scene through core's SubstrateModel) and,
+// for reference, the half-space. Runs depostress and depostress-fem as a user would (this binary
+// does not initialize MPI).
+//  * PaperFramesOnALayer: the paper scene's frames (0.4 s simulated) on substrate.model = "layer"
+//    (a 0.5 m layer on a bonded rigid base) against the 0.5 m FEM block with a bonded (clamped)
+//    base: at the base the layer model agrees with the FEM to the FEM's own estimate, where the
+//    half-space is 18-26 % off.
+//  * FilmOnSubstrate: one uniform patch on a stiff film over a thicker substrate on a bonded rigid
+//    base (a stack the FEM block represents exactly but for its finite width): the layered model's
+//    axis stresses within 1 % of q of the FEM, the FEM's estimate printed beside them.
+#include "common/types.h"
+#include "io/hdf5_file.h"
+#include "io/run_reader.h"
+#include "io/run_writer.h"
+#include "particles/particle_set.h"
+#include "pipeline/frame_stress.h"
+#include "scene/scene_parser.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace ds = depostress;
+namespace fs = std::filesystem;
+
+namespace {
+
+// summary.csv of compare: one row per (frame, set), text cells kept as text.
+struct Rows {
+  std::vector<std::map<std::string, std::string>> rows;
+  double num(std::size_t r, const std::string& c) const { return std::stod(rows.at(r).at(c)); }
+};
+
+Rows read_summary(const fs::path& path) {
+  std::ifstream in(path);
+  std::string line, cell;
+  std::getline(in, line);
+  std::vector<std::string> names;
+  std::stringstream hs(line);
+  while (std::getline(hs, cell, ',')) names.push_back(cell);
+  Rows t;
+  while (std::getline(in, line)) {
+    std::stringstream ss(line);
+    std::map<std::string, std::string> row;
+    for (std::size_t c = 0; c < names.size() && std::getline(ss, cell, ','); ++c) row[names[c]] = cell;
+    t.rows.push_back(row);
+  }
+  return t;
+}
+
+std::string slurp(const fs::path& path) {
+  std::ifstream in(path);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+int run_command(const std::string& cmd, const fs::path& log) {
+  const int s = std::system((cmd + " > " + log.string() + " 2>&1").c_str());
+  return WIFEXITED(s) ? WEXITSTATUS(s) : -1;
+}
+
+// A scratch folder the test removes.
+struct Scratch {
+  fs::path dir;
+  explicit Scratch(const std::string& tag) : dir(fs::temp_directory_path() / ("depostress_cmp_model_" + tag + "_" + std::to_string(::getpid()))) {
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+  }
+  ~Scratch() { fs::remove_all(dir); }
+};
+
+}  // namespace
+
+TEST(CompareModel, PaperFramesOnALayerAgreeWithTheFemToItsEstimateWhereTheHalfSpaceIsOff) {
+  const Scratch s("paper");
+  const std::string scene = std::string(DEPOSTRESS_SOURCE_DIR) + "/paper_figures/scenes/zohdi2016.toml";
+  // The paper scene for 0.4 s on its own block as a layer model: the bottom plane at the base over
+  // the stream's footprint (+-1 m, 21 x 21), a mid-depth plane, the axis; no volume metric.
+  std::string sets;
+  for (const auto& [k, v] : std::vector<std::pair<std::string, std::string>>{
+           {"planes[0].name", "mid"}, {"planes[0].depth", "0.25"}, {"planes[0].x_min", "-0.5"}, {"planes[0].x_max", "0.5"},
+           {"planes[0].y_min", "-0.5"}, {"planes[0].y_max", "0.5"}, {"planes[0].nx", "11"}, {"planes[0].ny", "11"},
+           {"planes[1].x_min", "-1.0"}, {"planes[1].x_max", "1.0"}, {"planes[1].y_min", "-1.0"}, {"planes[1].y_max", "1.0"},
+           {"planes[1].nx", "21"}, {"planes[1].ny", "21"}, {"lines[0].start", "[0.0,0.0,0.1]"}, {"lines[0].n", "9"}})
+    sets += " --set output." + k + "=" + v;
+  const fs::path run = s.dir / "run";
+  ASSERT_EQ(run_command(std::string(DEPOSTRESS_EXE) + " run " + scene + " -o " + run.string() +
+                            " --quiet --set simulation.duration=0.4 --set substrate.model=layer --set output.particles=false"
+                            " --set output.volume.enabled=false" + sets,
+                        s.dir / "run.log"),
+            0)
+      << slurp(s.dir / "run.log");
+  const std::vector<int> frames = ds::RunReader((run / "run.h5").string()).frames();
+  ASSERT_GE(frames.size(), 3u);
+  const int mid = frames[frames.size() / 2], last = frames.back();
+  // Cells of H/4 near the loads on the first mesh: the base sees each load's resultant.
+  const fs::path cmp = s.dir / "cmp";
+  const int status = run_command(std::string(DEPOSTRESS_FEM_EXE) + " compare " + (run / "run.h5").string() + " --frames " +
+                                     std::to_string(mid) + " " + std::to_string(last) +
+                                     " --cell-size 0.125 --max-dofs 150000 -o " + cmp.string(),
+                                 s.dir / "cmp.log");
+  const std::string log = slurp(s.dir / "cmp.log");
+  ASSERT_EQ(status, 0) << log;
+  std::cout << log;
+  EXPECT_NE(log.find("run's model: layer (layer)"), std::string::npos) << log;
+  EXPECT_NE(log.find("the run's own"), std::string::npos) << log;  // the block is the run's stack
+  const Rows t = read_summary(cmp / "summary.csv");
+  int bottoms = 0;
+  for (std::size_t r = 0; r < t.rows.size(); ++r) {
+    if (t.rows[r].at("set") != "bottom") continue;
+    ++bottoms;
+    const double fem = t.num(r, "peak_fem"), model = t.num(r, "peak_model"), patch = t.num(r, "peak_patch");
+    const double fe = t.num(r, "fe_error"), off_model = t.num(r, "model_vs_fem_peak");
+    const double hs_off = patch / fem - 1.0;
+    std::printf("frame %s bottom: peak |s'| FEM %.4e, layer model %.4e, half-space %.4e: half-space %+.1f %% off, layer "
+                "model %.2f %% of the FEM peak off at worst (FE estimate %.2f %%), %s of %s points beyond the estimate\n",
+                t.rows[r].at("frame").c_str(), fem, model, patch, 100 * hs_off, 100 * off_model, 100 * fe,
+                t.rows[r].at("n_model_beyond_estimate").c_str(), t.rows[r].at("n_points").c_str());
+    // The half-space is 18-26 % off at the base of this block (verification/validity, the paper
+    // frames on a clamped base): here the band that the issue names, widened by 4 points.
+    EXPECT_GT(hs_off, 0.14) << r;
+    EXPECT_LT(hs_off, 0.30) << r;
+    // The layer model comes down to the FEM's own error estimate.
+    EXPECT_LE(off_model, fe) << r;
+    EXPECT_LE(std::abs(model - fem), fe * fem) << r;
+    EXPECT_LT(fe, 0.05) << r;  // and that estimate is small against the half-space's error
+  }
+  EXPECT_EQ(bottoms, 2);
+}
+
+TEST(CompareModel, FilmOnSubstrateSinglePatchAxisStressesWithinOnePercentOfTheFem) {
+  const Scratch s("film");
+  // A 20 mm film ten times stiffer than the 100 mm substrate under it, on a bonded rigid base.
+  const std::string scene_text = R"([[sources]]
+count = 1
+[substrate]
+model = "layered"
+base = "bonded"
+[[substrate.layers]]
+thickness = 0.02
+youngs = 200e9
+poisson = 0.25
+[[substrate.layers]]
+thickness = 0.1
+youngs = 20e9
+poisson = 0.3
+[output]
+kernel = "patch"
+load_components = "normal"
+)";
+  const ds::Scene scene = ds::parse_scene(scene_text, "film.toml");
+  const double a = 0.01, force = 100.0, q = force / (M_PI * a * a);
+  // The axis, off the interface (sigma_rr jumps there), down to the base; two probes make the
+  // block 1 m wide (8 depths: the free sides' effect on the axis is below the estimate).
+  ds::EvaluationSet axis{"axis", ds::SetKind::Probes, {}, 0, 1, 0.0};
+  for (double z : {0.005, 0.01, 0.015, 0.025, 0.04, 0.06, 0.09, 0.12}) axis.points.emplace_back(0.0, 0.0, z);
+  axis.nx = static_cast<int>(axis.points.size());
+  ds::EvaluationSet wide{"wide", ds::SetKind::Probes, {ds::Vec3(-0.5, -0.5, 0.06), ds::Vec3(0.5, 0.5, 0.06)}, 2, 1, 0.0};
+  ds::ContactLoads loads(1);
+  loads[0].force = ds::Vec3(0.0, 0.0, force), loads[0].contact_radius = a;
+  {
+    ds::RunWriter w((s.dir / "run.h5").string(), scene.resolved_toml, "film.toml", {axis, wide}, false);
+    w.write_load_model(ds::load_model_of(scene.output, scene.substrate));
+    const ds::FrameStress fs_ = ds::evaluator_for(scene, {axis, wide})->evaluate(loads);
+    w.write_frame(0, 0, 0.0, ds::ParticleSet{}, loads, &fs_);
+  }
+  const fs::path cmp = s.dir / "cmp";
+  const int status = run_command(std::string(DEPOSTRESS_FEM_EXE) + " compare " + (s.dir / "run.h5").string() +
+                                     " --cell-size 0.005 --target-error 0.005 --max-dofs 400000 -o " + cmp.string(),
+                                 s.dir / "cmp.log");
+  const std::string log = slurp(s.dir / "cmp.log");
+  ASSERT_EQ(status, 0) << log;
+  std::cout << log;
+  EXPECT_NE(log.find("run's model: layered (layered)"), std::string::npos) << log;
+  ds::h5::Handle f = ds::h5::open_file((cmp / "compare.h5").string());
+  const auto fem = ds::h5::read_doubles(f.id(), "frames/000000/axis/fem_tensor");
+  const auto err = ds::h5::read_doubles(f.id(), "frames/000000/axis/fem_error_tensor");
+  const auto model = ds::h5::read_doubles(f.id(), "frames/000000/axis/model_tensor");
+  const auto stored = ds::h5::read_doubles(f.id(), "frames/000000/axis/analytic_tensor");
+  const auto patch = ds::h5::read_doubles(f.id(), "frames/000000/axis/patch_tensor");
+  ASSERT_EQ(fem.size(), 6 * axis.points.size());
+  ASSERT_EQ(model.size(), fem.size());
+  double worst = 0.0, worst_estimate = 0.0, halfspace_base = 0.0;
+  for (std::size_t i = 0; i < axis.points.size(); ++i) {
+    const double z = axis.points[i].z();
+    const double d_rr = std::abs(fem[6 * i] - model[6 * i]) / q, d_zz = std::abs(fem[6 * i + 2] - model[6 * i + 2]) / q;
+    const double e_rr = err[6 * i] / q, e_zz = err[6 * i + 2] / q;
+    std::printf("z = %5.3f m: szz/q FEM %+.4f +- %.4f, layered %+.4f, half-space %+.4f; srr/q FEM %+.4f +- %.4f, layered "
+                "%+.4f, half-space %+.4f\n",
+                z, fem[6 * i + 2] / q, e_zz, model[6 * i + 2] / q, patch[6 * i + 2] / q, fem[6 * i] / q, e_rr,
+                model[6 * i] / q, patch[6 * i] / q);
+    EXPECT_LE(d_zz, 0.01) << "szz at z = " << z;
+    EXPECT_LE(d_rr, 0.01) << "srr at z = " << z;
+    worst = std::max({worst, d_zz, d_rr}), worst_estimate = std::max({worst_estimate, e_zz, e_rr});
+    // The model column is the run's own model at the same points (`stress --from`): the stored map.
+    for (int c = 0; c < 6; ++c) EXPECT_NEAR(model[6 * i + c], stored[6 * i + c], 1e-9 * q) << i << "," << c;
+    if (i + 1 == axis.points.size()) halfspace_base = std::abs(patch[6 * i + 2] - fem[6 * i + 2]) / q;
+  }
+  std::printf("layered model vs FEM on the axis: max %.4f of q; FE estimate max %.4f of q; half-space at the base %.3f of q off\n",
+              worst, worst_estimate, halfspace_base);
+  // The half-space misses the stiff film and the rigid base: well beyond 1 % at the base.
+  EXPECT_GT(halfspace_base, 0.05);
+}

@@ -1,0 +1,245 @@
+#!/usr/bin/python3
+"""study_layered (label study): the paper stream on a coating, at the film's base interface, from the
+layered substrate model against the FEM and against the half-space.
+
+  /usr/bin/python3 verification/layered/study_layered.py PATH/TO/depostress-fem
+  (DEPOSTRESS_EXE: the depostress executable; ctest passes both)
+
+The paper scene (paper_figures/scenes/zohdi2016.toml: 2000 spheres, normal loads) is run for a short
+time (DURATION s simulated) with the patch kernel (uniform discs of the contact radii: the loads as the
+FEM carries them) on two coatings of the paper's 0.5 m block, each a 20 mm film over a 0.48 m substrate
+(E_s = 20 GPa, nu 0.3) on a bonded rigid base:
+  stiff      film E = 200 GPa (ten times the substrate), nu 0.25;
+  compliant  film E = 2 GPa (a tenth), nu 0.35.
+The stack is one the FEM block represents exactly (layers to a clamped base) but for its finite width,
+so the FEM checks the model, not a modelling choice. Sets: `interface`, a 41 x 41 plane at the film's
+base (z = 20 mm; a point on an interface reads the layer above) over the stream's footprint, and the
+axis. `depostress-fem compare` solves the block under the first frame with substrate contacts (first
+impacts: a few contacts, resolvable on two cores) and reports, per set, the run's layered model and the
+half-space (same patches, the film's nu) against the FEM, with the FEM's own estimate.
+
+Writes $DEPOSTRESS_RESULTS/verification/layered/ (default results/ in the source tree): summary.csv,
+interface_<coating>.png (the three maps and their differences), profiles.png (a cut through the
+interface maps) and asserts the bands listed in verification/layered/README.md.
+"""
+import csv
+import os
+import re
+import shutil
+import subprocess
+import sys
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, "..", "common"))
+import h5py  # noqa: E402
+import numpy as np  # noqa: E402
+import study  # noqa: E402
+
+DURATION = 0.1       # [s] simulated: the first impacts and a few frames after them
+FILM = 0.02          # [m] film thickness
+DEPTH = 0.5          # [m] the paper's block
+SUBSTRATE_E = 20e9   # [Pa]
+COATINGS = {"stiff": (200e9, 0.25), "compliant": (2e9, 0.35)}
+N = 41               # interface plane nodes per side
+HALF = 0.5           # [m] interface plane half width (the stream's footprint: centres within 0.45 m)
+MAX_DOFS = 300000
+
+SUMMARY_COLUMNS = ["coating", "film_youngs", "frame", "time", "n_loads", "set", "n_points", "peak_fem", "peak_fem_error",
+                   "fe_error", "peak_model", "peak_halfspace", "model_over_fem", "halfspace_over_fem",
+                   "model_vs_fem_peak", "model_vs_fem_mean", "n_model_beyond_estimate", "halfspace_vs_fem_peak",
+                   "halfspace_vs_fem_mean", "n_dofs", "meshes", "stopped_by", "compare_seconds"]
+
+
+def coated_scene(text, youngs, poisson):
+    """The paper scene with its [substrate] material replaced by the coating's stack."""
+    text = re.sub(r"(?m)^poisson = 0\.3 .*\n", "", text, count=1)
+    text = re.sub(r"(?m)^youngs = 70\.0e9 .*\n", "", text, count=1)
+    layers = (f'model = "layered"\nbase = "bonded"\n\n[[substrate.layers]]\nthickness = {FILM}\nyoungs = {youngs:.6e}\n'
+              f"poisson = {poisson}\n\n[[substrate.layers]]\nthickness = {DEPTH - FILM}\nyoungs = {SUBSTRATE_E:.6e}\n"
+              "poisson = 0.3\n\n[damping]")
+    assert "\n[damping]" in text
+    return text.replace("[damping]", layers, 1)
+
+
+def sets_args():
+    s = {"planes[0].name": "interface", "planes[0].depth": FILM, "planes[0].x_min": -HALF, "planes[0].x_max": HALF,
+         "planes[0].y_min": -HALF, "planes[0].y_max": HALF, "planes[0].nx": N, "planes[0].ny": N,
+         # The base plane over the footprint, coarse (the FEM's width is set by the widest set).
+         "planes[1].x_min": -HALF, "planes[1].x_max": HALF, "planes[1].y_min": -HALF, "planes[1].y_max": HALF,
+         "planes[1].nx": 5, "planes[1].ny": 5, "lines[0].start": "[0.0,0.0,0.005]", "lines[0].n": 20}
+    args = []
+    for k, v in s.items():
+        args += ["--set", f"output.{k}={v}"]
+    return args
+
+
+def first_impacts(run_h5):
+    with h5py.File(run_h5, "r") as f:
+        nl = f["timeseries/frame_n_loads"][()]
+        t = f["timeseries/frame_time"][()]
+        frames = sorted(int(k) for k in f["frames"].keys())
+    i = next(i for i, n in enumerate(nl) if n > 0)
+    return frames[i], float(t[i]), int(nl[i])
+
+
+def set_row(g):
+    fem = g["fem_dev_norm"][()].ravel()
+    err = g["fem_error_dev_norm"][()].ravel()
+    model = g["model_dev_norm"][()].ravel()
+    hs = g["patch_dev_norm"][()].ravel()
+    ip = int(np.argmax(fem))
+    peak = float(fem.max())
+    return dict(n_points=len(fem), peak_fem=peak, peak_fem_error=float(err[ip]), fe_error=float(err.max() / peak),
+                peak_model=float(model.max()), peak_halfspace=float(hs.max()), model_over_fem=float(model.max() / peak),
+                halfspace_over_fem=float(hs.max() / peak), model_vs_fem_peak=float(np.abs(model - fem).max() / peak),
+                model_vs_fem_mean=float(np.abs(model - fem).mean() / peak),
+                n_model_beyond_estimate=int((np.abs(model - fem) > err).sum()),
+                halfspace_vs_fem_peak=float(np.abs(hs - fem).max() / peak),
+                halfspace_vs_fem_mean=float(np.abs(hs - fem).mean() / peak))
+
+
+def plot_interface(out, coating, g):
+    import matplotlib.pyplot as plt
+    pts = g["points"][()]
+    fem = g["fem_dev_norm"][()].ravel()
+    model = g["model_dev_norm"][()].ravel()
+    hs = g["patch_dev_norm"][()].ravel()
+    err = g["fem_error_dev_norm"][()].ravel()
+    if len(fem) != N * N:
+        return
+    ext = [pts[:, 0].min(), pts[:, 0].max(), pts[:, 1].min(), pts[:, 1].max()]
+    grid = lambda v: v.reshape(N, N)  # noqa: E731  x fastest, as the run stores planes
+    peak = fem.max()
+    fig, ax = plt.subplots(2, 3, figsize=(13, 8))
+    for a, (title, v) in zip(ax[0], (("FEM", fem), ("layered model", model), ("half-space (same patches)", hs))):
+        im = a.imshow(grid(v), origin="lower", extent=ext, vmin=0, vmax=peak)
+        a.set_title(f"|s'| [Pa] at z = {FILM * 1e3:.0f} mm: {title}")
+        fig.colorbar(im, ax=a, shrink=0.8)
+    for a, (title, v) in zip(ax[1], (("FEM estimate / FEM peak", err / peak),
+                                     ("|layered - FEM| / FEM peak", np.abs(model - fem) / peak),
+                                     ("|half-space - FEM| / FEM peak", np.abs(hs - fem) / peak))):
+        im = a.imshow(grid(v), origin="lower", extent=ext, vmin=0, vmax=max(0.05, float(np.abs(hs - fem).max() / peak)))
+        a.set_title(title)
+        fig.colorbar(im, ax=a, shrink=0.8)
+    for a in ax.ravel():
+        a.set_xlabel("x [m]")
+        a.set_ylabel("y [m]")
+    fig.suptitle(f"{coating} film: paper stream, first impacts, film base interface")
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, f"interface_{coating}.png"), dpi=90)
+    plt.close(fig)
+
+
+def plot_profiles(out, cuts):
+    import matplotlib.pyplot as plt
+    fig, axes = plt.subplots(1, len(cuts), figsize=(6 * len(cuts), 4.2), squeeze=False)
+    for a, (coating, (x, fem, err, model, hs)) in zip(axes[0], cuts.items()):
+        a.fill_between(x, fem - err, fem + err, color="0.8", label="FEM +- estimate")
+        a.plot(x, fem, "k-", label="FEM")
+        a.plot(x, model, "C0--", label="layered model")
+        a.plot(x, hs, "C3:", label="half-space")
+        a.set_title(f"{coating} film: |s'| at the film base, row through the FEM peak")
+        a.set_xlabel("x [m]")
+        a.set_ylabel("|s'| [Pa]")
+        a.legend()
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "profiles.png"), dpi=90)
+    plt.close(fig)
+
+
+def main():
+    fem_exe = sys.argv[1]
+    out = study.results_dir("layered")
+    bands = study.Bands("layered")
+    t_start = time.monotonic()
+    paper = open(study.paper_scene()).read()
+    rows, cuts = [], {}
+    for coating, (youngs, poisson) in COATINGS.items():
+        scene = os.path.join(out, f"scene_{coating}.toml")
+        with open(scene, "w") as f:
+            f.write(coated_scene(paper, youngs, poisson))
+        rdir = os.path.join(out, f"run_{coating}")
+        shutil.rmtree(rdir, ignore_errors=True)
+        code, secs, log = study.run(["run", scene, "-o", rdir, "--quiet", "--set", f"simulation.duration={DURATION}",
+                                     "--set", "output.kernel=patch", "--set", "output.particles=false",
+                                     "--set", "output.volume.enabled=false"] + sets_args(), 1800)
+        if code != 0:
+            print(log)
+            raise SystemExit(f"study_layered: depostress run ({coating}) failed (exit {code})")
+        frame, t, n_loads = first_impacts(os.path.join(rdir, "run.h5"))
+        print(f"{coating}: run {secs:.1f} s; first impacts frame {frame} (t = {t:.3f} s, {n_loads} contacts)", flush=True)
+        cdir = os.path.join(out, f"compare_{coating}")
+        shutil.rmtree(cdir, ignore_errors=True)
+        t0 = time.monotonic()
+        p = subprocess.run([fem_exe, "compare", os.path.join(rdir, "run.h5"), "--frames", str(frame), "--max-dofs",
+                            str(MAX_DOFS), "-o", cdir], capture_output=True, text=True,
+                           env=dict(os.environ, OMP_NUM_THREADS="1"), timeout=3600)
+        csecs = time.monotonic() - t0
+        with open(cdir + ".log", "w") as f:
+            f.write(p.stdout + p.stderr)
+        if p.returncode != 0:
+            print(p.stdout + p.stderr)
+            bands.check(False, f"{coating}: depostress-fem compare exit {p.returncode}")
+            continue
+        print(p.stdout, flush=True)
+        summ = {r["set"]: r for r in csv.DictReader(open(os.path.join(cdir, "summary.csv")))}
+        with h5py.File(os.path.join(cdir, "compare.h5"), "r") as c:
+            for s in ("interface", "axis", "bottom"):
+                key = f"frames/{frame:06d}/{s}"
+                if key not in c:
+                    continue
+                r = dict(coating=coating, film_youngs=youngs, frame=frame, time=t, n_loads=n_loads, set=s,
+                         n_dofs=summ[s]["n_dofs"], meshes=summ[s]["meshes"], stopped_by=summ[s]["stopped_by"],
+                         compare_seconds=round(csecs, 1), **set_row(c[key]))
+                rows.append(r)
+            g = c[f"frames/{frame:06d}/interface"]
+            plot_interface(out, coating, g)
+            fem = g["fem_dev_norm"][()].ravel()
+            if len(fem) == N * N:
+                j = int(np.argmax(fem)) // N
+                sl = slice(j * N, (j + 1) * N)
+                cuts[coating] = (g["points"][()][sl, 0], fem[sl], g["fem_error_dev_norm"][()].ravel()[sl],
+                                 g["model_dev_norm"][()].ravel()[sl], g["patch_dev_norm"][()].ravel()[sl])
+        shutil.rmtree(rdir, ignore_errors=True)  # the DEM re-runs in seconds
+    study.write_csv(os.path.join(out, "summary.csv"), rows, SUMMARY_COLUMNS)
+    if cuts:
+        plot_profiles(out, cuts)
+    for r in rows:
+        print(f"  {r['coating']:9s} {r['set']:9s}: peak |s'| FEM {r['peak_fem']:.3e} +- {r['peak_fem_error']:.1e} (FE est. "
+              f"{r['fe_error']:.3f}), layered {r['peak_model']:.3e} ({r['model_over_fem']:.3f}), half-space "
+              f"{r['peak_halfspace']:.3e} ({r['halfspace_over_fem']:.3f}) | worst |layered - FEM| "
+              f"{r['model_vs_fem_peak']:.3f}, |half-space - FEM| {r['halfspace_vs_fem_peak']:.3f} of the FEM peak", flush=True)
+
+    # Bands (verification/layered/README.md gives their reasons).
+    for r in rows:
+        if r["set"] != "interface":
+            continue
+        tag = f"{r['coating']} film, interface plane"
+        # The FEM resolves the interface: its estimate is small against what it must decide.
+        bands.check(r["fe_error"] < 0.10, f"{tag}: FE estimate {r['fe_error']:.3f} < 0.10 of the FEM peak")
+        # The layered model is the FEM's body: its peak within the FEM's estimate there plus 2 %.
+        lim = r["peak_fem_error"] / r["peak_fem"] + 0.02
+        bands.check(abs(r["model_over_fem"] - 1) <= lim,
+                    f"{tag}: peak layered / FEM {r['model_over_fem']:.3f} within 1 +- {lim:.3f}")
+        # ... and nowhere off by more than the FEM's worst estimate plus 2 % of its peak.
+        bands.check(r["model_vs_fem_peak"] <= r["fe_error"] + 0.02,
+                    f"{tag}: worst |layered - FEM| {r['model_vs_fem_peak']:.3f} <= FE estimate {r['fe_error']:.3f} + 0.02")
+        # The half-space misses the film: a stiff film spreads the load (the half-space peak is too
+        # high), a compliant one concentrates it less than its stiff substrate would... either way the
+        # half-space is off by several times what the layered model is.
+        bands.check(r["halfspace_vs_fem_peak"] >= 3 * max(r["model_vs_fem_peak"], 0.01),
+                    f"{tag}: worst |half-space - FEM| {r['halfspace_vs_fem_peak']:.3f} >= 3 x the layered model's "
+                    f"{r['model_vs_fem_peak']:.3f}")
+        if r["coating"] == "stiff":
+            bands.check(r["halfspace_over_fem"] > 1.2,
+                        f"{tag}: peak half-space / FEM {r['halfspace_over_fem']:.3f} > 1.2 (the stiff film spreads the load)")
+    total = time.monotonic() - t_start
+    print(f"study_layered: {total:.0f} s in all", flush=True)
+    with open(os.path.join(out, "time.txt"), "w") as f:
+        f.write(f"{total:.0f} s\n")
+    bands.finish(out)
+
+
+if __name__ == "__main__":
+    main()
