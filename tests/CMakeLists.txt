@@ -128,7 +128,7 @@ if(TARGET depostress_fem)
   depostress_target_defaults(test_fem_compare_model)
   add_dependencies(test_fem_compare_model depostress-fem depostress)
   foreach(case_label "PaperFramesOnALayerAgreeWithTheFemToItsEstimateWhereTheHalfSpaceIsOff:integration"
-                     "FilmOnSubstrateSinglePatchAxisStressesWithinOnePercentOfTheFem:integration")
+                     "FilmOnSubstrateSinglePatchAxisStressesWithinOnePercentOfTheFem:study")
     string(REPLACE ":" ";" case_label "${case_label}")
     list(GET case_label 0 case)
     list(GET case_label 1 label)

@@ -199,7 +199,7 @@ TEST(SubstrateFile, EveryBadInputNamesTheFileTheLineAndTheKey) {
       {head + "youngs = 1e9\n" + layer, "error: S.toml:4: substrate.youngs: with model = \"layered\" each layer has its own"},
       {"[substrate]\nmodel = \"layered\"\nbase = \"soft\"\n" + layer, "error: S.toml:3: substrate.base: unknown choice \"soft\""},
       {"[substrate]\nmodel = \"layered\"\nlayers = 3\n", "substrate.layers:"},
-      {"[substrate\nmodel = 1\n", "error: S.toml:1: (toml):"},
+      {"[substrate\nmodel = 1\n", "error: S.toml:1: (syntax):"},
   };
   for (const auto& [text, expected] : cases) {
     const std::string what = read_error(text);
