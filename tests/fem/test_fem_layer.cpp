@@ -100,6 +100,30 @@ TEST(CompareMetrics, ThreeNumbersAndUnresolvedPoints) {
   EXPECT_NEAR(m.near_field_mean, (25.0 / 95.0 + 1.0 / 48.0) / 4.0, 1e-15);
 }
 
+TEST(CompareMetrics, TheRunsModelAgainstTheFemAtEveryPoint) {
+  // The same four FEM points against a model column (model_metrics, compare.h).
+  const std::vector<double> fem = {100.0, 50.0, 10.0, 0.5}, err = {1.0, 5.0, 0.1, 0.01};
+  const std::vector<double> model = {98.0, 53.0, 10.05, 0.2};
+  const fem::ModelMetrics m = fem::model_metrics(fem, err, model);
+  EXPECT_DOUBLE_EQ(m.peak_model, 98.0);
+  // Relative to the model value, floored at 1 % of its peak (0.98) for the last point.
+  EXPECT_NEAR(m.rel_model[0], 2.0 / 98.0, 1e-15);
+  EXPECT_NEAR(m.rel_model[1], 3.0 / 53.0, 1e-15);
+  EXPECT_NEAR(m.rel_model[3], 0.3 / 0.98, 1e-15);
+  EXPECT_NEAR(m.max, 0.3 / 0.98, 1e-15);
+  EXPECT_NEAR(m.mean, (2.0 / 98.0 + 3.0 / 53.0 + 0.05 / 10.05 + 0.3 / 0.98) / 4.0, 1e-15);
+  // The largest difference relative to the FEM peak: 3 at point 1.
+  EXPECT_NEAR(m.peak_relative, 3.0 / 100.0, 1e-15);
+  // Beyond the FEM's own estimate: 2 > 1 (point 0), 3 <= 5, 0.05 <= 0.1, 0.3 > 0.01.
+  EXPECT_EQ(m.beyond, (std::vector<int>{1, 0, 0, 1}));
+  EXPECT_EQ(m.n_beyond, 2);
+  // The model equal to the FEM: nothing beyond, every difference zero.
+  const fem::ModelMetrics same = fem::model_metrics(fem, err, fem);
+  EXPECT_EQ(same.n_beyond, 0);
+  EXPECT_DOUBLE_EQ(same.max, 0.0);
+  EXPECT_DOUBLE_EQ(same.peak_relative, 0.0);
+}
+
 int main(int argc, char** argv) {
   ::testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();
