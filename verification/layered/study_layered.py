@@ -240,6 +240,16 @@ def main():
         bands.check(abs(r["halfspace_over_fem"] - 1) >= 2 * abs(r["model_over_fem"] - 1),
                     f"{tag}: peak half-space / FEM {r['halfspace_over_fem']:.3f} is off 1 by at least twice the layered "
                     f"model's {r['model_over_fem']:.3f}")
+    for r in rows:
+        if r["set"] != "base":
+            continue
+        tag = f"{r['coating']} film, rigid base"
+        # At the base the FEM resolves the field (cells of H/4 see each load's resultant): there the
+        # layered model's peak is the FEM's to the estimate, and the half-space is off by 3 estimates.
+        bands.check(abs(r["model_over_fem"] - 1) <= r["fe_error"],
+                    f"{tag}: peak layered / FEM {r['model_over_fem']:.4f} within 1 +- FE estimate {r['fe_error']:.4f}")
+        bands.check(abs(r["halfspace_over_fem"] - 1) >= 3 * r["fe_error"],
+                    f"{tag}: peak half-space / FEM {r['halfspace_over_fem']:.3f} off 1 by >= 3 FE estimates ({r['fe_error']:.4f})")
     total = time.monotonic() - t_start
     print(f"study_layered: {total:.0f} s in all", flush=True)
     with open(os.path.join(out, "time.txt"), "w") as f:
