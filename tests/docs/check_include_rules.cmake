@@ -14,7 +14,7 @@ set(allowed_io common particles substrate)
 set(allowed_pipeline common scene particles dynamics substrate io)
 set(allowed_sweep common scene substrate io pipeline)
 set(allowed_cli common scene contact fields neighbors particles dynamics substrate io pipeline sweep)
-set(allowed_fem_reference common scene substrate io)
+set(allowed_fem_reference common scene substrate io pipeline)
 set(rooms common scene contact fields neighbors particles dynamics substrate io pipeline sweep cli)
 
 set(failures "")
