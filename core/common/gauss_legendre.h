@@ -1,8 +1,10 @@
-// Gauss-Legendre nodes and weights on [a, b] (Newton on P_n); used by the patch kernels and
-// by the tests' reference quadratures.
+// Gauss-Legendre nodes and weights on [a, b] (Newton on P_n), the one rule of the code: the patch
+// kernels, the Hankel quadratures of the layer and stack kernels (gauss_legendre_rule, cached)
+// and the tests' reference quadratures.
 #pragma once
 
 #include <cmath>
+#include <map>
 #include <numbers>
 #include <vector>
 
@@ -32,6 +34,14 @@ inline QuadratureRule gauss_legendre(int n, double a = -1.0, double b = 1.0) {
     r.w[i] = (b - a) / ((1.0 - z * z) * dp * dp);
   }
   return r;
+}
+
+// The n-point rule on [-1, 1], computed once per thread and kept (references stay valid).
+inline const QuadratureRule& gauss_legendre_rule(int n) {
+  static thread_local std::map<int, QuadratureRule> cache;
+  auto it = cache.find(n);
+  if (it == cache.end()) it = cache.emplace(n, gauss_legendre(n)).first;
+  return it->second;
 }
 
 }  // namespace depostress

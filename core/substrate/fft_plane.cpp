@@ -14,14 +14,6 @@
 
 namespace depostress {
 
-void cubic_lagrange_weights(double t, double w[4]) {
-  // Nodes at -1, 0, 1, 2.
-  w[0] = -t * (t - 1.0) * (t - 2.0) / 6.0;
-  w[1] = (t + 1.0) * (t - 1.0) * (t - 2.0) / 2.0;
-  w[2] = -(t + 1.0) * t * (t - 2.0) / 2.0;
-  w[3] = (t + 1.0) * t * (t - 1.0) / 6.0;
-}
-
 namespace {
 
 constexpr int kComponents = 6;  // xx, yy, zz, xy, yz, zx

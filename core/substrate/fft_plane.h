@@ -18,6 +18,7 @@
 #pragma once
 
 #include "common/contact_load.h"
+#include "common/lagrange.h"  // cubic_lagrange_weights (load spreading)
 #include "substrate/patch_kernels.h"
 #include "substrate/stress_tensor.h"
 
@@ -71,7 +72,5 @@ class FftPlane {
   Stress exact(const ContactLoad& l, double dx, double dy) const;
 };
 
-// Cubic Lagrange weights on nodes -1, 0, 1, 2 for a position t in [0, 1) past node 0.
-void cubic_lagrange_weights(double t, double w[4]);
 
 }  // namespace depostress

@@ -5,6 +5,8 @@
 // Internal to core/substrate.
 #pragma once
 
+#include "common/gauss_legendre.h"
+#include "common/lagrange.h"
 #include "substrate/layer_kernels.h"
 
 #include <algorithm>
@@ -34,45 +36,6 @@ inline void bessel_0123(double x, double j[4]) {
     if (std::abs(t2) < 1e-18 * std::abs(s2) && std::abs(t3) < 1e-18 * std::abs(s3)) break;
   }
   j[2] = s2, j[3] = s3;
-}
-
-// 16-point Gauss-Legendre on [-1, 1].
-struct GaussLegendre {
-  std::vector<double> x, w;
-  explicit GaussLegendre(int n) : x(n), w(n) {
-    for (int i = 0; i < n; ++i) {
-      double z = std::cos(std::numbers::pi * (i + 0.75) / (n + 0.5));
-      for (int it = 0; it < 100; ++it) {
-        double p0 = 1.0, p1 = z;
-        for (int k = 2; k <= n; ++k) {
-          const double p2 = ((2.0 * k - 1.0) * z * p1 - (k - 1.0) * p0) / k;
-          p0 = p1, p1 = p2;
-        }
-        const double dp = n * (z * p1 - p0) / (z * z - 1.0);
-        const double dz = p1 / dp;
-        z -= dz;
-        if (std::abs(dz) < 1e-16) {
-          // recompute the derivative at the converged node
-          double q0 = 1.0, q1 = z;
-          for (int k = 2; k <= n; ++k) {
-            const double q2 = ((2.0 * k - 1.0) * z * q1 - (k - 1.0) * q0) / k;
-            q0 = q1, q1 = q2;
-          }
-          const double d = n * (z * q1 - q0) / (z * z - 1.0);
-          x[i] = z, w[i] = 2.0 / ((1.0 - z * z) * d * d);
-          break;
-        }
-      }
-    }
-  }
-};
-
-inline const GaussLegendre& gauss_legendre(int n) {
-  static thread_local std::vector<std::pair<int, GaussLegendre>> cache;
-  for (auto& [m, g] : cache)
-    if (m == n) return g;
-  cache.emplace_back(n, GaussLegendre(n));
-  return cache.back().second;
 }
 
 // The Hankel integrals of one load at one point (see the header and docs/layer_model.md):
@@ -139,7 +102,7 @@ inline LayerRadial difference(const LayerRadial& a, const LayerRadial& b) {
 // J_n(kappa r) / (2 pi), R = radial(kappa).
 template <class Radial>
 HankelSums integrate(double r, double a, PatchProfile profile, double kmax, double dk, int n, Radial radial) {
-  const GaussLegendre& gl = gauss_legendre(n);
+  const QuadratureRule& gl = gauss_legendre_rule(n);
   HankelSums h;
   const int panels = std::max(1, static_cast<int>(std::ceil(kmax / dk)));
   const double width = kmax / panels;
@@ -173,11 +136,6 @@ inline HankelSums sums_of(const double v[13], int ns) {
     h.K1xx = v[4], h.K3xx = v[5], h.K1yy = v[6], h.K3yy = v[7], h.K1xy = v[8], h.K3xy = v[9], h.L0 = v[10],
     h.L2 = v[11], h.Kzz = v[12];
   return h;
-}
-// 4-point Lagrange weights on nodes 0..3 at t in [0, 3].
-inline void lagrange4(double t, double w[4]) {
-  const double a = t, b = t - 1.0, c = t - 2.0, d = t - 3.0;
-  w[0] = -b * c * d / 6.0, w[1] = a * c * d / 2.0, w[2] = -a * b * d / 2.0, w[3] = a * b * c / 6.0;
 }
 // First node of the 4-point stencil around u (in nodes) on n nodes, and the weights.
 inline int stencil(double u, int n, double w[4]) {

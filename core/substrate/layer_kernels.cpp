@@ -264,7 +264,7 @@ LayerCorrectionTable::LayerCorrectionTable(const LayerSpec& layer, bool tangenti
   dr_ = o.dr * H;
   r_max_ = (nr_ - 1) * dr_;
   // One kappa rule for every node: panels of width panel_scale min(1/H, pi/r_max), 16 nodes.
-  const GaussLegendre& gl = gauss_legendre(16);
+  const QuadratureRule& gl = gauss_legendre_rule(16);
   const double width = o.panel_scale * std::min(1.0 / H, std::numbers::pi / r_max_);
   const int panels = static_cast<int>(std::ceil(46.0 / H / width));
   std::vector<double> k, w;

@@ -1,5 +1,7 @@
 #include "substrate/layer_plane.h"
 
+#include "common/lagrange.h"
+
 #include "substrate/point_kernels.h"
 
 #include <fftw3.h>
@@ -342,15 +344,7 @@ std::vector<Stress> LayerFftPlane::evaluate(const ContactLoads& loads) {
 
 namespace {
 // Lagrange weights on the n nodes 1 - n/2, ..., n/2 (n even) at t in [0, 1) past node 0.
-void lagrange_weights(int n, double t, double* w) {
-  const int lo = 1 - n / 2;
-  for (int a = 0; a < n; ++a) {
-    double v = 1.0;
-    for (int b = 0; b < n; ++b)
-      if (b != a) v *= (t - (lo + b)) / static_cast<double>(a - b);
-    w[a] = v;
-  }
-}
+void lagrange_weights(int n, double t, double* w) { depostress::lagrange_weights(n, 1 - n / 2, t, w); }
 }  // namespace
 
 struct LayerCorrectionGrid::Impl {

@@ -30,7 +30,7 @@ struct KappaRule {
   std::vector<double> k, w;
 };
 KappaRule kappa_rule(double kmax, double first, double cap, double growth, int n) {
-  const GaussLegendre& gl = gauss_legendre(n);
+  const QuadratureRule& gl = gauss_legendre_rule(n);
   KappaRule r;
   double k0 = 0.0;
   while (k0 < kmax) {

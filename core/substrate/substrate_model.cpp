@@ -360,9 +360,10 @@ FrameStress SubstrateModel::evaluate_loads(const ContactLoads& loads) {
       } else {
         stress = points_stress(loads, midpoints(*volume_));
       }
-      std::vector<double> e(stress.size());
-      for (std::size_t i = 0; i < e.size(); ++i) e[i] = deviatoric_energy(stress[i]);
-      fs.volume_metric = volume_metric_from_energy(e);
+      VolumeMetricSum sum(*volume_);
+      const std::size_t per = static_cast<std::size_t>(volume_->nx) * volume_->ny;
+      for (int m = 0; m < volume_->nz; ++m) sum.add_layer(stress.data() + m * per, static_cast<std::size_t>(volume_->nx));
+      fs.volume_metric = sum.value();
     }
   }
   return fs;
@@ -454,7 +455,7 @@ double SubstrateModel::volume_metric_fft(const ContactLoads& loads) {
       volume_layer_grids_.push_back(PlaneGrid{b.x_min + 0.5 * hx - volume_offset_x_ * hx, b.y_min + 0.5 * hy - volume_offset_y_ * hy,
                                               hx, hy, nx, ny, b.depth_min + (k + 0.5) * hz});
   }
-  double sum = 0.0;
+  VolumeMetricSum sum(b);
   for (std::size_t m = 0; m < volume_layers_.size(); ++m) {
     auto& layer = volume_layers_[m];
     const PlaneGrid& g = volume_layer_grids_[m];
@@ -472,11 +473,9 @@ double SubstrateModel::volume_metric_fft(const ContactLoads& loads) {
         for (int i = 0; i < b.nx; ++i)
           s[static_cast<std::size_t>(j + volume_offset_y_) * nx + (i + volume_offset_x_)] += c[static_cast<std::size_t>(j) * b.nx + i];
     }
-    for (int j = 0; j < b.ny; ++j)
-      for (int i = 0; i < b.nx; ++i)
-        sum += deviatoric_energy(s[static_cast<std::size_t>(j + volume_offset_y_) * nx + (i + volume_offset_x_)]);
+    sum.add_layer(s.data() + static_cast<std::size_t>(volume_offset_y_) * nx + volume_offset_x_, static_cast<std::size_t>(nx));
   }
-  return std::sqrt(sum / (static_cast<double>(b.nx) * b.ny * b.nz));  // (24), midpoint rule
+  return sum.value();  // (24), midpoint rule
 }
 
 }  // namespace depostress

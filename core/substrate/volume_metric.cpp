@@ -3,6 +3,8 @@
 #include "substrate/superposition.h"
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 namespace depostress {
 
@@ -25,11 +27,24 @@ double volume_metric_from_energy(const std::vector<double>& e) {
   return std::sqrt(sum / static_cast<double>(e.size()));
 }
 
+void VolumeMetricSum::add_layer(const Stress* first, std::size_t row_stride) {
+  for (int j = 0; j < box_.ny; ++j)
+    for (int i = 0; i < box_.nx; ++i) sum_ += deviatoric_energy(first[static_cast<std::size_t>(j) * row_stride + i]);
+  ++layers_;
+}
+
+double VolumeMetricSum::value() const {
+  if (layers_ != box_.nz) throw std::logic_error("VolumeMetricSum: " + std::to_string(layers_) + " of " + std::to_string(box_.nz) + " layers added");
+  const double cells = static_cast<double>(box_.nx) * box_.ny * box_.nz;
+  return cells > 0.0 ? std::sqrt(sum_ / cells) : 0.0;
+}
+
 double volume_metric(const ContactLoads& loads, const BoxZone& box, double nu) {
   const auto stresses = superpose_point_loads(loads, midpoints(box), nu);
-  std::vector<double> e(stresses.size());
-  for (std::size_t i = 0; i < e.size(); ++i) e[i] = deviatoric_energy(stresses[i]);
-  return volume_metric_from_energy(e);
+  VolumeMetricSum sum(box);
+  const std::size_t per = static_cast<std::size_t>(box.nx) * box.ny;
+  for (int k = 0; k < box.nz; ++k) sum.add_layer(stresses.data() + k * per, static_cast<std::size_t>(box.nx));
+  return sum.value();
 }
 
 }  // namespace depostress

@@ -4,7 +4,9 @@
 
 #include "common/contact_load.h"
 #include "common/types.h"
+#include "substrate/stress_tensor.h"
 
+#include <cstddef>
 #include <vector>
 
 namespace depostress {
@@ -19,6 +21,22 @@ std::vector<Vec3> midpoints(const BoxZone& box);
 
 // (24) from the values of s':s' at the midpoints (all cells have the same volume).
 double volume_metric_from_energy(const std::vector<double>& dev_energy);
+
+// (24) by the midpoint rule, the one sum every path takes (the model's direct sums and FFT
+// layers, volume_metric below): the box's nz layers of cell stresses added one at a time, each
+// ny rows of nx cells, row r starting at first + r * row_stride (a layer inside a wider grid).
+class VolumeMetricSum {
+ public:
+  explicit VolumeMetricSum(const BoxZone& box) : box_(box) {}
+  void add_layer(const Stress* first, std::size_t row_stride);
+  // Throws std::logic_error unless exactly nz layers were added.
+  double value() const;
+
+ private:
+  BoxZone box_;
+  int layers_ = 0;
+  double sum_ = 0.0;  // of s':s' over the cells added
+};
 
 // (24) for point loads, evaluated directly.
 double volume_metric(const ContactLoads& loads, const BoxZone& box, double nu);

@@ -257,3 +257,15 @@ TEST(StressEvaluator, AutoSumsTheVolumeMetricDirectlyEvenOnLargeLayers) {
   EXPECT_EQ(a, d);
   EXPECT_NE(fft.evaluate(loads).volume_metric, d);  // the FFT's round-off shows: the paths differ
 }
+
+TEST(LagrangeWeights, TheFourNodeCasesAreTheGeneralRule) {
+  for (double t : {0.0, 0.3, 0.77}) {
+    double g[4], w[4];
+    ds::lagrange_weights(4, -1, t, g);
+    ds::cubic_lagrange_weights(t, w);
+    for (int a = 0; a < 4; ++a) EXPECT_NEAR(w[a], g[a], 1e-15) << "cubic, t " << t;
+    ds::lagrange_weights(4, 0, t + 1.0, g);
+    ds::lagrange4(t + 1.0, w);
+    for (int a = 0; a < 4; ++a) EXPECT_NEAR(w[a], g[a], 1e-15) << "lagrange4, t " << t;
+  }
+}

@@ -124,3 +124,20 @@ TEST(VolumeMetric, LayerTendsToHalfspaceAsThicknessGrows) {
   }
   EXPECT_LT(previous, 1e-5);
 }
+
+TEST(VolumeMetricSum, IsTheMidpointRuleOverLayersInsideAWiderGrid) {
+  // Two layers of 2 x 2 cells read out of a 4-wide grid (offset 1): cells with s':s' = 2 x 1^2
+  // (a pure shear xy = 1 has s':s' = 2) in the first layer and 2 x 3^2 in the second:
+  // (24) = sqrt((4 x 2 + 4 x 18) / 8) = sqrt(10).
+  const ds::BoxZone box{0, 1, 0, 1, 0.1, 0.2, 2, 2, 2};
+  std::vector<ds::Stress> wide(4 * 3);
+  for (auto& s : wide) s.xy = 100.0;  // outside the box: must not count
+  ds::VolumeMetricSum sum(box);
+  std::vector<ds::Stress> a = wide, b = wide;
+  for (int j = 0; j < 2; ++j)
+    for (int i = 0; i < 2; ++i) a[j * 4 + 1 + i].xy = 1.0, b[j * 4 + 1 + i].xy = 3.0;
+  sum.add_layer(a.data() + 1, 4);
+  EXPECT_THROW(sum.value(), std::logic_error);  // one layer of two
+  sum.add_layer(b.data() + 1, 4);
+  EXPECT_NEAR(sum.value(), std::sqrt(10.0), 1e-14);
+}
