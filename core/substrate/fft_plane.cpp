@@ -77,6 +77,11 @@ struct FftPlane::Impl {
   const double* sample(int di, int dj) const {
     return &table[(static_cast<std::size_t>(dj + r_table) * (2 * r_table + 1) + (di + r_table)) * kPairs];
   }
+  // The fz column alone (six components per offset): the near field of normal loads.
+  std::vector<double> table_z;
+  const double* sample_z(int di, int dj) const {
+    return &table_z[(static_cast<std::size_t>(dj + r_table) * (2 * r_table + 1) + (di + r_table)) * kComponents];
+  }
 };
 
 FftPlane::FftPlane(const PlaneGrid& g, double nu, double correction_radius, const PatchKernelOptions* patch,
@@ -139,6 +144,9 @@ FftPlane::FftPlane(const PlaneGrid& g, double nu, double correction_radius, cons
       const auto s = kernel_samples(di * g.hx, dj * g.hy, g.depth, nu, correction);
       std::copy(s.begin(), s.end(), const_cast<double*>(m.sample(di, dj)));
     }
+  m.table_z.resize(m.table.size() / kForces);
+  for (std::size_t q = 0; q < m.table_z.size() / kComponents; ++q)
+    for (int c = 0; c < kComponents; ++c) m.table_z[q * kComponents + c] = m.table[q * kPairs + c * kForces + 2];
 }
 
 int FftPlane::load_margin() const { return impl_->margin; }
@@ -163,7 +171,7 @@ FftPlane::~FftPlane() {
 std::size_t FftPlane::memory_bytes() const {
   const Impl& m = *impl_;
   const std::size_t n_spec = static_cast<std::size_t>(m.pxc) * m.py, n_real = static_cast<std::size_t>(m.px) * m.py;
-  return kPairs * n_spec * 8 + kForces * n_spec * 16 + (kForces + 1) * n_real * 8 + n_spec * 16 + m.table.size() * 8;
+  return kPairs * n_spec * 8 + kForces * n_spec * 16 + (kForces + 1) * n_real * 8 + n_spec * 16 + (m.table.size() + m.table_z.size()) * 8;
 }
 
 Stress FftPlane::exact(const ContactLoad& l, double dx, double dy) const {
@@ -256,7 +264,38 @@ std::vector<Stress> FftPlane::evaluate(const ContactLoads& loads) {
 
   // Near field: exact minus gridded wherever rho < r_correct.
   const double r2_lim = m.r_correct * m.r_correct - g.depth * g.depth;
-  if (r2_lim > 0.0) {
+  if (r2_lim > 0.0 && !active[0] && !active[1] && !patch_) {
+    // Normal loads only (the paper's section 3.3): the fz column of the samples (6 products per
+    // stencil node instead of 18) and Boussinesq alone.
+    const double r_lim = std::sqrt(r2_lim);
+    for (const Spread& s : gridded) {
+      const ContactLoad& l = *s.load;
+      double stencil_fz[16];
+      for (int b = 0; b < 4; ++b)
+        for (int a = 0; a < 4; ++a) stencil_fz[b * 4 + a] = s.wx[a] * s.wy[b] * l.force.z();
+      const int i_lo = std::max(0, static_cast<int>(std::ceil((l.position.x() - r_lim - g.x0) / g.hx)));
+      const int i_hi = std::min(g.nx - 1, static_cast<int>(std::floor((l.position.x() + r_lim - g.x0) / g.hx)));
+      const int j_lo = std::max(0, static_cast<int>(std::ceil((l.position.y() - r_lim - g.y0) / g.hy)));
+      const int j_hi = std::min(g.ny - 1, static_cast<int>(std::floor((l.position.y() + r_lim - g.y0) / g.hy)));
+      for (int j = j_lo; j <= j_hi; ++j)
+        for (int i = i_lo; i <= i_hi; ++i) {
+          const double dx = g.x0 + i * g.hx - l.position.x(), dy = g.y0 + j * g.hy - l.position.y();
+          if (dx * dx + dy * dy >= r2_lim) continue;
+          double corr[kComponents] = {0, 0, 0, 0, 0, 0};
+          for (int b = 0; b < 4; ++b)
+            for (int a = 0; a < 4; ++a) {
+              const double* t = m.sample_z(i - (s.ib - 1 + a), j - (s.jb - 1 + b));
+              const double fq = stencil_fz[b * 4 + a];
+              for (int c = 0; c < kComponents; ++c) corr[c] -= t[c] * fq;
+            }
+          Stress ex = boussinesq(l.force.z(), dx, dy, g.depth, m.nu);
+          if (correction_) ex += correction_->correction(l.force, dx, dy, g.depth);
+          const double e[kComponents] = {ex.xx, ex.yy, ex.zz, ex.xy, ex.yz, ex.zx};
+          double* dst = out[static_cast<std::size_t>(j) * g.nx + i].data();
+          for (int c = 0; c < kComponents; ++c) dst[c] += e[c] + corr[c];
+        }
+    }
+  } else if (r2_lim > 0.0) {
     const double r_lim = std::sqrt(r2_lim);
     for (const Spread& s : gridded) {
       const ContactLoad& l = *s.load;
