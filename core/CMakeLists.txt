@@ -19,6 +19,7 @@ add_library(depostress_core
   substrate/superposition.cpp
   substrate/volume_metric.cpp
   substrate/fft_plane.cpp
+  substrate/real_fft2d.cpp
   substrate/patch_kernels.cpp
   substrate/layer_kernels.cpp
   substrate/layer_stack.cpp

@@ -3,8 +3,8 @@
 
 #include "substrate/layer_kernels.h"
 #include "substrate/point_kernels.h"
+#include "substrate/real_fft2d.h"
 
-#include <fftw3.h>
 
 #include <algorithm>
 #include <array>
@@ -19,16 +19,6 @@ namespace {
 constexpr int kComponents = 6;  // xx, yy, zz, xy, yz, zx
 constexpr int kForces = 3;      // fx, fy, fz
 constexpr int kPairs = kComponents * kForces;
-
-// Smallest n' >= n with only the factors 2, 3, 5, 7 (fast FFTW sizes).
-int fast_size(int n) {
-  for (int m = std::max(n, 1);; ++m) {
-    int r = m;
-    for (int f : {2, 3, 5, 7})
-      while (r % f == 0) r /= f;
-    if (r == 1) return m;
-  }
-}
 
 // A force component the kernel carries: all three, or the normal one under a normal-load correction.
 bool carried(int f, const PointLoadCorrection* correction) { return f == 2 || !correction || correction->tangential(); }
@@ -57,11 +47,9 @@ std::array<double, kPairs> kernel_samples(double x, double y, double z, double n
 
 struct FftPlane::Impl {
   int margin = 4;  // load-grid nodes beyond each edge
+  std::unique_ptr<RealFft2d> fft;
   int px = 0, py = 0, pxc = 0;
   double nu = 0.3;
-  double* real = nullptr;
-  fftw_complex* spec = nullptr;
-  fftw_plan forward = nullptr, inverse = nullptr;
   // Each kernel is even or odd in x and in y (about the zero offset), so its transform is purely
   // real (even-even, odd-odd) or purely imaginary (odd-even): one double per entry is stored,
   // with `kernel_imaginary` saying which (half the memory of complex spectra).
@@ -96,22 +84,16 @@ FftPlane::FftPlane(const PlaneGrid& g, double nu, double correction_radius, cons
   m.nu = nu;
   // Load nodes -margin .. n - 1 + margin, output nodes 0 .. n - 1: offsets up to n + margin - 1
   // either way, so a period of 2 (n + margin) - 1 has no wrap-around.
-  m.px = fast_size(2 * (g.nx + m.margin) - 1);
-  m.py = fast_size(2 * (g.ny + m.margin) - 1);
-  m.pxc = m.px / 2 + 1;
-  const std::size_t n_real = static_cast<std::size_t>(m.px) * m.py;
-  const std::size_t n_spec = static_cast<std::size_t>(m.pxc) * m.py;
-  m.real = fftw_alloc_real(n_real);
-  m.spec = fftw_alloc_complex(n_spec);
-  // Row-major (y rows, x fastest). FFTW_ESTIMATE: quick to plan and deterministic.
-  m.forward = fftw_plan_dft_r2c_2d(m.py, m.px, m.real, m.spec, FFTW_ESTIMATE);
-  m.inverse = fftw_plan_dft_c2r_2d(m.py, m.px, m.spec, m.real, FFTW_ESTIMATE);
+  m.fft = std::make_unique<RealFft2d>(2 * (g.nx + m.margin) - 1, 2 * (g.ny + m.margin) - 1);
+  m.px = m.fft->nx(), m.py = m.fft->ny(), m.pxc = m.fft->nxc();
+  const std::size_t n_real = m.fft->n_real();
+  const std::size_t n_spec = m.fft->n_spec();
 
   // Kernel transforms: samples at every node offset of the linear convolution, one unit force at
   // a time (six components kept, not all eighteen: the transient is 6 doubles per node).
   std::vector<double> component[kComponents];
   for (auto& c : component) c.assign(n_real, 0.0);
-  const auto* spec = reinterpret_cast<const std::complex<double>*>(m.spec);
+  const std::complex<double>* spec = m.fft->spec();
   for (int f = 0; f < kForces; ++f) {
     if (!carried(f, correction)) continue;  // its transforms stay empty; evaluate() refuses the force
     for (int dj = -(g.ny + m.margin - 1); dj <= g.ny + m.margin - 1; ++dj)
@@ -123,8 +105,8 @@ FftPlane::FftPlane(const PlaneGrid& g, double nu, double correction_radius, cons
       }
     for (int k = 0; k < kComponents; ++k) {
       const int pair = k * kForces + f;
-      std::copy(component[k].begin(), component[k].end(), m.real);
-      fftw_execute(m.forward);
+      std::copy(component[k].begin(), component[k].end(), m.fft->real());
+      m.fft->forward();
       double re = 0.0, im = 0.0;
       for (std::size_t q = 0; q < n_spec; ++q) re = std::max(re, std::abs(spec[q].real())), im = std::max(im, std::abs(spec[q].imag()));
       m.kernel_imaginary[pair] = im > re;
@@ -160,13 +142,7 @@ int FftPlane::margin_for(const PlaneGrid& g, const ContactLoads& loads) {
   return std::max(4, static_cast<int>(std::ceil(out)) + 3);
 }
 
-FftPlane::~FftPlane() {
-  if (!impl_) return;
-  fftw_destroy_plan(impl_->forward);
-  fftw_destroy_plan(impl_->inverse);
-  fftw_free(impl_->real);
-  fftw_free(impl_->spec);
-}
+FftPlane::~FftPlane() = default;
 
 std::size_t FftPlane::memory_bytes() const {
   const Impl& m = *impl_;
@@ -231,34 +207,20 @@ std::vector<Stress> FftPlane::evaluate(const ContactLoads& loads) {
     for (int f = 0; f < kForces; ++f) active[f] = active[f] || s.load->force[f] != 0.0;
 
   if (!gridded.empty()) {
+    RealFft2d& fft = *m.fft;
     for (int f = 0; f < kForces; ++f) {
       if (!active[f]) continue;
-      std::copy(m.load_grid[f].begin(), m.load_grid[f].end(), m.real);
-      fftw_execute(m.forward);
-      std::copy(reinterpret_cast<std::complex<double>*>(m.spec), reinterpret_cast<std::complex<double>*>(m.spec) + n_spec,
-                m.load_hat[f].begin());
+      std::copy(m.load_grid[f].begin(), m.load_grid[f].end(), fft.real());
+      fft.forward();
+      std::copy(fft.spec(), fft.spec() + n_spec, m.load_hat[f].begin());
     }
-    const double scale = 1.0 / static_cast<double>(n_real);
-    auto* spec = reinterpret_cast<std::complex<double>*>(m.spec);
+    static_assert(sizeof(Stress) == kComponents * sizeof(double), "crop writes one component of packed Stress");
     for (int c = 0; c < kComponents; ++c) {
-      std::fill(spec, spec + n_spec, std::complex<double>(0.0, 0.0));
-      for (int f = 0; f < kForces; ++f) {
-        if (!active[f]) continue;
-        const double* kh = m.kernel_hat[c * kForces + f].data();
-        const std::complex<double>* lh = m.load_hat[f].data();
-        if (m.kernel_imaginary[c * kForces + f]) {
-          // (i k) (a + i b) = -k b + i k a
-          for (std::size_t q = 0; q < n_spec; ++q) spec[q] += std::complex<double>(-kh[q] * lh[q].imag(), kh[q] * lh[q].real());
-        } else {
-          for (std::size_t q = 0; q < n_spec; ++q) spec[q] += kh[q] * lh[q];
-        }
-      }
-      fftw_execute(m.inverse);
-      for (int j = 0; j < g.ny; ++j)
-        for (int i = 0; i < g.nx; ++i) {
-          double& dst = out[static_cast<std::size_t>(j) * g.nx + i].data()[c];
-          dst = m.real[static_cast<std::size_t>(j + m.margin) * m.px + (i + m.margin)] * scale;
-        }
+      fft.clear_spec();
+      for (int f = 0; f < kForces; ++f)
+        if (active[f]) fft.accumulate(m.kernel_hat[c * kForces + f].data(), m.kernel_imaginary[c * kForces + f], m.load_hat[f].data());
+      fft.inverse();
+      fft.crop(m.margin, m.margin, g.nx, g.ny, 1.0 / static_cast<double>(n_real), out.data()->data() + c, kComponents);
     }
   }
 

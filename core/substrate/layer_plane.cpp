@@ -1,10 +1,10 @@
 #include "substrate/layer_plane.h"
 
 #include "common/lagrange.h"
+#include "substrate/real_fft2d.h"
 
 #include "substrate/point_kernels.h"
 
-#include <fftw3.h>
 
 #include <algorithm>
 #include <array>
@@ -22,15 +22,6 @@ namespace {
 
 constexpr int kComponents = 6;
 constexpr int kForces = 3;
-
-int fast_size(int n) {
-  for (int m = std::max(n, 1);; ++m) {
-    int r = m;
-    for (int f : {2, 3, 5, 7})
-      while (r % f == 0) r /= f;
-    if (r == 1) return m;
-  }
-}
 
 double max_component(const Stress& s) {
   double m = 0.0;
@@ -84,9 +75,7 @@ struct LayerFftPlane::Impl {
   std::unique_ptr<FftPlane> halfspace;
   int px = 0, py = 0, pxc = 0;
   double margin = 0.0, image_r = 0.0;
-  double* real = nullptr;
-  fftw_complex* spec = nullptr;
-  fftw_plan forward = nullptr, inverse = nullptr;
+  std::unique_ptr<RealFft2d> fft;
   // Transfer functions times 1 / (g^(k) px py), band-limited; one double per entry, real or
   // imaginary as `imaginary` says.
   std::vector<double> transfer[kComponents * kForces];
@@ -122,14 +111,11 @@ LayerFftPlane::LayerFftPlane(const PlaneGrid& g, const LayerSpec& layer, const L
   const double peak_length = std::max(h, o.patches ? o.min_contact_radius : 0.0);
   m.image_r = image_radius(layer, std::min(g.depth, layer.thickness), peak_length, o.image_tolerance, o.tangential,
                            m.correction);
-  m.px = fast_size(static_cast<int>(std::ceil(((g.nx - 1) * g.hx + m.margin + m.image_r) / g.hx)) + 1);
-  m.py = fast_size(static_cast<int>(std::ceil(((g.ny - 1) * g.hy + m.margin + m.image_r) / g.hy)) + 1);
-  m.pxc = m.px / 2 + 1;
-  const std::size_t n_real = static_cast<std::size_t>(m.px) * m.py, n_spec = static_cast<std::size_t>(m.pxc) * m.py;
-  m.real = fftw_alloc_real(n_real);
-  m.spec = fftw_alloc_complex(n_spec);
-  m.forward = fftw_plan_dft_r2c_2d(m.py, m.px, m.real, m.spec, FFTW_ESTIMATE);
-  m.inverse = fftw_plan_dft_c2r_2d(m.py, m.px, m.spec, m.real, FFTW_ESTIMATE);
+  // Periodic: the period covers the plane, the load margin and the images' reach.
+  m.fft = std::make_unique<RealFft2d>(static_cast<int>(std::ceil(((g.nx - 1) * g.hx + m.margin + m.image_r) / g.hx)) + 1,
+                                      static_cast<int>(std::ceil(((g.ny - 1) * g.hy + m.margin + m.image_r) / g.hy)) + 1);
+  m.px = m.fft->nx(), m.py = m.fft->ny(), m.pxc = m.fft->nxc();
+  const std::size_t n_real = m.fft->n_real(), n_spec = m.fft->n_spec();
 
   m.kx.resize(m.pxc), m.ky.resize(m.py);
   for (int i = 0; i < m.pxc; ++i) m.kx[i] = 2.0 * std::numbers::pi * i / (m.px * g.hx);
@@ -169,13 +155,7 @@ LayerFftPlane::LayerFftPlane(const PlaneGrid& g, const LayerSpec& layer, const L
   for (auto& lh : m.load_hat) lh.resize(n_spec);
 }
 
-LayerFftPlane::~LayerFftPlane() {
-  if (!impl_) return;
-  fftw_destroy_plan(impl_->forward);
-  fftw_destroy_plan(impl_->inverse);
-  fftw_free(impl_->real);
-  fftw_free(impl_->spec);
-}
+LayerFftPlane::~LayerFftPlane() = default;
 
 int LayerFftPlane::fft_nx() const { return impl_->px; }
 int LayerFftPlane::fft_ny() const { return impl_->py; }
@@ -268,7 +248,7 @@ std::vector<Stress> LayerFftPlane::evaluate(const ContactLoads& loads) {
   for (auto& gr : grid) gr.resize(n_real);
   std::vector<double> wx(2 * W), wy(2 * W);
   std::vector<int> ix(2 * W), iy(2 * W);
-  auto* spec = reinterpret_cast<std::complex<double>*>(m.spec);
+  std::complex<double>* spec = m.fft->spec();
   std::vector<double> multiplier(n_spec, 0.0);  // zero outside the band
   for (const Pass& pass : passes) {
     for (int f = 0; f < kForces; ++f)
@@ -305,8 +285,8 @@ std::vector<Stress> LayerFftPlane::evaluate(const ContactLoads& loads) {
         }
     for (int f = 0; f < kForces; ++f) {
       if (!active[f]) continue;
-      std::copy(grid[f].begin(), grid[f].end(), m.real);
-      fftw_execute(m.forward);
+      std::copy(grid[f].begin(), grid[f].end(), m.fft->real());
+      m.fft->forward();
       std::complex<double>* lh = m.load_hat[f].data();
       if (plain) {
         for (std::size_t q = 0; q < n_spec; ++q) lh[q] += spec[q];
@@ -319,21 +299,11 @@ std::vector<Stress> LayerFftPlane::evaluate(const ContactLoads& loads) {
 
   std::vector<Stress> out(static_cast<std::size_t>(g.nx) * g.ny);
   for (int c = 0; c < kComponents; ++c) {
-    std::fill(spec, spec + n_spec, std::complex<double>(0.0, 0.0));
-    for (int f = 0; f < kForces; ++f) {
-      if (!active[f]) continue;
-      const double* t = m.transfer[c * kForces + f].data();
-      const std::complex<double>* lh = m.load_hat[f].data();
-      if (m.imaginary[c * kForces + f]) {
-        for (std::size_t q = 0; q < n_spec; ++q) spec[q] += std::complex<double>(-t[q] * lh[q].imag(), t[q] * lh[q].real());
-      } else {
-        for (std::size_t q = 0; q < n_spec; ++q) spec[q] += t[q] * lh[q];
-      }
-    }
-    fftw_execute(m.inverse);
-    for (int j = 0; j < g.ny; ++j)
-      for (int i = 0; i < g.nx; ++i)
-        out[static_cast<std::size_t>(j) * g.nx + i].data()[c] = m.real[static_cast<std::size_t>(j) * m.px + i];
+    m.fft->clear_spec();
+    for (int f = 0; f < kForces; ++f)
+      if (active[f]) m.fft->accumulate(m.transfer[c * kForces + f].data(), m.imaginary[c * kForces + f], m.load_hat[f].data());
+    m.fft->inverse();
+    m.fft->crop(0, 0, g.nx, g.ny, 1.0, out.data()->data() + c, kComponents);
   }
   if (m.hybrid) {
     const std::vector<Stress> hs = m.halfspace->evaluate(loads);
@@ -359,9 +329,7 @@ struct LayerCorrectionGrid::Impl {
   int px = 0, py = 0, pxc = 0; // FFT size
   int forces[3] = {2, 0, 1};
   int n_forces = 1;
-  double* real = nullptr;
-  fftw_complex* spec = nullptr;
-  fftw_plan forward = nullptr, inverse = nullptr;
+  std::unique_ptr<RealFft2d> fft;
   std::vector<std::complex<double>> kernel[kComponents * kForces];  // spectra / (px py)
   std::vector<std::complex<double>> load_hat[kForces];
 };
@@ -397,13 +365,9 @@ LayerCorrectionGrid::LayerCorrectionGrid(const PlaneGrid& g, const PointLoadCorr
   m.xl0 = m.xc0 - ax * m.hcx, m.yl0 = m.yc0 - ay * m.hcy;
   m.nlx = std::max(2 * hw, static_cast<int>(std::ceil((std::max(lx1, m.xc0) - m.xl0) / m.hcx)) + hw + 1);
   m.nly = std::max(2 * hw, static_cast<int>(std::ceil((std::max(ly1, m.yc0) - m.yl0) / m.hcy)) + hw + 1);
-  m.px = fast_size(m.nox + m.nlx - 1), m.py = fast_size(m.noy + m.nly - 1);
-  m.pxc = m.px / 2 + 1;
-  const std::size_t n_real = static_cast<std::size_t>(m.px) * m.py, n_spec = static_cast<std::size_t>(m.pxc) * m.py;
-  m.real = fftw_alloc_real(n_real);
-  m.spec = fftw_alloc_complex(n_spec);
-  m.forward = fftw_plan_dft_r2c_2d(m.py, m.px, m.real, m.spec, FFTW_ESTIMATE);
-  m.inverse = fftw_plan_dft_c2r_2d(m.py, m.px, m.spec, m.real, FFTW_ESTIMATE);
+  m.fft = std::make_unique<RealFft2d>(m.nox + m.nlx - 1, m.noy + m.nly - 1);  // linear: no wrap-around
+  m.px = m.fft->nx(), m.py = m.fft->ny(), m.pxc = m.fft->nxc();
+  const std::size_t n_real = m.fft->n_real(), n_spec = m.fft->n_spec();
   // The kernel at offset (n_x + ax) hcx, (n_y + ay) hcy for n in [-(nl - 1), no - 1], stored
   // circularly (px >= no + nl - 1: no wrap-around reaches an output node).
   std::vector<Stress> samples[kForces];
@@ -423,12 +387,12 @@ LayerCorrectionGrid::LayerCorrectionGrid(const PlaneGrid& g, const PointLoadCorr
       }
     }
   }
-  auto* spec = reinterpret_cast<std::complex<double>*>(m.spec);
+  std::complex<double>* spec = m.fft->spec();
   const double scale = 1.0 / static_cast<double>(n_real);
   for (int fi = 0; fi < m.n_forces; ++fi)
     for (int c = 0; c < kComponents; ++c) {
-      for (std::size_t q = 0; q < n_real; ++q) m.real[q] = samples[fi][q].data()[c];
-      fftw_execute(m.forward);
+      for (std::size_t q = 0; q < n_real; ++q) m.fft->real()[q] = samples[fi][q].data()[c];
+      m.fft->forward();
       auto& k = m.kernel[c * kForces + m.forces[fi]];
       k.resize(n_spec);
       for (std::size_t q = 0; q < n_spec; ++q) k[q] = scale * spec[q];
@@ -436,13 +400,7 @@ LayerCorrectionGrid::LayerCorrectionGrid(const PlaneGrid& g, const PointLoadCorr
   for (int fi = 0; fi < m.n_forces; ++fi) m.load_hat[m.forces[fi]].resize(n_spec);
 }
 
-LayerCorrectionGrid::~LayerCorrectionGrid() {
-  if (!impl_) return;
-  fftw_destroy_plan(impl_->forward);
-  fftw_destroy_plan(impl_->inverse);
-  fftw_free(impl_->real);
-  fftw_free(impl_->spec);
-}
+LayerCorrectionGrid::~LayerCorrectionGrid() = default;
 
 int LayerCorrectionGrid::coarsening_x() const { return impl_->mx; }
 int LayerCorrectionGrid::coarsening_y() const { return impl_->my; }
@@ -486,28 +444,22 @@ std::vector<Stress> LayerCorrectionGrid::evaluate(const ContactLoads& loads) {
       }
     }
   }
-  auto* spec = reinterpret_cast<std::complex<double>*>(m.spec);
+  std::complex<double>* spec = m.fft->spec();
   for (int f = 0; f < kForces; ++f) {
     if (!active[f]) continue;
-    std::copy(grids[f].begin(), grids[f].end(), m.real);
-    fftw_execute(m.forward);
+    std::copy(grids[f].begin(), grids[f].end(), m.fft->real());
+    m.fft->forward();
     std::copy(spec, spec + n_spec, m.load_hat[f].begin());
   }
   const std::size_t n_coarse = static_cast<std::size_t>(m.nox) * m.noy;
   std::vector<Stress> coarse(n_coarse);
   const bool any = active[0] || active[1] || active[2];
   for (int c = 0; c < kComponents && any; ++c) {
-    std::fill(spec, spec + n_spec, std::complex<double>(0.0, 0.0));
-    for (int f = 0; f < kForces; ++f) {
-      if (!active[f]) continue;
-      const std::complex<double>* k = m.kernel[c * kForces + f].data();
-      const std::complex<double>* lh = m.load_hat[f].data();
-      for (std::size_t q = 0; q < n_spec; ++q) spec[q] += k[q] * lh[q];
-    }
-    fftw_execute(m.inverse);
-    for (int j = 0; j < m.noy; ++j)
-      for (int i = 0; i < m.nox; ++i)
-        coarse[static_cast<std::size_t>(j) * m.nox + i].data()[c] = m.real[static_cast<std::size_t>(j) * m.px + i];
+    m.fft->clear_spec();
+    for (int f = 0; f < kForces; ++f)
+      if (active[f]) m.fft->accumulate(m.kernel[c * kForces + f].data(), m.load_hat[f].data());
+    m.fft->inverse();
+    m.fft->crop(0, 0, m.nox, m.noy, 1.0, coarse.data()->data() + c, kComponents);
   }
   if (!outside.empty()) {
 #pragma omp parallel for schedule(static)

@@ -1,0 +1,61 @@
+#include "substrate/real_fft2d.h"
+
+#include <fftw3.h>
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace depostress {
+
+int RealFft2d::fast_size(int n) {
+  for (int m = std::max(n, 1);; ++m) {
+    int r = m;
+    for (int f : {2, 3, 5, 7})
+      while (r % f == 0) r /= f;
+    if (r == 1) return m;
+  }
+}
+
+RealFft2d::RealFft2d(int min_nx, int min_ny) : nx_(fast_size(min_nx)), ny_(fast_size(min_ny)) {
+  real_ = fftw_alloc_real(n_real());
+  spec_ = reinterpret_cast<std::complex<double>*>(fftw_alloc_complex(n_spec()));
+  if (!real_ || !spec_) throw std::bad_alloc();
+  auto* spec = reinterpret_cast<fftw_complex*>(spec_);
+  forward_ = fftw_plan_dft_r2c_2d(ny_, nx_, real_, spec, FFTW_ESTIMATE);
+  inverse_ = fftw_plan_dft_c2r_2d(ny_, nx_, spec, real_, FFTW_ESTIMATE);
+}
+
+RealFft2d::~RealFft2d() {
+  fftw_destroy_plan(static_cast<fftw_plan>(forward_));
+  fftw_destroy_plan(static_cast<fftw_plan>(inverse_));
+  fftw_free(real_);
+  fftw_free(spec_);
+}
+
+void RealFft2d::forward() { fftw_execute(static_cast<fftw_plan>(forward_)); }
+void RealFft2d::inverse() { fftw_execute(static_cast<fftw_plan>(inverse_)); }
+void RealFft2d::clear_spec() { std::fill(spec_, spec_ + n_spec(), std::complex<double>(0.0, 0.0)); }
+
+void RealFft2d::accumulate(const double* kernel, bool imaginary, const std::complex<double>* load) {
+  const std::size_t n = n_spec();
+  std::complex<double>* s = spec_;
+  if (imaginary) {
+    // (i k) (a + i b) = -k b + i k a
+    for (std::size_t q = 0; q < n; ++q) s[q] += std::complex<double>(-kernel[q] * load[q].imag(), kernel[q] * load[q].real());
+  } else {
+    for (std::size_t q = 0; q < n; ++q) s[q] += kernel[q] * load[q];
+  }
+}
+
+void RealFft2d::accumulate(const std::complex<double>* kernel, const std::complex<double>* load) {
+  const std::size_t n = n_spec();
+  for (std::size_t q = 0; q < n; ++q) spec_[q] += kernel[q] * load[q];
+}
+
+void RealFft2d::crop(int x0, int y0, int nx, int ny, double scale, double* out, std::size_t stride) const {
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i)
+      out[(static_cast<std::size_t>(j) * nx + i) * stride] = scale * real_[static_cast<std::size_t>(j + y0) * nx_ + (i + x0)];
+}
+
+}  // namespace depostress

@@ -1,0 +1,56 @@
+// The one padded real 2-D FFT engine of the FFT planes (FftPlane, LayerFftPlane,
+// LayerCorrectionGrid): its size, the smallest product of 2, 3, 5 and 7 at or above the size each
+// caller needs for a linear (zero-padded) or a periodic convolution; the FFTW buffers and plans,
+// made once (FFTW_ESTIMATE: quick to plan and deterministic); forward and inverse transforms; the
+// spectral multiply-accumulate of a kernel and a load spectrum; and the crop of the inverse onto
+// an output window.
+//
+// Layout: row-major, y rows of nx() reals (x fastest); the spectrum has nxc() = nx() / 2 + 1
+// columns. Inverse transforms are not normalized (divide by n_real(), or fold 1/n_real() into the
+// kernel, as the callers do).
+#pragma once
+
+#include <complex>
+#include <cstddef>
+
+namespace depostress {
+
+class RealFft2d {
+ public:
+  // Sizes at least min_nx x min_ny points.
+  RealFft2d(int min_nx, int min_ny);
+  ~RealFft2d();
+  RealFft2d(const RealFft2d&) = delete;
+  RealFft2d& operator=(const RealFft2d&) = delete;
+
+  // Smallest n' >= n with only the factors 2, 3, 5, 7 (fast FFTW sizes).
+  static int fast_size(int n);
+
+  int nx() const { return nx_; }
+  int ny() const { return ny_; }
+  int nxc() const { return nx_ / 2 + 1; }
+  std::size_t n_real() const { return static_cast<std::size_t>(nx_) * ny_; }
+  std::size_t n_spec() const { return static_cast<std::size_t>(nxc()) * ny_; }
+
+  double* real() { return real_; }
+  std::complex<double>* spec() { return spec_; }
+
+  void forward();  // real() -> spec()
+  void inverse();  // spec() -> real(), not normalized
+  void clear_spec();
+  // spec() += kernel * load over the spectrum. The kernel holds one double per entry: its
+  // transform is purely real, or purely imaginary (an odd kernel: entry k stands for i k).
+  void accumulate(const double* kernel, bool imaginary, const std::complex<double>* load);
+  void accumulate(const std::complex<double>* kernel, const std::complex<double>* load);
+  // out[(j * nx + i) * stride] = scale * real()[(j + y0) * nx() + (i + x0)] for i < nx, j < ny.
+  void crop(int x0, int y0, int nx, int ny, double scale, double* out, std::size_t stride) const;
+
+ private:
+  int nx_ = 0, ny_ = 0;
+  double* real_ = nullptr;
+  std::complex<double>* spec_ = nullptr;
+  void* forward_ = nullptr;  // fftw_plan
+  void* inverse_ = nullptr;
+};
+
+}  // namespace depostress
