@@ -92,8 +92,9 @@ Handle open_file_rw(const std::string& path) {
   const hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
   if (id < 0) {
     H5Eclear2(H5E_DEFAULT);
-    // Its folder removed under a running run (a checkpoint reopens run.h5): an output error, exit 4.
-    if (!std::filesystem::exists(std::filesystem::path(path).parent_path())) throw OutputError(path, system_reason(ENOENT));
+    // Removed (with its folder) under a running run, which reopens run.h5 after each checkpoint:
+    // an output error, exit 4. (The folder may still be there while it is being removed.)
+    if (!std::filesystem::exists(path)) throw OutputError(path, system_reason(ENOENT));
     throw InputError("error: " + path + ":0: (input): cannot open as an HDF5 file for writing");
   }
   return Handle(id, H5Fclose);
