@@ -19,9 +19,41 @@ namespace depostress::hankel {
 
 // J0..J3(x): glibc's j0, j1; J2, J3 by upward recurrence for x >= 3 (stable for n < x), by
 // their power series below.
+// J0 and J1 at x >= 25 by Hankel's asymptotic expansion (Abramowitz & Stegun 9.2.5, 9.2.9-10) with
+// one sincos for both (the tables' builds evaluate ~10^6-10^7 of them; libm's j0 and j1 take a
+// sincos each): J_nu = sqrt(2 / (pi x)) (P cos chi - Q sin chi), chi = x - (nu / 2 + 1/4) pi,
+// the series' terms a_k / x^k = a_{k-1} / x^{k-1} (4 nu^2 - (2k - 1)^2) / (8 k x), summed until
+// they fall below 1e-17 (20 terms at x = 25, 6 at x = 1000). cos chi0 = (cos x + sin x) / sqrt 2,
+// sin chi0 = (sin x - cos x) / sqrt 2: no subtraction of pi/4 from a large x.
+inline void bessel_01_asymptotic(double x, double& j0, double& j1) {
+  double p0 = 1.0, q0 = 0.0, p1 = 1.0, q1 = 0.0;
+  double t0 = 1.0, t1 = 1.0;  // a_k(nu) / x^k for nu = 0, 1
+  const double inv8x = 1.0 / (8.0 * x);
+  for (int k = 1; k < 40; ++k) {
+    const double odd = (2.0 * k - 1.0) * (2.0 * k - 1.0);
+    t0 *= (0.0 - odd) * inv8x / k;
+    t1 *= (4.0 - odd) * inv8x / k;
+    // k odd: Q gets (-1)^((k-1)/2) a_k / x^k; k even: P gets (-1)^(k/2) a_k / x^k.
+    const double sign = ((k / 2) % 2 == 0) ? 1.0 : -1.0;
+    if (k % 2) q0 += sign * t0, q1 += sign * t1;
+    else p0 += sign * t0, p1 += sign * t1;
+    if (std::abs(t0) < 1e-17 && std::abs(t1) < 1e-17) break;
+  }
+  double sx, cx;
+  ::sincos(x, &sx, &cx);
+  const double c0 = (cx + sx) * std::numbers::sqrt2 * 0.5, s0 = (sx - cx) * std::numbers::sqrt2 * 0.5;
+  const double amp = std::sqrt(2.0 / (std::numbers::pi * x));
+  j0 = amp * (p0 * c0 - q0 * s0);
+  j1 = amp * (p1 * s0 + q1 * c0);  // chi1 = chi0 - pi/2
+}
+
 inline void bessel_0123(double x, double j[4]) {
-  j[0] = ::j0(x);
-  j[1] = ::j1(x);
+  if (x >= 25.0) {
+    bessel_01_asymptotic(x, j[0], j[1]);
+  } else {
+    j[0] = ::j0(x);
+    j[1] = ::j1(x);
+  }
   if (x >= 3.0) {
     j[2] = 2.0 * j[1] / x - j[0];
     j[3] = 4.0 * j[2] / x - j[1];

@@ -280,10 +280,12 @@ std::vector<Stress> StackTables::evaluate(const ContactLoads& loads, const std::
       if (l.force.x() != 0.0 || l.force.y() != 0.0)
         throw std::invalid_argument("StackTables: tangential load on normal-load tables");
   if (loads.empty()) return std::vector<Stress>(points.size());
-  // Each depth's table reaches the farthest corner of the loads' bounding box from its points.
+  // Each depth's table reaches the farthest corner of the loads' bounding box (and of the reach
+  // box) from its points.
   std::map<double, double> reach;
   if (!loads.empty()) {
     double x0 = loads[0].position.x(), x1 = x0, y0 = loads[0].position.y(), y1 = y0;
+    if (has_reach_box_) x0 = std::min(x0, box_[0]), x1 = std::max(x1, box_[1]), y0 = std::min(y0, box_[2]), y1 = std::max(y1, box_[3]);
     for (const ContactLoad& l : loads)
       x0 = std::min(x0, l.position.x()), x1 = std::max(x1, l.position.x()), y0 = std::min(y0, l.position.y()),
       y1 = std::max(y1, l.position.y());

@@ -88,11 +88,18 @@ class StackTables {
   std::vector<Stress> superpose(const ContactLoads& loads, const std::vector<Vec3>& points);
   // The correction alone (no half-space part) at the points.
   std::vector<Stress> correction(const ContactLoads& loads, const std::vector<Vec3>& points);
+  // Tables for superpose / correction reach at least over this box [m] (the maps' extent, where
+  // the deposit will be), so that a spreading deposit does not rebuild them level by level.
+  void reach_over(double x_min, double x_max, double y_min, double y_max) {
+    has_reach_box_ = true, box_[0] = x_min, box_[1] = x_max, box_[2] = y_min, box_[3] = y_max;
+  }
 
  private:
   std::vector<Stress> evaluate(const ContactLoads& loads, const std::vector<Vec3>& points, bool half_space);
   LayerStack stack_;
   bool tangential_;
+  bool has_reach_box_ = false;
+  double box_[4] = {0, 0, 0, 0};
   std::mutex mutex_;
   static constexpr int kCappedLevel = 1 << 20;
   std::map<std::pair<double, int>, std::unique_ptr<StackDepthTable>> tables_;  // (depth, reach level)

@@ -158,7 +158,9 @@ struct SubstrateModel::StackCorrection final : SubstrateModel::Correction {
   std::map<std::size_t, Slot> grids;
 
   StackCorrection(const LayerStack& s, const std::optional<PatchKernelOptions>& p, bool tangential, const Extent& e)
-      : patch(p), planes(e), tables(s, tangential) {}
+      : patch(p), planes(e), tables(s, tangential) {
+    if (!e.empty) tables.reach_over(e.x_lo, e.x_hi, e.y_lo, e.y_hi);
+  }
   std::vector<Stress> points(const ContactLoads& loads, const std::vector<Vec3>& points) override {
     if (!patch) return tables.superpose(loads, points);
     StackPointOptions o;

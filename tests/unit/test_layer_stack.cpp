@@ -302,3 +302,19 @@ TEST(StackDepthTable, ReadsBackTheQuadratureAtEveryOffset) {
     }
   }
 }
+
+#include "substrate/hankel_sums.h"
+
+TEST(Bessel, TheAsymptoticJ0J1AreLibmsFromTwentyFiveOn) {
+  // The tables' builds take J0, J1 at x >= 25 from Hankel's expansion with one sincos: against
+  // libm's j0 / j1 (a few ulp) to 1e-15 of the envelope sqrt(2 / (pi x)), and J2 = 2 J1 / x - J0
+  // by the recurrence both ways.
+  for (double x = 25.0; x < 2e5; x *= 1.0137) {
+    double j[4];
+    ds::hankel::bessel_0123(x, j);
+    const double env = std::sqrt(2.0 / (std::numbers::pi * x));
+    EXPECT_NEAR(j[0], ::j0(x), 1e-15 * env) << "x " << x;
+    EXPECT_NEAR(j[1], ::j1(x), 1e-15 * env) << "x " << x;
+    EXPECT_NEAR(j[2], 2.0 * ::j1(x) / x - ::j0(x), 2e-15 * env) << "x " << x;
+  }
+}
