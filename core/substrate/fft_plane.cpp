@@ -226,68 +226,66 @@ std::vector<Stress> FftPlane::evaluate(const ContactLoads& loads) {
 
   // Near field: exact minus gridded wherever rho < r_correct.
   const double r2_lim = m.r_correct * m.r_correct - g.depth * g.depth;
+  // Calls node(i, j, dx, dy) at every plane node within the near field of load l.
+  const auto for_near_nodes = [&](const ContactLoad& l, auto&& node) {
+    const double r_lim = std::sqrt(r2_lim);
+    const int i_lo = std::max(0, static_cast<int>(std::ceil((l.position.x() - r_lim - g.x0) / g.hx)));
+    const int i_hi = std::min(g.nx - 1, static_cast<int>(std::floor((l.position.x() + r_lim - g.x0) / g.hx)));
+    const int j_lo = std::max(0, static_cast<int>(std::ceil((l.position.y() - r_lim - g.y0) / g.hy)));
+    const int j_hi = std::min(g.ny - 1, static_cast<int>(std::floor((l.position.y() + r_lim - g.y0) / g.hy)));
+    for (int j = j_lo; j <= j_hi; ++j)
+      for (int i = i_lo; i <= i_hi; ++i) {
+        const double dx = g.x0 + i * g.hx - l.position.x(), dy = g.y0 + j * g.hy - l.position.y();
+        if (dx * dx + dy * dy < r2_lim) node(i, j, dx, dy);
+      }
+  };
+  // Adds exact + corr (the gridded part, negated) at node (i, j).
+  const auto add_at = [&](int i, int j, const Stress& ex, const double corr[kComponents]) {
+    const double e[kComponents] = {ex.xx, ex.yy, ex.zz, ex.xy, ex.yz, ex.zx};
+    double* dst = out[static_cast<std::size_t>(j) * g.nx + i].data();
+    for (int c = 0; c < kComponents; ++c) dst[c] += e[c] + corr[c];
+  };
   if (r2_lim > 0.0 && !active[0] && !active[1] && !patch_) {
     // Normal loads only (the paper's section 3.3): the fz column of the samples (6 products per
     // stencil node instead of 18) and Boussinesq alone.
-    const double r_lim = std::sqrt(r2_lim);
     for (const Spread& s : gridded) {
       const ContactLoad& l = *s.load;
       double stencil_fz[16];
       for (int b = 0; b < 4; ++b)
         for (int a = 0; a < 4; ++a) stencil_fz[b * 4 + a] = s.wx[a] * s.wy[b] * l.force.z();
-      const int i_lo = std::max(0, static_cast<int>(std::ceil((l.position.x() - r_lim - g.x0) / g.hx)));
-      const int i_hi = std::min(g.nx - 1, static_cast<int>(std::floor((l.position.x() + r_lim - g.x0) / g.hx)));
-      const int j_lo = std::max(0, static_cast<int>(std::ceil((l.position.y() - r_lim - g.y0) / g.hy)));
-      const int j_hi = std::min(g.ny - 1, static_cast<int>(std::floor((l.position.y() + r_lim - g.y0) / g.hy)));
-      for (int j = j_lo; j <= j_hi; ++j)
-        for (int i = i_lo; i <= i_hi; ++i) {
-          const double dx = g.x0 + i * g.hx - l.position.x(), dy = g.y0 + j * g.hy - l.position.y();
-          if (dx * dx + dy * dy >= r2_lim) continue;
-          double corr[kComponents] = {0, 0, 0, 0, 0, 0};
-          for (int b = 0; b < 4; ++b)
-            for (int a = 0; a < 4; ++a) {
-              const double* t = m.sample_z(i - (s.ib - 1 + a), j - (s.jb - 1 + b));
-              const double fq = stencil_fz[b * 4 + a];
-              for (int c = 0; c < kComponents; ++c) corr[c] -= t[c] * fq;
-            }
-          Stress ex = boussinesq(l.force.z(), dx, dy, g.depth, m.nu);
-          if (correction_) ex += correction_->correction(l.force, dx, dy, g.depth);
-          const double e[kComponents] = {ex.xx, ex.yy, ex.zz, ex.xy, ex.yz, ex.zx};
-          double* dst = out[static_cast<std::size_t>(j) * g.nx + i].data();
-          for (int c = 0; c < kComponents; ++c) dst[c] += e[c] + corr[c];
-        }
+      for_near_nodes(l, [&](int i, int j, double dx, double dy) {
+        double corr[kComponents] = {0, 0, 0, 0, 0, 0};
+        for (int b = 0; b < 4; ++b)
+          for (int a = 0; a < 4; ++a) {
+            const double* t = m.sample_z(i - (s.ib - 1 + a), j - (s.jb - 1 + b));
+            const double fq = stencil_fz[b * 4 + a];
+            for (int c = 0; c < kComponents; ++c) corr[c] -= t[c] * fq;
+          }
+        Stress ex = boussinesq(l.force.z(), dx, dy, g.depth, m.nu);
+        if (correction_) ex += correction_->correction(l.force, dx, dy, g.depth);
+        add_at(i, j, ex, corr);
+      });
     }
   } else if (r2_lim > 0.0) {
-    const double r_lim = std::sqrt(r2_lim);
     for (const Spread& s : gridded) {
       const ContactLoad& l = *s.load;
       double stencil_force[16][kForces];
       for (int b = 0; b < 4; ++b)
         for (int a = 0; a < 4; ++a)
           for (int f = 0; f < kForces; ++f) stencil_force[b * 4 + a][f] = s.wx[a] * s.wy[b] * l.force[f];
-      const int i_lo = std::max(0, static_cast<int>(std::ceil((l.position.x() - r_lim - g.x0) / g.hx)));
-      const int i_hi = std::min(g.nx - 1, static_cast<int>(std::floor((l.position.x() + r_lim - g.x0) / g.hx)));
-      const int j_lo = std::max(0, static_cast<int>(std::ceil((l.position.y() - r_lim - g.y0) / g.hy)));
-      const int j_hi = std::min(g.ny - 1, static_cast<int>(std::floor((l.position.y() + r_lim - g.y0) / g.hy)));
-      for (int j = j_lo; j <= j_hi; ++j)
-        for (int i = i_lo; i <= i_hi; ++i) {
-          const double dx = g.x0 + i * g.hx - l.position.x(), dy = g.y0 + j * g.hy - l.position.y();
-          if (dx * dx + dy * dy >= r2_lim) continue;
-          double corr[kComponents] = {0, 0, 0, 0, 0, 0};
-          for (int b = 0; b < 4; ++b)
-            for (int a = 0; a < 4; ++a) {
-              const double* t = m.sample(i - (s.ib - 1 + a), j - (s.jb - 1 + b));
-              const double* fq = stencil_force[b * 4 + a];
-              for (int c = 0; c < kComponents; ++c)
-                corr[c] -= t[c * kForces] * fq[0] + t[c * kForces + 1] * fq[1] + t[c * kForces + 2] * fq[2];
-            }
-          const Stress ex = patch_   ? patch_load(l.force, l.contact_radius, dx, dy, g.depth, m.nu, patch_options_)
-                            : correction_ ? exact(l, dx, dy)
-                                          : point_load(l.force, dx, dy, g.depth, m.nu);
-          const double e[kComponents] = {ex.xx, ex.yy, ex.zz, ex.xy, ex.yz, ex.zx};
-          double* dst = out[static_cast<std::size_t>(j) * g.nx + i].data();
-          for (int c = 0; c < kComponents; ++c) dst[c] += e[c] + corr[c];
-        }
+      for_near_nodes(l, [&](int i, int j, double dx, double dy) {
+        double corr[kComponents] = {0, 0, 0, 0, 0, 0};
+        for (int b = 0; b < 4; ++b)
+          for (int a = 0; a < 4; ++a) {
+            const double* t = m.sample(i - (s.ib - 1 + a), j - (s.jb - 1 + b));
+            const double* fq = stencil_force[b * 4 + a];
+            for (int c = 0; c < kComponents; ++c)
+              corr[c] -= t[c * kForces] * fq[0] + t[c * kForces + 1] * fq[1] + t[c * kForces + 2] * fq[2];
+          }
+        const Stress ex = patch_ ? patch_load(l.force, l.contact_radius, dx, dy, g.depth, m.nu, patch_options_)
+                                 : correction_ ? exact(l, dx, dy) : point_load(l.force, dx, dy, g.depth, m.nu);
+        add_at(i, j, ex, corr);
+      });
     }
   }
 

@@ -3,31 +3,17 @@
 #include "substrate/point_kernels.h"
 #include "substrate/superposition.h"
 
+#include "../plane_compare.h"
+
 #include <gtest/gtest.h>
 
 #include <random>
 
 namespace ds = depostress;
+using depostress::testing::relative_difference;
+using depostress::testing::plane_nodes;
 
 namespace {
-
-std::vector<ds::Vec3> nodes(const ds::PlaneGrid& g) {
-  std::vector<ds::Vec3> p;
-  for (int j = 0; j < g.ny; ++j)
-    for (int i = 0; i < g.nx; ++i) p.emplace_back(g.x0 + i * g.hx, g.y0 + j * g.hy, g.depth);
-  return p;
-}
-
-// Largest component difference relative to the largest component of the reference.
-double relative_difference(const std::vector<ds::Stress>& a, const std::vector<ds::Stress>& b) {
-  double diff = 0.0, scale = 0.0;
-  for (std::size_t k = 0; k < a.size(); ++k) {
-    const double* x = const_cast<ds::Stress&>(a[k]).data();
-    const double* y = const_cast<ds::Stress&>(b[k]).data();
-    for (int c = 0; c < 6; ++c) diff = std::max(diff, std::abs(x[c] - y[c])), scale = std::max(scale, std::abs(y[c]));
-  }
-  return diff / scale;
-}
 
 ds::ContactLoads random_loads(int n, const ds::PlaneGrid& g, bool on_nodes, unsigned seed, double margin = 0.0) {
   std::mt19937 rng(seed);
@@ -64,7 +50,7 @@ TEST(FftPlane, MatchesDirectSumForLoadsOnNodes) {
   const auto loads = random_loads(300, g, true, 1, 0.1);
   ds::FftPlane fft(g, 0.3);
   const auto a = fft.evaluate(loads);
-  const auto b = ds::superpose_point_loads(loads, nodes(g), 0.3);
+  const auto b = ds::superpose_point_loads(loads, plane_nodes(g), 0.3);
   EXPECT_LT(relative_difference(a, b), 1e-8);
 }
 
@@ -75,7 +61,7 @@ TEST(FftPlane, OffGridLoadsAgreeWithTheDirectSum) {
     const auto loads = random_loads(400, g, false, 2, 0.1);
     ds::FftPlane fft(g, 0.3);
     const auto a = fft.evaluate(loads);
-    const auto b = ds::superpose_point_loads(loads, nodes(g), 0.3);
+    const auto b = ds::superpose_point_loads(loads, plane_nodes(g), 0.3);
     EXPECT_LT(relative_difference(a, b), 2e-4) << "depth " << depth;
   }
 }
@@ -86,7 +72,7 @@ TEST(FftPlane, LoadsOutsideTheGridAreAddedExactly) {
   loads[0].position = ds::Vec2(-0.5, 0.7), loads[0].force = ds::Vec3(0.2, 0.1, 5.0);  // off the plane
   loads[1].position = ds::Vec2(1.5, 1.5), loads[1].force = ds::Vec3(0.0, 0.0, 3.0);   // on the last node
   ds::FftPlane fft(g, 0.25);
-  EXPECT_LT(relative_difference(fft.evaluate(loads), ds::superpose_point_loads(loads, nodes(g), 0.25)), 1e-12);
+  EXPECT_LT(relative_difference(fft.evaluate(loads), ds::superpose_point_loads(loads, plane_nodes(g), 0.25)), 1e-12);
 }
 
 TEST(FftPlane, ReusesItsPlansAcrossFrames) {

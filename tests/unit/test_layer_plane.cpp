@@ -5,6 +5,8 @@
 #include "substrate/layer_plane.h"
 #include "substrate/patch_surface.h"
 
+#include "../plane_compare.h"
+
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -12,6 +14,8 @@
 #include <random>
 
 namespace ds = depostress;
+using depostress::testing::plane_nodes;
+using depostress::testing::relative_difference;
 using Base = ds::LayerSpec::Base;
 
 namespace {
@@ -28,22 +32,6 @@ ds::ContactLoads random_loads(int n, const ds::PlaneGrid& g, bool tangential, un
     l.contact_radius = ua(rng);
   }
   return loads;
-}
-
-// Largest component difference over the nodes relative to the largest reference component.
-double relative_difference(const std::vector<ds::Stress>& a, const std::vector<ds::Stress>& b) {
-  double diff = 0.0, scale = 0.0;
-  for (std::size_t k = 0; k < a.size(); ++k)
-    for (int c = 0; c < 6; ++c)
-      diff = std::max(diff, std::abs(a[k].data()[c] - b[k].data()[c])), scale = std::max(scale, std::abs(b[k].data()[c]));
-  return diff / scale;
-}
-
-std::vector<ds::Vec3> nodes(const ds::PlaneGrid& g) {
-  std::vector<ds::Vec3> p;
-  for (int j = 0; j < g.ny; ++j)
-    for (int i = 0; i < g.nx; ++i) p.emplace_back(g.x0 + i * g.hx, g.y0 + j * g.hy, g.depth);
-  return p;
 }
 
 }  // namespace
@@ -69,7 +57,7 @@ TEST(LayerFftPlane, MatchesHankelPoints) {
     const auto loads = random_loads(8, g, c.tangential, 7);
     ds::LayerFftPlane plane(g, layer, o);
     const auto fft = plane.evaluate(loads);
-    const auto ref = ds::superpose_layer_loads(loads, nodes(g), ds::PatchProfile::Uniform, layer);
+    const auto ref = ds::superpose_layer_loads(loads, plane_nodes(g), ds::PatchProfile::Uniform, layer);
     const double e = relative_difference(fft, ref);
     std::printf("%s z = %.0f h (H = %.0f h), %s, %s: FFT %d x %d, R = %.1f H, error %.2e of the peak\n",
                 c.base == Base::Bonded ? "bonded" : "smooth", g.depth, H, c.tangential ? "all loads" : "normal loads",
@@ -92,7 +80,7 @@ TEST(LayerFftPlane, PatchesMatchHankelPoints) {
   for (auto profile : {ds::PatchProfile::Uniform, ds::PatchProfile::Hertz}) {
     ds::LayerPointOptions po;
     po.patch.tolerance = 1e-10;
-    const auto ref = ds::superpose_layer_loads(loads, nodes(g), profile, layer, po);
+    const auto ref = ds::superpose_layer_loads(loads, plane_nodes(g), profile, layer, po);
     ds::LayerPlaneOptions o;
     o.patches = true, o.profile = profile, o.radius_bin = 0.0;
     o.patch_spectrum = ds::LayerPlaneOptions::PatchSpectrum::Groups;
@@ -103,7 +91,7 @@ TEST(LayerFftPlane, PatchesMatchHankelPoints) {
     const double e_moments = relative_difference(moments.evaluate(loads), ref);
     ds::PlaneGrid g2 = g;
     g2.depth = 1.0;
-    const auto ref2 = ds::superpose_layer_loads(loads, nodes(g2), profile, layer, po);
+    const auto ref2 = ds::superpose_layer_loads(loads, plane_nodes(g2), profile, layer, po);
     o.patch_spectrum = ds::LayerPlaneOptions::PatchSpectrum::Auto;
     const double e_hybrid = relative_difference(ds::layer_plane_fft(loads, g2, layer, o), ref2);
     std::printf("patches (%s, 6 radii 1.6 h .. 2.5 h), spectral z = 6 h: groups (%d passes) %.2e, Taylor (%d passes) "
@@ -190,7 +178,7 @@ TEST(LayerFftPlane, SurfacePlaneFromCorrectionOnly) {
     ds::LayerFftPlane plane(g, layer, o);
     EXPECT_TRUE(plane.correction_only());
     auto s = plane.evaluate(loads);
-    const auto pts = nodes(g);
+    const auto pts = plane_nodes(g);
     for (std::size_t k = 0; k < pts.size(); ++k)
       for (const auto& l : loads)
         s[k] += ds::patch_surface(l.force.z(), l.contact_radius, pts[k].x() - l.position.x(), pts[k].y() - l.position.y(),
@@ -213,7 +201,7 @@ TEST(LayerFftPlane, BandErrorEstimateFlagsThinLayers) {
     ds::LayerFftPlane plane(g, layer);
     const auto loads = random_loads(4, g, true, 9);
     const double e = relative_difference(plane.evaluate(loads),
-                                         ds::superpose_layer_loads(loads, nodes(g), ds::PatchProfile::Uniform, layer));
+                                         ds::superpose_layer_loads(loads, plane_nodes(g), ds::PatchProfile::Uniform, layer));
     std::printf("H = %.1f h, plane on the base (%s): estimate %.2e, measured %.2e of the peak\n", H,
                 plane.hybrid() ? "hybrid" : "spectral", plane.band_error_estimate(), e);
     if (H < 2.0) {
@@ -297,7 +285,7 @@ TEST(LayerCorrectionGrid, MatchesTheTableSums) {
     EXPECT_EQ(grid.coarsening_x(), 2);
     const std::vector<ds::Stress> c = grid.evaluate(loads);
     std::vector<ds::Stress> ref(c.size());
-    const std::vector<ds::Vec3> p = nodes(g);
+    const std::vector<ds::Vec3> p = plane_nodes(g);
     for (std::size_t k = 0; k < p.size(); ++k)
       for (const auto& l : loads) ref[k] += table.correction(l.force, p[k].x() - l.position.x(), p[k].y() - l.position.y(), depth);
     const double d = relative_difference(c, ref);
@@ -320,7 +308,7 @@ TEST(LayerCorrectionGrid, PlusHalfspacePlaneMatchesHankelPoints) {
   for (std::size_t k = 0; k < s.size(); ++k) s[k] += c[k];
   std::vector<ds::Vec3> sample;
   std::vector<ds::Stress> got;
-  const std::vector<ds::Vec3> p = nodes(g);
+  const std::vector<ds::Vec3> p = plane_nodes(g);
   for (std::size_t k = 0; k < p.size(); k += 37) sample.push_back(p[k]), got.push_back(s[k]);
   const auto ref = ds::superpose_layer_loads(loads, sample, ds::PatchProfile::Uniform, layer);
   const double d = relative_difference(got, ref);

@@ -7,12 +7,15 @@
 #include "substrate/stack_kernels.h"
 #include "substrate/substrate_model.h"
 
+#include "../plane_compare.h"
+
 #include <gtest/gtest.h>
 
 #include <random>
 #include <stdexcept>
 
 namespace ds = depostress;
+using depostress::testing::relative_difference;
 
 namespace {
 
@@ -26,23 +29,6 @@ ds::LayerStack coating() {
   st.base_youngs = 20e9;
   st.base_poisson = 0.3;
   return st;
-}
-
-std::vector<ds::Vec3> nodes(const ds::PlaneGrid& g) {
-  std::vector<ds::Vec3> p;
-  for (int j = 0; j < g.ny; ++j)
-    for (int i = 0; i < g.nx; ++i) p.emplace_back(g.x0 + i * g.hx, g.y0 + j * g.hy, g.depth);
-  return p;
-}
-
-// Largest component difference relative to the largest component of the reference.
-double relative_difference(const std::vector<ds::Stress>& a, const std::vector<ds::Stress>& b) {
-  double diff = 0.0, scale = 0.0;
-  for (std::size_t k = 0; k < a.size(); ++k) {
-    ds::Stress x = a[k], y = b[k];
-    for (int c = 0; c < 6; ++c) diff = std::max(diff, std::abs(x.data()[c] - y.data()[c])), scale = std::max(scale, std::abs(y.data()[c]));
-  }
-  return diff / scale;
 }
 
 // Normal loads over the grid and `outside` spacings beyond its edges.
@@ -72,7 +58,7 @@ TEST(StackFftPlane, EqualsTheTablesNodeByNodeOnFineAndCoarseGrids) {
       ds::FftPlane plane(g, stack.surface_poisson(), 10.0, nullptr, &table);
       for (const double outside : {-1.0, 2.0, 6.0}) {
         const ds::ContactLoads loads = normal_loads(150, g, outside, 7);
-        const double e = relative_difference(plane.evaluate(loads), tables.superpose(loads, nodes(g)));
+        const double e = relative_difference(plane.evaluate(loads), tables.superpose(loads, ds::testing::plane_nodes(g)));
         EXPECT_LT(e, 2e-4) << "h " << h << " depth " << depth << " loads out to " << outside << " spacings";
       }
     }

@@ -7,6 +7,8 @@
 #include "substrate/point_kernels.h"
 #include "substrate/stack_kernels.h"
 
+#include "bench_timing.h"
+
 #include <omp.h>
 
 #include <algorithm>
@@ -18,15 +20,7 @@
 namespace ds = depostress;
 
 namespace {
-double seconds(const std::function<void()>& f) {
-  double best = 1e300;
-  for (int r = 0; r < 3; ++r) {
-    const auto t0 = std::chrono::steady_clock::now();
-    f();
-    best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-  }
-  return best;
-}
+double seconds(const std::function<void()>& f) { return ds::bench::min_seconds_of_3(f); }
 
 // The coated paper scene's stack (paper_figures/scenes/zohdi2016_coated.toml), lengths scaled by s.
 ds::LayerStack coating(double s) {
