@@ -326,8 +326,13 @@ TEST(FolderRemoved, RunStopsNamingThePathAndTheReason) {
   const fs::path out = d.path / "out";
   const Child c = spawn({"run", kScene, "-o", out.string(), "-q"}, d.path / "removed.log");
   ASSERT_TRUE(wait_until([&] { return fs::exists(out / "checkpoint.h5"); }, 60)) << slurp(c.log);
-  fs::remove_all(out);
+  // Renamed away in one step, then removed once the run has stopped: a remove_all racing the run
+  // would meet the files it creates meanwhile ("Directory not empty"). To the run both look alike:
+  // every path under out/ it opens from now on is gone.
+  const fs::path gone = d.path / "removed_out";
+  fs::rename(out, gone);
   const int code = wait_for(c);
+  fs::remove_all(gone);
   const std::string log = slurp(c.log);
   EXPECT_EQ(code, 4) << log;
   EXPECT_TRUE(std::regex_search(log, std::regex("error: " + out.string() + "/[a-z0-9_.]+: cannot write: No such file or directory")))
