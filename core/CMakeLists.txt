@@ -63,8 +63,9 @@ target_compile_definitions(depostress_core PUBLIC EIGEN_DONT_PARALLELIZE)
 configure_file(${PROJECT_SOURCE_DIR}/scripts/plot_sweep.py ${PROJECT_BINARY_DIR}/share/depostress/plot_sweep.py COPYONLY)
 depostress_target_defaults(depostress_core)
 
-# Large blocks on transparent huge pages (see the file); for the executables only.
-add_library(depostress_huge_pages OBJECT common/huge_page_allocation.cpp)
+# Large blocks on transparent huge pages, freed blocks kept for reuse (see the files); for the
+# executables only.
+add_library(depostress_huge_pages OBJECT common/huge_page_allocation.cpp common/allocator_tuning.cpp)
 depostress_target_defaults(depostress_huge_pages)
 
 add_executable(depostress cli/main.cpp)

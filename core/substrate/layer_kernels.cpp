@@ -318,6 +318,13 @@ LayerCorrectionTable::LayerCorrectionTable(const LayerSpec& layer, bool tangenti
   build_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+Stress PointLoadCorrection::normal_loads_correction(double x, double y, double z, long n, const double* px, const double* py,
+                                                   const double* fz) const {
+  Stress s;
+  for (long k = 0; k < n; ++k) s += correction(Vec3(0.0, 0.0, fz[k]), x - px[k], y - py[k], z);
+  return s;
+}
+
 Stress LayerCorrectionTable::correction(const Vec3& f, double x, double y, double z) const {
   const double r = std::hypot(x, y);
   if (r > r_max_) {

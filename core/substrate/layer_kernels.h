@@ -121,6 +121,10 @@ class PointLoadCorrection {
   virtual bool tangential() const = 0;
   // [m] the length on which the correction varies at depth z (a grid resolves it at 0.2 of it).
   virtual double smoothing_length(double z) const = 0;
+  // The correction of n NORMAL loads (positions px, py, forces fz) at (x, y), depth z: one
+  // correction() per load here; a table may sum them faster (StackDepthTable: SIMD).
+  virtual Stress normal_loads_correction(double x, double y, double z, long n, const double* px, const double* py,
+                                         const double* fz) const;
 };
 
 struct LayerTableOptions {

@@ -462,9 +462,21 @@ std::vector<Stress> LayerCorrectionGrid::evaluate(const ContactLoads& loads) {
     m.fft->crop(0, 0, m.nox, m.noy, 1.0, coarse.data()->data() + c, kComponents);
   }
   if (!outside.empty()) {
+    // Normal loads as flat arrays for the table's own sum over loads (SIMD on a stack's table).
+    bool normal = true;
+    std::vector<double> ox, oy, oz;
+    for (const ContactLoad* l : outside) {
+      normal = normal && l->force.x() == 0.0 && l->force.y() == 0.0;
+      ox.push_back(l->position.x()), oy.push_back(l->position.y()), oz.push_back(l->force.z());
+    }
+    const long n_out = static_cast<long>(outside.size());
 #pragma omp parallel for schedule(static)
     for (long q = 0; q < static_cast<long>(n_coarse); ++q) {
       const double x = m.xc0 + static_cast<double>(q % m.nox) * m.hcx, y = m.yc0 + static_cast<double>(q / m.nox) * m.hcy;
+      if (normal) {
+        coarse[q] += m.table->normal_loads_correction(x, y, g.depth, n_out, ox.data(), oy.data(), oz.data());
+        continue;
+      }
       for (const ContactLoad* l : outside)
         coarse[q] += m.table->correction(l->force, x - l->position.x(), y - l->position.y(), g.depth);
     }

@@ -45,9 +45,11 @@ KappaRule kappa_rule(double kmax, double first, double cap, double growth, int n
 }
 
 // (stack - half-space of the surface material) radial functions at (kappa, z).
+LayerRadial correction_radial(const StackSolution& sol, const LayerStack& stack, double z) {
+  return difference(sol.at(z), layer_radial(sol.kappa() * z, kInf, LayerSpec::Base::Bonded, stack.surface_poisson()));
+}
 LayerRadial correction_radial(const LayerStack& stack, double kappa, double z) {
-  const StackSolution sol(stack, kappa);
-  return difference(sol.at(z), layer_radial(kappa * z, kInf, LayerSpec::Base::Bonded, stack.surface_poisson()));
+  return correction_radial(StackSolution(stack, kappa), stack, z);
 }
 
 bool no_correction(const LayerStack& s) { return s.layers.empty(); }
@@ -105,56 +107,89 @@ std::vector<Stress> superpose_stack_loads(const ContactLoads& loads, const std::
   return out;
 }
 
-StackDepthTable::StackDepthTable(const LayerStack& stack, double depth, double r_max, bool tangential)
-    : stack_(&stack), depth_(depth), delta_(stack_correction_length(stack, depth)), ns_(tangential ? 13 : 4) {
-  const auto t0 = std::chrono::steady_clock::now();
-  stack.layer_at(depth);  // throws outside the substrate
-  if (no_correction(stack)) return;
+StackTableGrid::StackTableGrid(const LayerStack& s, double delta_n, double reach) : stack(&s), delta_nodes(delta_n) {
   // A bonded rigid base: beyond 16 D the stack's own field is negligible (it decays like
   // e^{-gamma r / D}, gamma ~ 0.9) and the correction is minus the half-space's.
-  if (stack.base == StackBase::RigidBonded) r_max = std::min(r_max, 16.0 * stack.depth());
-  // Nodes uniform in u = asinh(r / delta) (spacing 1/32): delta/32 apart near the load, where the
-  // correction varies on delta, and r/32 far from it, where it varies on r.
-  dr_ = 1.0 / 32.0;  // in u
-  nr_ = std::max(4, static_cast<int>(std::ceil(std::asinh(std::max(r_max, 0.0) / delta_) / dr_)) + 1);
-  r_max_ = delta_ * std::sinh((nr_ - 1) * dr_);
-  const double cap = 2.0 * std::numbers::pi / r_max_;
+  if (s.base == StackBase::RigidBonded) reach = std::min(reach, 16.0 * s.depth());
+  // Nodes uniform in u = asinh(r / delta_nodes) (spacing 1/32): delta_nodes/32 apart near the load,
+  // where the correction varies on delta, and r/32 far from it, where it varies on r.
+  nr = std::max(4, static_cast<int>(std::ceil(std::asinh(std::max(reach, 0.0) / delta_nodes) / dr)) + 1);
+  r_max = delta_nodes * std::sinh((nr - 1) * dr);
+  const double cap = 2.0 * std::numbers::pi / r_max;
   // Eight nodes per panel: a panel at the cap spans one period of J(kappa r_max); the table's
   // error is its r interpolation's (test_layer_stack: 1.4e-6 F / delta^2 with 8 nodes and with 16,
-  // which cost twice as much).
-  const KappaRule rule = kappa_rule(kDecayUnits / delta_, std::min(1.0 / stack.depth(), cap), cap, 0.25, 8);
-  const std::size_t nk = rule.k.size();
-  std::vector<double> R(static_cast<std::size_t>(ns_) * nk);
+  // which cost twice as much). Up to kDecayUnits / delta_nodes: every depth of the octave has
+  // decayed there.
+  KappaRule rule = kappa_rule(kDecayUnits / delta_nodes, std::min(1.0 / s.depth(), cap), cap, 0.25, 8);
+  k = std::move(rule.k), w = std::move(rule.w);
+}
+
+std::vector<std::unique_ptr<StackDepthTable>> StackDepthTable::make(const StackTableGrid& grid, const std::vector<double>& depths,
+                                                                    bool tangential) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const LayerStack& stack = *grid.stack;
+  const int ns = tangential ? 13 : 4;
+  const std::size_t nk = grid.k.size(), nd = depths.size();
+  for (double z : depths) {
+    stack.layer_at(z);  // throws outside the substrate
+    if (stack_correction_length(stack, z) < grid.delta_nodes)
+      throw std::invalid_argument("StackDepthTable: the grid's nodes are too coarse for this depth");
+  }
+  // Each depth's radial functions at each kappa node (the stack solved once per node for all),
+  // then their sums against J0..J3 at each r node (the Bessel functions once per node pair).
+  std::vector<double> R(nd * ns * nk);  // [depth][sum][kappa]
 #pragma omp parallel for schedule(static)
   for (long n = 0; n < static_cast<long>(nk); ++n) {
-    double c[13];
-    sum_weights(correction_radial(stack, rule.k[n], depth), c);
-    for (int s = 0; s < ns_; ++s) R[static_cast<std::size_t>(s) * nk + n] = rule.w[n] * c[s];
+    const StackSolution sol(stack, grid.k[n]);
+    for (std::size_t d = 0; d < nd; ++d) {
+      double c[13];
+      sum_weights(correction_radial(sol, stack, depths[d]), c);
+      for (int s = 0; s < ns; ++s) R[(d * ns + s) * nk + n] = grid.w[n] * c[s];
+    }
   }
-  v_.assign(static_cast<std::size_t>(nr_) * ns_, 0.0);
+  std::vector<std::vector<double>> sums(nd, std::vector<double>(static_cast<std::size_t>(grid.nr) * ns, 0.0));
 #pragma omp parallel
   {
     std::vector<double> J[4];
     for (auto& v : J) v.resize(nk);
 #pragma omp for schedule(dynamic, 8)
-    for (int i = 0; i < nr_; ++i) {
-      const double r = delta_ * std::sinh(i * dr_);
+    for (int i = 0; i < grid.nr; ++i) {
+      const double r = grid.delta_nodes * std::sinh(i * grid.dr);
       double jj[4];
       for (std::size_t n = 0; n < nk; ++n) {
-        bessel_0123(rule.k[n] * r, jj);
+        bessel_0123(grid.k[n] * r, jj);
         J[0][n] = jj[0], J[1][n] = jj[1], J[2][n] = jj[2], J[3][n] = jj[3];
       }
-      for (int s = 0; s < ns_; ++s) {
-        const double* Rs = &R[static_cast<std::size_t>(s) * nk];
-        const double* Js = J[kSumOrder[s]].data();
-        double acc = 0.0;
-        for (std::size_t n = 0; n < nk; ++n) acc += Rs[n] * Js[n];
-        v_[static_cast<std::size_t>(i) * ns_ + s] = acc;
-      }
+      for (std::size_t d = 0; d < nd; ++d)
+        for (int s = 0; s < ns; ++s) {
+          const double* Rs = &R[(d * ns + s) * nk];
+          const double* Js = J[kSumOrder[s]].data();
+          double acc = 0.0;
+#pragma omp simd reduction(+ : acc)
+          for (std::size_t n = 0; n < nk; ++n) acc += Rs[n] * Js[n];
+          sums[d][static_cast<std::size_t>(i) * ns + s] = acc;
+        }
     }
   }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::vector<std::unique_ptr<StackDepthTable>> out;
+  for (std::size_t d = 0; d < nd; ++d)
+    out.push_back(std::unique_ptr<StackDepthTable>(new StackDepthTable(grid, depths[d], tangential, std::move(sums[d]), seconds / nd)));
+  return out;
+}
+
+StackDepthTable::StackDepthTable(const LayerStack& stack, double depth, bool tangential)
+    : stack_(&stack), depth_(depth), delta_(stack_correction_length(stack, depth)), ns_(tangential ? 13 : 4) {
+  stack.layer_at(depth);  // throws outside the substrate
+  if (!no_correction(stack)) throw std::invalid_argument("StackDepthTable: a stack of layers needs a grid (make)");
+}
+
+StackDepthTable::StackDepthTable(const StackTableGrid& grid, double depth, bool tangential, std::vector<double> sums, double seconds)
+    : stack_(grid.stack), depth_(depth), delta_(stack_correction_length(*grid.stack, depth)), delta_nodes_(grid.delta_nodes),
+      dr_(grid.dr), r_max_(grid.r_max), build_seconds_(seconds), ns_(tangential ? 13 : 4), nr_(grid.nr), v_(std::move(sums)) {
+  const auto t0 = std::chrono::steady_clock::now();
   resample_normal_sums();
-  build_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  build_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 // The normal sums again on nodes uniform in u = sqrt(r / delta), du = 1/64: r-spacing
@@ -171,7 +206,7 @@ void StackDepthTable::resample_normal_sums() {
   for (int i = 0; i < n; ++i) {
     const double u = i * du_, r = delta_ * u * u;
     double wr[4];
-    const double w = std::asinh(r / delta_) / dr_;
+    const double w = std::asinh(r / delta_nodes_) / dr_;
     const int i0 = std::min(static_cast<int>(std::floor(w)) - 1, nr_ - 4);
     lagrange4(w - i0, wr);
     for (int a = 0; a < 4; ++a) {
@@ -217,6 +252,16 @@ Stress StackDepthTable::normal_sum(double x, double y, long n, const double* px,
   return Stress{sxx, syy, szz, sxy, syz, szx};
 }
 
+Stress StackDepthTable::normal_loads_correction(double x, double y, double z, long n, const double* px, const double* py,
+                                                const double* fz) const {
+  if (z != depth_) throw std::invalid_argument("StackDepthTable: asked at another depth than its own");
+  double r2 = 0.0;
+#pragma omp simd reduction(max : r2)
+  for (long k = 0; k < n; ++k) r2 = std::max(r2, (x - px[k]) * (x - px[k]) + (y - py[k]) * (y - py[k]));
+  if (r2 <= r_max_ * r_max_) return normal_sum(x, y, n, px, py, fz);
+  return PointLoadCorrection::normal_loads_correction(x, y, z, n, px, py, fz);
+}
+
 Stress StackDepthTable::correction(const Vec3& f, double x, double y, double z) const {
   if (v_.empty()) return Stress{};  // no layers: no correction
   if (z != depth_) throw std::invalid_argument("StackDepthTable: asked at another depth than its own");
@@ -237,7 +282,7 @@ Stress StackDepthTable::correction(const Vec3& f, double x, double y, double z) 
   }
   // Nodes below r = 0 by parity (J0, J2 sums even in r, J1, J3 odd; asinh is odd too).
   double wr[4];
-  const double t = r / delta_;
+  const double t = r / delta_nodes_;
   const double u = std::log(t + std::sqrt(t * t + 1.0)) / dr_;  // asinh(t) / dr
   const int i0 = std::min(static_cast<int>(u) - 1, nr_ - 4);    // u >= 0: truncation = floor
   lagrange4(u - i0, wr);
@@ -253,24 +298,57 @@ Stress StackDepthTable::correction(const Vec3& f, double x, double y, double z) 
 
 StackTables::StackTables(const LayerStack& stack, bool tangential) : stack_(stack), tangential_(tangential) {}
 
-const StackDepthTable& StackTables::at(double depth, double reach) {
-  const std::lock_guard<std::mutex> lock(mutex_);
+std::pair<int, int> StackTables::key_of(double depth, double reach, double* r_max) const {
   // The table answering a request is a function of the request alone (a resumed run evaluates a
-  // frame exactly as the run that never stopped): reaches on the ladder delta 2^k, the smallest
-  // one covering `reach`, each level made on first use and kept. A bonded rigid base caps every
-  // table at 16 D by itself (the field beyond is negligible): one level for all beyond.
-  const double delta = stack_correction_length(stack_, depth);
-  int level = std::max(0, static_cast<int>(std::ceil(std::log2(std::max(reach, 1e-300) / delta))));
-  double r_max = delta * std::ldexp(1.0, level);
-  if (stack_.base == StackBase::RigidBonded && r_max >= 16.0 * stack_.depth()) level = kCappedLevel, r_max = 16.0 * stack_.depth();
-  auto& slot = tables_[{depth, level}];
-  if (!slot) slot = std::make_unique<StackDepthTable>(stack_, depth, r_max, tangential_);
-  return *slot;
+  // frame exactly as the run that never stopped): its grid's nodes from the octave of delta
+  // (delta_nodes = 2^floor(log2 delta) m), its reach on the ladder delta_nodes 2^k, the smallest
+  // one covering `reach`. A bonded rigid base caps every table at 16 D by itself (the field
+  // beyond is negligible): one level for all beyond. No layers: one empty table per depth.
+  if (stack_.layers.empty()) return {0, 0};
+  const int octave = static_cast<int>(std::floor(std::log2(stack_correction_length(stack_, depth))));
+  const double delta_nodes = std::ldexp(1.0, octave);
+  int level = std::max(0, static_cast<int>(std::ceil(std::log2(std::max(reach, 1e-300) / delta_nodes))));
+  *r_max = delta_nodes * std::ldexp(1.0, level);
+  if (stack_.base == StackBase::RigidBonded && *r_max >= 16.0 * stack_.depth()) level = kCappedLevel, *r_max = 16.0 * stack_.depth();
+  return {octave, level};
+}
+
+void StackTables::prepare(const std::vector<std::pair<double, double>>& requests) {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  std::map<std::pair<int, int>, std::vector<double>> missing;  // per grid: the depths to make
+  std::map<std::pair<int, int>, double> reach_of;
+  for (const auto& [depth, reach] : requests) {
+    double r_max = 0.0;
+    const std::pair<int, int> key = key_of(depth, reach, &r_max);
+    if (tables_.count({depth, key.second})) continue;
+    std::vector<double>& d = missing[key];
+    if (std::find(d.begin(), d.end(), depth) == d.end()) d.push_back(depth);
+    reach_of[key] = r_max;
+  }
+  for (auto& [key, depths] : missing) {
+    if (stack_.layers.empty()) {
+      for (double z : depths) tables_[{z, key.second}] = std::make_unique<StackDepthTable>(stack_, z, tangential_);
+      continue;
+    }
+    std::sort(depths.begin(), depths.end());  // the same pass for the same requests in any order
+    auto& grid = grids_[key];
+    if (!grid) grid = std::make_unique<StackTableGrid>(stack_, std::ldexp(1.0, key.first), reach_of[key]);
+    std::vector<std::unique_ptr<StackDepthTable>> made = StackDepthTable::make(*grid, depths, tangential_);
+    for (std::size_t d = 0; d < depths.size(); ++d) tables_[{depths[d], key.second}] = std::move(made[d]);
+  }
+}
+
+const StackDepthTable& StackTables::at(double depth, double reach) {
+  prepare({{depth, reach}});
+  double r_max = 0.0;
+  const int level = key_of(depth, reach, &r_max).second;
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return *tables_.at({depth, level});
 }
 
 double StackTables::build_seconds() const {
   double s = 0.0;
-  for (const auto& [z, t] : tables_) s += t->build_seconds();
+  for (const auto& [key, t] : tables_) s += t->build_seconds();
   return s;
 }
 
@@ -296,6 +374,9 @@ std::vector<Stress> StackTables::evaluate(const ContactLoads& loads, const std::
   }
   std::vector<const StackDepthTable*> table(points.size());
   std::map<double, const StackDepthTable*> of_depth;
+  std::vector<std::pair<double, double>> requests;
+  for (const auto& [z, r] : reach) requests.emplace_back(z, std::max(r, 1e-3));
+  prepare(requests);  // the depths of one octave in one pass
   for (const auto& [z, r] : reach) of_depth[z] = &at(z, std::max(r, 1e-3));
   for (std::size_t i = 0; i < points.size(); ++i) table[i] = of_depth.at(points[i].z());
   const double nu = stack_.surface_poisson();

@@ -9,9 +9,11 @@
 //    min(1/D, pi/(r + a)) (D = the stack's depth), capped at pi/(r + a); the reference path
 //    (`stress` on CSV points, patch loads, the accuracy tests).
 //  * StackDepthTable: the correction of a POINT load at one depth, tabulated once on r in
-//    [0, r_max] (nodes uniform in asinh(r / delta), 32 per unit: delta/32 apart near the load,
-//    r/32 far away; cubic Lagrange, by parity through r = 0) by one kappa rule for every node; the
-//    fast path of lines, probes, planes (LayerCorrectionGrid) and the volume (24).
+//    [0, r_max] (nodes uniform in asinh(r / delta_nodes), 32 per unit, delta_nodes within a factor
+//    2 below delta: delta/64..delta/32 apart near the load, r/32 far away; cubic Lagrange, by
+//    parity through r = 0) by one kappa rule for every node, on a StackTableGrid shared with the
+//    depths of the same octave of delta; the fast path of lines, probes, planes
+//    (LayerCorrectionGrid) and the volume (24).
 #pragma once
 
 #include "common/contact_load.h"
@@ -46,11 +48,30 @@ Stress stack_point_load(const Vec3& f, double a, PatchProfile profile, double x,
 std::vector<Stress> superpose_stack_loads(const ContactLoads& loads, const std::vector<Vec3>& points,
                                           PatchProfile profile, const LayerStack& stack, const StackPointOptions& o = {});
 
+// What the tables of many depths share: the r nodes (uniform in asinh(r / delta_nodes), 32 per
+// unit) and the kappa rule. The Bessel functions at every (r, kappa) node pair and the stack's
+// solution at every kappa node are most of a table's cost and depend on the depth only through
+// its correction length: tables whose delta lies in one octave [delta_nodes, 2 delta_nodes) and
+// that reach as far share one grid, and StackDepthTable::make builds all of them in one pass
+// (a line's 50 depths: a few passes instead of 50 builds).
+struct StackTableGrid {
+  // delta_nodes [m]: the shortest correction length served; reach [m] (on a bonded rigid base
+  // beyond 16 D the table gives minus the half-space, the stack's field being negligible).
+  StackTableGrid(const LayerStack& stack, double delta_nodes, double reach);
+  const LayerStack* stack;
+  double delta_nodes, dr = 1.0 / 32.0, r_max = 0.0;
+  int nr = 0;
+  std::vector<double> k, w;  // kappa nodes, weights (times kappa / 2 pi)
+};
+
 class StackDepthTable final : public PointLoadCorrection {
  public:
-  // r_max [m]: the largest load-point distance to tabulate (beyond it: the Hankel quadrature;
-  // on a bonded rigid base beyond 16 D minus the half-space, the stack's field being negligible).
-  StackDepthTable(const LayerStack& stack, double depth, double r_max, bool tangential);
+  // The tables of `depths` on `grid` (which must outlive them; delta(depth) >= grid.delta_nodes
+  // for each), in one pass over the grid's (r, kappa) nodes.
+  static std::vector<std::unique_ptr<StackDepthTable>> make(const StackTableGrid& grid, const std::vector<double>& depths,
+                                                            bool tangential);
+  // The zero correction of a stack without layers.
+  StackDepthTable(const LayerStack& stack, double depth, bool tangential);
   // (stack - half-space) of point force f at offset (x, y); z must be the table's depth.
   Stress correction(const Vec3& f, double x, double y, double z) const override;
   bool tangential() const override { return ns_ == 13; }
@@ -62,15 +83,19 @@ class StackDepthTable final : public PointLoadCorrection {
   // every load within r_max: the sum over loads runs 2-8 loads per SIMD instruction (no log, no
   // branch: the normal sums resampled on nodes uniform in sqrt(r / delta), see the .cpp).
   Stress normal_sum(double x, double y, long n, const double* px, const double* py, const double* fz) const;
+  // normal_sum where every load lies within r_max of (x, y), else load by load (correction()).
+  Stress normal_loads_correction(double x, double y, double z, long n, const double* px, const double* py,
+                                 const double* fz) const override;
 
  private:
   const LayerStack* stack_;
-  double depth_, delta_, dr_ = 0 /* in asinh(r / delta) */, r_max_ = 0, build_seconds_ = 0;
+  double depth_, delta_, delta_nodes_ = 0, dr_ = 0 /* in asinh(r / delta_nodes) */, r_max_ = 0, build_seconds_ = 0;
   int ns_ = 4, nr_ = 0;
   std::vector<double> v_;  // [r node][sum]
   double du_ = 0;          // node spacing in sqrt(r / delta)
   int nq_ = 0;             // nodes of q_, the first one the mirror image u = -du
   std::vector<double> q_;  // [sqrt node][normal sum]
+  StackDepthTable(const StackTableGrid& grid, double depth, bool tangential, std::vector<double> sums, double seconds);
   void resample_normal_sums();
 };
 
@@ -83,6 +108,8 @@ class StackTables {
   StackTables(const LayerStack& stack, bool tangential);
   // The table of `depth` reaching at least `reach` [m].
   const StackDepthTable& at(double depth, double reach);
+  // Makes the missing tables of these (depth, reach) requests, those sharing a grid in one pass.
+  void prepare(const std::vector<std::pair<double, double>>& requests);
   const LayerStack& stack() const { return stack_; }
   double build_seconds() const;
   std::vector<Stress> superpose(const ContactLoads& loads, const std::vector<Vec3>& points);
@@ -96,12 +123,15 @@ class StackTables {
 
  private:
   std::vector<Stress> evaluate(const ContactLoads& loads, const std::vector<Vec3>& points, bool half_space);
+  // (octave of delta, reach level) of a request, and the reach of that level [m].
+  std::pair<int, int> key_of(double depth, double reach, double* r_max) const;
   LayerStack stack_;
   bool tangential_;
   bool has_reach_box_ = false;
   double box_[4] = {0, 0, 0, 0};
   std::mutex mutex_;
   static constexpr int kCappedLevel = 1 << 20;
+  std::map<std::pair<int, int>, std::unique_ptr<StackTableGrid>> grids_;        // (octave of delta, reach level)
   std::map<std::pair<double, int>, std::unique_ptr<StackDepthTable>> tables_;  // (depth, reach level)
 };
 

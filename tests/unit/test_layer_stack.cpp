@@ -290,17 +290,57 @@ TEST(StackDepthTable, ReadsBackTheQuadratureAtEveryOffset) {
   s.layers = {{0.02, 100e9, 0.25, ds::LayerInterface::Bonded}, {0.05, 10e9, 0.35, ds::LayerInterface::Frictionless}};
   s.base = ds::StackBase::HalfSpace, s.base_youngs = 30e9, s.base_poisson = 0.3;
   const ds::Vec3 f(0.0, 0.0, 1.0);
+  // Each depth twice: on the grid its octave shares (StackTables: nodes for delta_nodes =
+  // 2^floor(log2 delta), up to twice as fine as delta needs) and on a grid of its own delta.
+  ds::StackTables tables(s, /*tangential =*/false);
   for (double z : {0.005, 0.02, 0.04, 0.3}) {
-    const ds::StackDepthTable t(s, z, 0.5, /*tangential =*/false);
     const double delta = ds::stack_correction_length(s, z);
-    for (double r : {0.0, 0.0013, 0.011, 0.07, 0.33}) {
-      const ds::Stress want = ds::stack_point_load(f, 0.0, ds::PatchProfile::Uniform, r, 0.4 * r, z, s);
-      ds::Stress got = ds::point_load(f, r, 0.4 * r, z, 0.25);
-      got += t.correction(f, r, 0.4 * r, z);
+    const ds::StackTableGrid own_grid(s, delta, 0.5);
+    const auto made = ds::StackDepthTable::make(own_grid, {z}, /*tangential =*/false);
+    const ds::StackDepthTable& own = *made.front();
+    const ds::StackDepthTable& shared = tables.at(z, 0.5);
+    for (const ds::StackDepthTable* t : {&own, &shared})
+      for (double r : {0.0, 0.0013, 0.011, 0.07, 0.33}) {
+        const ds::Stress want = ds::stack_point_load(f, 0.0, ds::PatchProfile::Uniform, r, 0.4 * r, z, s);
+        ds::Stress got = ds::point_load(f, r, 0.4 * r, z, 0.25);
+        got += t->correction(f, r, 0.4 * r, z);
+        EXPECT_LT(max_abs_difference(got, want), 1e-5 / (delta * delta)) << "z " << z << " r " << r << (t == &own ? " own" : " shared");
+        EXPECT_GT(max_abs(want), 0.0);
+      }
+  }
+}
+
+TEST(StackDepthTable, DepthsOfOneOctaveShareAGridAndKeepTheirAccuracy) {
+  // 40 depths in the base half-space (delta = z from 0.06 to 0.5: four octaves) through one
+  // StackTables: every table within 1e-5 |F| / delta^2 of the quadrature at two offsets, and the
+  // tables of two depths in one octave on the same r nodes (their reach and node spacing agree).
+  ds::LayerStack s;
+  s.layers = {{0.02, 200e9, 0.25, ds::LayerInterface::Bonded}, {0.04, 30e9, 0.3, ds::LayerInterface::Bonded}};
+  s.base = ds::StackBase::HalfSpace, s.base_youngs = 20e9, s.base_poisson = 0.3;
+  ds::StackTables tables(s, /*tangential =*/false);
+  const ds::Vec3 f(0.0, 0.0, 1.0);
+  for (int i = 0; i < 40; ++i) {
+    const double z = 0.06 + i * (0.44 / 39.0), delta = ds::stack_correction_length(s, z);
+    const ds::StackDepthTable& t = tables.at(z, 3.0);
+    EXPECT_GE(t.r_max(), 3.0);
+    for (double r : {0.37 * z, 2.1}) {
+      const ds::Stress want = ds::stack_point_load(f, 0.0, ds::PatchProfile::Uniform, r, 0.3 * r, z, s);
+      ds::Stress got = ds::point_load(f, r, 0.3 * r, z, 0.25);
+      got += t.correction(f, r, 0.3 * r, z);
       EXPECT_LT(max_abs_difference(got, want), 1e-5 / (delta * delta)) << "z " << z << " r " << r;
-      EXPECT_GT(max_abs(want), 0.0);
     }
   }
+  EXPECT_EQ(tables.at(0.13, 3.0).r_max(), tables.at(0.24, 3.0).r_max()) << "0.13 and 0.24 m lie in the octave [0.125, 0.25)";
+  // A table made in a batch is the table made alone, bit for bit (a resumed run meets its depths
+  // in other batches).
+  ds::StackTables alone(s, false);
+  for (double z : {0.24, 0.13, 0.2}) {
+    const ds::Stress a = alone.at(z, 3.0).correction(f, 0.31, -0.12, z), b = tables.at(z, 3.0).correction(f, 0.31, -0.12, z);
+    EXPECT_EQ(a.xx, b.xx);
+    EXPECT_EQ(a.zz, b.zz);
+    EXPECT_EQ(a.zx, b.zx);
+  }
+  EXPECT_NE(tables.at(0.13, 3.0).r_max(), tables.at(0.26, 3.0).r_max());
 }
 
 #include "substrate/hankel_sums.h"
