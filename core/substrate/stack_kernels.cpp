@@ -218,6 +218,10 @@ void StackDepthTable::resample_normal_sums() {
   for (int s = 0; s < 4; ++s) q_[s] = q_[8 + s];  // u = -du: the image of u = du
 }
 
+// In blocks of loads, three passes: (1) SIMD over loads, each load's node index, Lagrange weights
+// and angle; (2) load by load, its 4 nodes x 4 sums read as 16 consecutive doubles (vector loads,
+// where one SIMD pass over loads would gather 16 scattered doubles per load: 3x slower, measured);
+// (3) SIMD over loads, the stresses from the sums and the angle.
 DEPOSTRESS_SIMD_CLONES
 Stress StackDepthTable::normal_sum(double x, double y, long n, const double* px, const double* py, const double* fz) const {
   double sxx = 0, syy = 0, szz = 0, sxy = 0, syz = 0, szx = 0;
@@ -225,29 +229,40 @@ Stress StackDepthTable::normal_sum(double x, double y, long n, const double* px,
   const double* q = q_.data();
   const double inv_delta = 1.0 / delta_, inv_du = 1.0 / du_;
   const int last = nq_ - 4;  // first node of the last full stencil (indices in q_, mirror = 0)
+  constexpr long kLoads = 128;  // a block: its passes stay in L1
+  alignas(64) double w[4][kLoads], cs[kLoads], sn[kLoads], sums[kLoads][4];
+  alignas(64) int node[kLoads];
+  for (long k0 = 0; k0 < n; k0 += kLoads) {
+    const long m = std::min(kLoads, n - k0);
+#pragma omp simd
+    for (long j = 0; j < m; ++j) {
+      const double dx = x - px[k0 + j], dy = y - py[k0 + j];
+      const double r = std::sqrt(dx * dx + dy * dy);
+      const double u = std::sqrt(r * inv_delta) * inv_du;
+      const int i = std::min(static_cast<int>(u), last);  // q_ index of node floor(u) - 1
+      const double t = u - i + 1.0;                       // in [1, 2): nodes i-1 .. i+2 at 0 .. 3
+      const double a = t, b = t - 1.0, c = t - 2.0, d = t - 3.0;
+      w[0][j] = -b * c * d / 6.0, w[1][j] = a * c * d / 2.0, w[2][j] = -a * b * d / 2.0, w[3][j] = a * b * c / 6.0;
+      node[j] = 4 * i;
+      const double inv_r = r > 0.0 ? 1.0 / r : 0.0;
+      cs[j] = r > 0.0 ? dx * inv_r : 1.0, sn[j] = dy * inv_r;
+    }
+    for (long j = 0; j < m; ++j) {
+      const double* p = q + node[j];
+      const double w0 = w[0][j], w1 = w[1][j], w2 = w[2][j], w3 = w[3][j];
+      for (int s = 0; s < 4; ++s) sums[j][s] = w0 * p[s] + w1 * p[4 + s] + w2 * p[8 + s] + w3 * p[12 + s];
+    }
 #pragma omp simd reduction(+ : sxx, syy, szz, sxy, syz, szx)
-  for (long k = 0; k < n; ++k) {
-    const double dx = x - px[k], dy = y - py[k];
-    const double r = std::sqrt(dx * dx + dy * dy);
-    const double u = std::sqrt(r * inv_delta) * inv_du;
-    const int i = std::min(static_cast<int>(u), last);  // q_ index of node floor(u) - 1
-    const double t = u - i + 1.0;                       // in [1, 2): nodes i-1 .. i+2 at 0 .. 3
-    const double a = t, b = t - 1.0, c = t - 2.0, d = t - 3.0;
-    const double w0 = -b * c * d / 6.0, w1 = a * c * d / 2.0, w2 = -a * b * d / 2.0, w3 = a * b * c / 6.0;
-    const double* p = q + 4 * i;
-    const double I0 = w0 * p[0] + w1 * p[4] + w2 * p[8] + w3 * p[12];
-    const double I2 = w0 * p[1] + w1 * p[5] + w2 * p[9] + w3 * p[13];
-    const double It = w0 * p[2] + w1 * p[6] + w2 * p[10] + w3 * p[14];
-    const double Iz = w0 * p[3] + w1 * p[7] + w2 * p[11] + w3 * p[15];
-    const double inv_r = r > 0.0 ? 1.0 / r : 0.0;
-    const double cs = r > 0.0 ? dx * inv_r : 1.0, sn = dy * inv_r;
-    const double c2t = cs * cs - sn * sn, s2t = 2.0 * cs * sn, f = fz[k];
-    sxx += f * (I0 - I2 * c2t);
-    syy += f * (I0 + I2 * c2t);
-    sxy -= f * I2 * s2t;
-    szx -= f * It * cs;
-    syz -= f * It * sn;
-    szz += f * Iz;
+    for (long j = 0; j < m; ++j) {
+      const double I0 = sums[j][0], I2 = sums[j][1], It = sums[j][2], Iz = sums[j][3];
+      const double c = cs[j], s = sn[j], c2t = c * c - s * s, s2t = 2.0 * c * s, f = fz[k0 + j];
+      sxx += f * (I0 - I2 * c2t);
+      syy += f * (I0 + I2 * c2t);
+      sxy -= f * I2 * s2t;
+      szx -= f * It * c;
+      syz -= f * It * s;
+      szz += f * Iz;
+    }
   }
   return Stress{sxx, syy, szz, sxy, syz, szx};
 }
