@@ -115,13 +115,22 @@ StackTableGrid::StackTableGrid(const LayerStack& s, double delta_n, double reach
   // where the correction varies on delta, and r/32 far from it, where it varies on r.
   nr = std::max(4, static_cast<int>(std::ceil(std::asinh(std::max(reach, 0.0) / delta_nodes) / dr)) + 1);
   r_max = delta_nodes * std::sinh((nr - 1) * dr);
-  const double cap = 2.0 * std::numbers::pi / r_max;
-  // Eight nodes per panel: a panel at the cap spans one period of J(kappa r_max); the table's
-  // error is its r interpolation's (test_layer_stack: 1.4e-6 F / delta^2 with 8 nodes and with 16,
-  // which cost twice as much). Up to kDecayUnits / delta_nodes: every depth of the octave has
-  // decayed there.
-  KappaRule rule = kappa_rule(kDecayUnits / delta_nodes, std::min(1.0 / s.depth(), cap), cap, 0.25, 8);
-  k = std::move(rule.k), w = std::move(rule.w);
+  // Octaves of r from the top, down to 4 delta_nodes (below it the panels' growth, not the cap,
+  // sets their width) or 16 octaves.
+  int i_hi = nr;
+  for (int b = 0; i_hi > 0; ++b) {
+    const double r_top = delta_nodes * std::sinh((i_hi - 1) * dr);
+    const bool last = b == 15 || r_top <= 4.0 * delta_nodes;
+    const int i_lo = last ? 0 : std::max(0, static_cast<int>(std::floor(std::asinh(0.5 * r_top / delta_nodes) / dr)) + 1);
+    // Eight nodes per panel: a panel at the cap spans one period of J(kappa r_top); the table's
+    // error is its r interpolation's (test_layer_stack: 1.4e-6 F / delta^2 with 8 nodes and with
+    // 16, which cost twice as much). Up to kDecayUnits / delta_nodes: every depth of the octave of
+    // delta has decayed there.
+    const double cap = 2.0 * std::numbers::pi / r_top;
+    KappaRule rule = kappa_rule(kDecayUnits / delta_nodes, std::min(1.0 / s.depth(), cap), cap, 0.25, 8);
+    bands.push_back(Band{i_lo, i_hi, std::move(rule.k), std::move(rule.w)});
+    i_hi = i_lo;
+  }
 }
 
 std::vector<std::unique_ptr<StackDepthTable>> StackDepthTable::make(const StackTableGrid& grid, const std::vector<double>& depths,
@@ -129,46 +138,49 @@ std::vector<std::unique_ptr<StackDepthTable>> StackDepthTable::make(const StackT
   const auto t0 = std::chrono::steady_clock::now();
   const LayerStack& stack = *grid.stack;
   const int ns = tangential ? 13 : 4;
-  const std::size_t nk = grid.k.size(), nd = depths.size();
+  const std::size_t nd = depths.size();
   for (double z : depths) {
     stack.layer_at(z);  // throws outside the substrate
     if (stack_correction_length(stack, z) < grid.delta_nodes)
       throw std::invalid_argument("StackDepthTable: the grid's nodes are too coarse for this depth");
   }
-  // Each depth's radial functions at each kappa node (the stack solved once per node for all),
-  // then their sums against J0..J3 at each r node (the Bessel functions once per node pair).
-  std::vector<double> R(nd * ns * nk);  // [depth][sum][kappa]
-#pragma omp parallel for schedule(static)
-  for (long n = 0; n < static_cast<long>(nk); ++n) {
-    const StackSolution sol(stack, grid.k[n]);
-    for (std::size_t d = 0; d < nd; ++d) {
-      double c[13];
-      sum_weights(correction_radial(sol, stack, depths[d]), c);
-      for (int s = 0; s < ns; ++s) R[(d * ns + s) * nk + n] = grid.w[n] * c[s];
-    }
-  }
   std::vector<std::vector<double>> sums(nd, std::vector<double>(static_cast<std::size_t>(grid.nr) * ns, 0.0));
-#pragma omp parallel
-  {
-    std::vector<double> J[4];
-    for (auto& v : J) v.resize(nk);
-#pragma omp for schedule(dynamic, 8)
-    for (int i = 0; i < grid.nr; ++i) {
-      const double r = grid.delta_nodes * std::sinh(i * grid.dr);
-      double jj[4];
-      for (std::size_t n = 0; n < nk; ++n) {
-        bessel_0123(grid.k[n] * r, jj);
-        J[0][n] = jj[0], J[1][n] = jj[1], J[2][n] = jj[2], J[3][n] = jj[3];
+  for (const StackTableGrid::Band& band : grid.bands) {
+    // Each depth's radial functions at each kappa node (the stack solved once per node for all),
+    // then their sums against J0..J3 at each r node (the Bessel functions once per node pair).
+    const std::size_t nk = band.k.size();
+    std::vector<double> R(nd * ns * nk);  // [depth][sum][kappa]
+#pragma omp parallel for schedule(static)
+    for (long n = 0; n < static_cast<long>(nk); ++n) {
+      const StackSolution sol(stack, band.k[n]);
+      for (std::size_t d = 0; d < nd; ++d) {
+        double c[13];
+        sum_weights(correction_radial(sol, stack, depths[d]), c);
+        for (int s = 0; s < ns; ++s) R[(d * ns + s) * nk + n] = band.w[n] * c[s];
       }
-      for (std::size_t d = 0; d < nd; ++d)
-        for (int s = 0; s < ns; ++s) {
-          const double* Rs = &R[(d * ns + s) * nk];
-          const double* Js = J[kSumOrder[s]].data();
-          double acc = 0.0;
-#pragma omp simd reduction(+ : acc)
-          for (std::size_t n = 0; n < nk; ++n) acc += Rs[n] * Js[n];
-          sums[d][static_cast<std::size_t>(i) * ns + s] = acc;
+    }
+#pragma omp parallel
+    {
+      std::vector<double> J[4];
+      for (auto& v : J) v.resize(nk);
+#pragma omp for schedule(dynamic, 8)
+      for (int i = band.i_lo; i < band.i_hi; ++i) {
+        const double r = grid.delta_nodes * std::sinh(i * grid.dr);
+        double jj[4];
+        for (std::size_t n = 0; n < nk; ++n) {
+          bessel_0123(band.k[n] * r, jj);
+          J[0][n] = jj[0], J[1][n] = jj[1], J[2][n] = jj[2], J[3][n] = jj[3];
         }
+        for (std::size_t d = 0; d < nd; ++d)
+          for (int s = 0; s < ns; ++s) {
+            const double* Rs = &R[(d * ns + s) * nk];
+            const double* Js = J[kSumOrder[s]].data();
+            double acc = 0.0;
+#pragma omp simd reduction(+ : acc)
+            for (std::size_t n = 0; n < nk; ++n) acc += Rs[n] * Js[n];
+            sums[d][static_cast<std::size_t>(i) * ns + s] = acc;
+          }
+      }
     }
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

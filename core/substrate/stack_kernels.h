@@ -49,7 +49,7 @@ std::vector<Stress> superpose_stack_loads(const ContactLoads& loads, const std::
                                           PatchProfile profile, const LayerStack& stack, const StackPointOptions& o = {});
 
 // What the tables of many depths share: the r nodes (uniform in asinh(r / delta_nodes), 32 per
-// unit) and the kappa rule. The Bessel functions at every (r, kappa) node pair and the stack's
+// unit) and the kappa rules. The Bessel functions at every (r, kappa) node pair and the stack's
 // solution at every kappa node are most of a table's cost and depend on the depth only through
 // its correction length: tables whose delta lies in one octave [delta_nodes, 2 delta_nodes) and
 // that reach as far share one grid, and StackDepthTable::make builds all of them in one pass
@@ -61,7 +61,14 @@ struct StackTableGrid {
   const LayerStack* stack;
   double delta_nodes, dr = 1.0 / 32.0, r_max = 0.0;
   int nr = 0;
-  std::vector<double> k, w;  // kappa nodes, weights (times kappa / 2 pi)
+  // The r nodes in octaves counted down from r_max, each with its own kappa rule: panels capped
+  // at one period of J(kappa r) at the octave's largest r (a rule fine enough for r_max at r = 0
+  // would cost up to 2^b times more on the octave b below it).
+  struct Band {
+    int i_lo = 0, i_hi = 0;    // r nodes i_lo .. i_hi - 1
+    std::vector<double> k, w;  // kappa nodes, weights (times kappa / 2 pi)
+  };
+  std::vector<Band> bands;
 };
 
 class StackDepthTable final : public PointLoadCorrection {

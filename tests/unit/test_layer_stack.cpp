@@ -292,15 +292,19 @@ TEST(StackDepthTable, ReadsBackTheQuadratureAtEveryOffset) {
   const ds::Vec3 f(0.0, 0.0, 1.0);
   // Each depth twice: on the grid its octave shares (StackTables: nodes for delta_nodes =
   // 2^floor(log2 delta), up to twice as fine as delta needs) and on a grid of its own delta.
+  // Reaching 0.5 m and 8 m: the latter's r nodes fall in up to 9 octaves, each with its own
+  // kappa rule (StackTableGrid::Band), every one of them read here.
   ds::StackTables tables(s, /*tangential =*/false);
+  for (const double reach : {0.5, 8.0})
   for (double z : {0.005, 0.02, 0.04, 0.3}) {
     const double delta = ds::stack_correction_length(s, z);
-    const ds::StackTableGrid own_grid(s, delta, 0.5);
+    const ds::StackTableGrid own_grid(s, delta, reach);
     const auto made = ds::StackDepthTable::make(own_grid, {z}, /*tangential =*/false);
     const ds::StackDepthTable& own = *made.front();
-    const ds::StackDepthTable& shared = tables.at(z, 0.5);
+    const ds::StackDepthTable& shared = tables.at(z, reach);
     for (const ds::StackDepthTable* t : {&own, &shared})
-      for (double r : {0.0, 0.0013, 0.011, 0.07, 0.33}) {
+      for (double r : {0.0, 0.0013, 0.011, 0.07, 0.33, 0.45, 0.9, 1.7, 3.3, 5.1, 7.9}) {
+        if (r > reach) continue;
         const ds::Stress want = ds::stack_point_load(f, 0.0, ds::PatchProfile::Uniform, r, 0.4 * r, z, s);
         ds::Stress got = ds::point_load(f, r, 0.4 * r, z, 0.25);
         got += t->correction(f, r, 0.4 * r, z);
