@@ -279,6 +279,23 @@ Stress StackDepthTable::normal_sum(double x, double y, long n, const double* px,
   return Stress{sxx, syy, szz, sxy, syz, szx};
 }
 
+// One load (the FFT planes' near fields): normal_sum's three passes without the blocks.
+Stress StackDepthTable::normal_one(double dx, double dy, double fz) const {
+  if (q_.empty()) return Stress{};
+  const double r = std::sqrt(dx * dx + dy * dy);
+  const double u = std::sqrt(r / delta_) / du_;
+  const int i = std::min(static_cast<int>(u), nq_ - 4);
+  const double t = u - i + 1.0;
+  const double a = t, b = t - 1.0, c = t - 2.0, d = t - 3.0;
+  const double w0 = -b * c * d / 6.0, w1 = a * c * d / 2.0, w2 = -a * b * d / 2.0, w3 = a * b * c / 6.0;
+  const double* p = q_.data() + 4 * i;
+  double I[4];
+  for (int s = 0; s < 4; ++s) I[s] = w0 * p[s] + w1 * p[4 + s] + w2 * p[8 + s] + w3 * p[12 + s];
+  const double inv_r = r > 0.0 ? 1.0 / r : 0.0;
+  const double cs = r > 0.0 ? dx * inv_r : 1.0, sn = dy * inv_r, c2t = cs * cs - sn * sn, s2t = 2.0 * cs * sn;
+  return Stress{fz * (I[0] - I[1] * c2t), fz * (I[0] + I[1] * c2t), fz * I[3], -fz * I[1] * s2t, -fz * I[2] * sn, -fz * I[2] * cs};
+}
+
 Stress StackDepthTable::normal_loads_correction(double x, double y, double z, long n, const double* px, const double* py,
                                                 const double* fz) const {
   if (z != depth_) throw std::invalid_argument("StackDepthTable: asked at another depth than its own");
@@ -303,10 +320,7 @@ Stress StackDepthTable::correction(const Vec3& f, double x, double y, double z) 
     return c;
   }
   const bool tangential = ns_ == 13 && (f.x() != 0.0 || f.y() != 0.0);
-  if (!tangential) {
-    const double zero = 0.0, fz = f.z();
-    return normal_sum(x, y, 1, &zero, &zero, &fz);
-  }
+  if (!tangential) return normal_one(x, y, f.z());
   // Nodes below r = 0 by parity (J0, J2 sums even in r, J1, J3 odd; asinh is odd too).
   double wr[4];
   const double t = r / delta_nodes_;

@@ -103,6 +103,7 @@ class StackDepthTable final : public PointLoadCorrection {
   int nq_ = 0;             // nodes of q_, the first one the mirror image u = -du
   std::vector<double> q_;  // [sqrt node][normal sum]
   StackDepthTable(const StackTableGrid& grid, double depth, bool tangential, std::vector<double> sums, double seconds);
+  Stress normal_one(double dx, double dy, double fz) const;
   void resample_normal_sums();
 };
 
