@@ -19,6 +19,7 @@ namespace {
 constexpr int kComponents = 6;  // xx, yy, zz, xy, yz, zx
 constexpr int kForces = 3;      // fx, fy, fz
 constexpr int kPairs = kComponents * kForces;
+constexpr int kPad = 8;  // SIMD lanes (AVX-512 doubles): the near field's rows are padded to it
 
 // A force component the kernel carries: all three, or the normal one under a normal-load correction.
 bool carried(int f, const PointLoadCorrection* correction) { return f == 2 || !correction || correction->tangential(); }
@@ -65,10 +66,11 @@ struct FftPlane::Impl {
   const double* sample(int di, int dj) const {
     return &table[(static_cast<std::size_t>(dj + r_table) * (2 * r_table + 1) + (di + r_table)) * kPairs];
   }
-  // The fz column alone (six components per offset): the near field of normal loads.
+  // The fz column alone, one row of offsets per component and dj (di contiguous): the near field
+  // of normal loads, a row of plane nodes per SIMD pass.
   std::vector<double> table_z;
-  const double* sample_z(int di, int dj) const {
-    return &table_z[(static_cast<std::size_t>(dj + r_table) * (2 * r_table + 1) + (di + r_table)) * kComponents];
+  const double* row_z(int c, int dj) const {  // at di = 0
+    return &table_z[(static_cast<std::size_t>(c) * (2 * r_table + 1) + (dj + r_table)) * (2 * r_table + 1) + r_table];
   }
 };
 
@@ -126,9 +128,10 @@ FftPlane::FftPlane(const PlaneGrid& g, double nu, double correction_radius, cons
       const auto s = kernel_samples(di * g.hx, dj * g.hy, g.depth, nu, correction);
       std::copy(s.begin(), s.end(), const_cast<double*>(m.sample(di, dj)));
     }
-  m.table_z.resize(m.table.size() / kForces);
-  for (std::size_t q = 0; q < m.table_z.size() / kComponents; ++q)
-    for (int c = 0; c < kComponents; ++c) m.table_z[q * kComponents + c] = m.table[q * kPairs + c * kForces + 2];
+  m.table_z.resize(m.table.size() / kForces + kPad, 0.0);  // padded: see the near field
+  for (int c = 0; c < kComponents; ++c)
+    for (int dj = -m.r_table; dj <= m.r_table; ++dj)
+      for (int di = -m.r_table; di <= m.r_table; ++di) const_cast<double*>(m.row_z(c, dj))[di] = m.sample(di, dj)[c * kForces + 2];
 }
 
 int FftPlane::load_margin() const { return impl_->margin; }
@@ -247,24 +250,62 @@ std::vector<Stress> FftPlane::evaluate(const ContactLoads& loads) {
   };
   if (r2_lim > 0.0 && !active[0] && !active[1] && !patch_) {
     // Normal loads only (the paper's section 3.3): the fz column of the samples (6 products per
-    // stencil node instead of 18) and Boussinesq alone.
+    // stencil node instead of 18) and Boussinesq alone, a row of nodes per SIMD pass into a
+    // component-major buffer (a stack's correction, a virtual call, node by node after it).
+    const std::size_t n_nodes = out.size();
+    std::vector<double> near(kComponents * n_nodes + kPad, 0.0);
+    const double r_lim = std::sqrt(r2_lim), z = g.depth, nu = m.nu;
+    const std::size_t row_max = static_cast<std::size_t>(2 * r_lim / g.hx) + 2 + kPad;  // nodes of a row of the disc, padded
+    std::vector<double> ex[kComponents], mask(row_max);
+    for (auto& e : ex) e.resize(row_max);
     for (const Spread& s : gridded) {
       const ContactLoad& l = *s.load;
-      double stencil_fz[16];
+      const double lx = l.position.x(), ly = l.position.y(), fz = l.force.z();
+      double fq[4][4];
       for (int b = 0; b < 4; ++b)
-        for (int a = 0; a < 4; ++a) stencil_fz[b * 4 + a] = s.wx[a] * s.wy[b] * l.force.z();
-      for_near_nodes(l, [&](int i, int j, double dx, double dy) {
-        double corr[kComponents] = {0, 0, 0, 0, 0, 0};
-        for (int b = 0; b < 4; ++b)
-          for (int a = 0; a < 4; ++a) {
-            const double* t = m.sample_z(i - (s.ib - 1 + a), j - (s.jb - 1 + b));
-            const double fq = stencil_fz[b * 4 + a];
-            for (int c = 0; c < kComponents; ++c) corr[c] -= t[c] * fq;
+        for (int a = 0; a < 4; ++a) fq[b][a] = s.wx[a] * s.wy[b] * fz;
+      const int i_lo = std::max(0, static_cast<int>(std::ceil((lx - r_lim - g.x0) / g.hx)));
+      const int i_hi = std::min(g.nx - 1, static_cast<int>(std::floor((lx + r_lim - g.x0) / g.hx)));
+      const int j_lo = std::max(0, static_cast<int>(std::ceil((ly - r_lim - g.y0) / g.hy)));
+      const int j_hi = std::min(g.ny - 1, static_cast<int>(std::floor((ly + r_lim - g.y0) / g.hy)));
+      // A row's length rounded up to 8 nodes: no scalar remainder loop (a row has ~13 nodes);
+      // the extra ones carry zero weight, read finite table entries and write into padding.
+      const int n = i_hi >= i_lo ? (i_hi - i_lo + 1 + kPad - 1) / kPad * kPad : 0;
+      for (int j = j_lo; j <= j_hi && n > 0; ++j) {
+        const double dy = g.y0 + j * g.hy - ly;
+        // Boussinesq at the row's nodes (zero weight outside the near field's disc) ...
+#pragma omp simd
+        for (int k = 0; k < n; ++k) {
+          const double dx = g.x0 + (i_lo + k) * g.hx - lx;
+          mask[k] = dx * dx + dy * dy < r2_lim && i_lo + k <= i_hi ? 1.0 : 0.0;
+          double e0 = 0, e1 = 0, e2 = 0, e3 = 0, e4 = 0, e5 = 0;
+          add_normal_point_load(fz, dx, dy, z, nu, e0, e1, e2, e3, e4, e5);
+          ex[0][k] = e0, ex[1][k] = e1, ex[2][k] = e2, ex[3][k] = e3, ex[4][k] = e4, ex[5][k] = e5;
+        }
+        // ... minus the gridded part: the 4 x 4 stencil against the table rows, component by component.
+        for (int c = 0; c < kComponents; ++c) {
+          const double* t[4];
+          for (int b = 0; b < 4; ++b) t[b] = m.row_z(c, j - (s.jb - 1 + b)) + (i_lo - (s.ib - 1));
+          double* d = near.data() + c * n_nodes + static_cast<std::size_t>(j) * g.nx + i_lo;
+          const double* e = ex[c].data();
+#pragma omp simd
+          for (int k = 0; k < n; ++k) {
+            double corr = 0.0;
+            for (int b = 0; b < 4; ++b) corr += fq[b][0] * t[b][k] + fq[b][1] * t[b][k - 1] + fq[b][2] * t[b][k - 2] + fq[b][3] * t[b][k - 3];
+            d[k] += mask[k] * (e[k] - corr);
           }
-        Stress ex = boussinesq(l.force.z(), dx, dy, g.depth, m.nu);
-        if (correction_) ex += correction_->correction(l.force, dx, dy, g.depth);
-        add_at(i, j, ex, corr);
-      });
+        }
+      }
+      if (correction_)
+        for_near_nodes(l, [&](int i, int j, double dx, double dy) {
+          const Stress c = correction_->correction(l.force, dx, dy, g.depth);
+          const double v[kComponents] = {c.xx, c.yy, c.zz, c.xy, c.yz, c.zx};
+          for (int k = 0; k < kComponents; ++k) near[k * n_nodes + static_cast<std::size_t>(j) * g.nx + i] += v[k];
+        });
+    }
+    for (std::size_t q = 0; q < n_nodes; ++q) {
+      double* o = out[q].data();
+      for (int c = 0; c < kComponents; ++c) o[c] += near[c * n_nodes + q];
     }
   } else if (r2_lim > 0.0) {
     for (const Spread& s : gridded) {
