@@ -1,5 +1,6 @@
 // Shared by the plane tests (FFT planes of the half-space, the layer and the stacks): a plane's
-// nodes as points, and the difference of two stress fields relative to the reference's peak.
+// nodes as points, component maxima, and the difference of two stress fields relative to the
+// reference's peak.
 #pragma once
 
 #include "substrate/fft_plane.h"
@@ -16,6 +17,18 @@ inline std::vector<Vec3> plane_nodes(const PlaneGrid& g) {
   for (int j = 0; j < g.ny; ++j)
     for (int i = 0; i < g.nx; ++i) p.emplace_back(g.x0 + i * g.hx, g.y0 + j * g.hy, g.depth);
   return p;
+}
+
+// Largest component of one stress, and of the difference of two.
+inline double max_abs(const Stress& s) {
+  double m = 0.0;
+  for (int c = 0; c < 6; ++c) m = std::max(m, std::abs(s.data()[c]));
+  return m;
+}
+inline double max_abs_difference(const Stress& a, const Stress& b) {
+  double m = 0.0;
+  for (int c = 0; c < 6; ++c) m = std::max(m, std::abs(a.data()[c] - b.data()[c]));
+  return m;
 }
 
 // Largest component difference over the nodes relative to the largest component of the reference b.

@@ -118,7 +118,7 @@ std::vector<DepthError> stack_finite_depth_errors(const SubstrateOptions& model,
     return out;
   }
   // Point loads: the finite depth is felt at depths ~H, where a patch's field is its force's
-  // (the layered model takes patches point by point only, far too slow for planes).
+  // (the validity estimate needs the finite depth only, not the patches' near field).
   SubstrateOptions m = model;
   m.patch.reset();
   m.plane_method = PlaneMethod::Auto;

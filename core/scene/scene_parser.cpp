@@ -372,21 +372,14 @@ void check_layer(const Scene& s, const toml::table& root, ErrorSink& errors) {
   }
   const std::string model = "substrate.model = \"" + s.substrate.model + "\"";
   // The point kernel's correction is tabulated once per run (substrate/layer_kernels.h,
-  // stack_kernels.h); the patch kernels' correction is evaluated point by point by Hankel
-  // integrals, too slow for a volume (and, on a stack, for planes).
-  if (s.output.volume.enabled && s.output.kernel == KernelKind::Patch)
+  // stack_kernels.h). On one layer the patch kernels' correction is evaluated point by point by
+  // Hankel integrals, too slow for a volume; on a stack, planes and the volume take the tables
+  // averaged over each patch (PointLoadCorrection::patch_correction).
+  if (layer && s.output.volume.enabled && s.output.kernel == KernelKind::Patch)
     errors.add(where("output.volume.enabled"), "output.volume.enabled",
-               "the volume metric (24) on a layered substrate is available with the point kernel only (the patch "
+               "the volume metric (24) on one layer is available with the point kernel only (the patch "
                "kernels' layer correction is evaluated point by point, too slow for a volume); expected "
                "output.kernel = \"point\" or output.volume.enabled = false with " + model);
-  if (layered && s.output.kernel == KernelKind::Patch)
-    for (std::size_t k = 0; k < s.output.planes.size(); ++k) {
-      const std::string key = "output.planes[" + std::to_string(k) + "]";
-      errors.add(where(key), key,
-                 "planes of patch loads on a stack of layers are not available (the patch correction is evaluated "
-                 "point by point); expected output.kernel = \"point\", or lines and probes, with " + model);
-      break;
-    }
   if (s.output.load_components == LoadComponents::All) {
     std::string why;
     if (s.substrate.base == "smooth") why = "a smooth base carries no shear";

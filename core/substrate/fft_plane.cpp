@@ -81,7 +81,6 @@ FftPlane::FftPlane(const PlaneGrid& g, double nu, double correction_radius, cons
   impl_->margin = load_margin;
   if (patch) patch_options_ = *patch;
   if (!(g.depth > 0.0)) throw std::invalid_argument("FftPlane: depth must be > 0");
-  if (patch && correction) throw std::invalid_argument("FftPlane: patch loads with a substrate correction are not available");
   Impl& m = *impl_;
   m.nu = nu;
   // Load nodes -margin .. n - 1 + margin, output nodes 0 .. n - 1: offsets up to n + margin - 1
@@ -155,7 +154,11 @@ std::size_t FftPlane::memory_bytes() const {
 
 Stress FftPlane::exact(const ContactLoad& l, double dx, double dy) const {
   const double z = grid_.depth, nu = impl_->nu;
-  if (patch_) return patch_load(l.force, l.contact_radius, dx, dy, z, nu, patch_options_);
+  if (patch_) {
+    Stress s = patch_load(l.force, l.contact_radius, dx, dy, z, nu, patch_options_);
+    if (correction_) s += correction_->patch_correction(l.force, l.contact_radius, patch_options_.profile, dx, dy, z);
+    return s;
+  }
   Stress s = point_load(l.force, dx, dy, z, nu);
   if (correction_) s += correction_->correction(l.force, dx, dy, z);
   return s;
@@ -323,8 +326,7 @@ std::vector<Stress> FftPlane::evaluate(const ContactLoads& loads) {
             for (int c = 0; c < kComponents; ++c)
               corr[c] -= t[c * kForces] * fq[0] + t[c * kForces + 1] * fq[1] + t[c * kForces + 2] * fq[2];
           }
-        const Stress ex = patch_ ? patch_load(l.force, l.contact_radius, dx, dy, g.depth, m.nu, patch_options_)
-                                 : correction_ ? exact(l, dx, dy) : point_load(l.force, dx, dy, g.depth, m.nu);
+        const Stress ex = patch_ || correction_ ? exact(l, dx, dy) : point_load(l.force, dx, dy, g.depth, m.nu);
         add_at(i, j, ex, corr);
       });
     }

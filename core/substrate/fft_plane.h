@@ -44,7 +44,8 @@ class FftPlane {
   // load's contact radius; beyond the correction radius the point kernel stands in for it.
   // With `correction` (must outlive the plane; its depth is the grid's), the kernel is the
   // half-space's plus the correction; a normal-load correction makes a plane of normal loads
-  // (evaluate() refuses tangential ones). Patches are not combined with a correction.
+  // (evaluate() refuses tangential ones). With both, a patch's exact near field is the half-space
+  // patch plus the correction averaged over the patch (PointLoadCorrection::patch_correction).
   // `load_margin`: the load grid reaches this many nodes beyond each edge of the plane (loads up
   // to margin - 2 spacings outside are gridded; farther ones are summed at every node directly);
   // its FFTs have 2 (n + margin) - 1 points or more per direction.

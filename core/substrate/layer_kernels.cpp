@@ -1,5 +1,6 @@
 #include "substrate/layer_kernels.h"
 
+#include "common/gauss_legendre.h"
 #include "substrate/hankel_sums.h"
 #include "substrate/point_kernels.h"
 
@@ -322,6 +323,42 @@ Stress PointLoadCorrection::normal_loads_correction(double x, double y, double z
                                                    const double* fz) const {
   Stress s;
   for (long k = 0; k < n; ++k) s += correction(Vec3(0.0, 0.0, fz[k]), x - px[k], y - py[k], z);
+  return s;
+}
+
+// Patches narrower than this fraction of the correction length take the four-point rule.
+constexpr double kNarrowPatch = 0.1;
+
+Stress PointLoadCorrection::patch_correction(const Vec3& f, double a, PatchProfile profile, double x, double y, double z) const {
+  if (!(a > 0.0)) return correction(f, x, y, z);
+  const double delta = smoothing_length(z);
+  if (a <= kNarrowPatch * delta) {
+    // A narrow patch: four points at the radius whose mean square is the profile's (uniform:
+    // <rho^2> = a^2 / 2, Hertz: 2 a^2 / 5), exact for the correction's quadratic part, the
+    // error of order (a / delta)^4.
+    const double r = a * std::sqrt(profile == PatchProfile::Uniform ? 0.5 : 0.4);
+    Stress s = correction(f, x - r, y, z);
+    s += correction(f, x + r, y, z);
+    s += correction(f, x, y - r, z);
+    s += correction(f, x, y + r, z);
+    return s * 0.25;
+  }
+  // Twice the nodes each way for a patch wider than half the correction length.
+  const bool wide = a > 0.5 * delta;
+  const int kRadial = wide ? 8 : 4, kAngles = wide ? 16 : 8;
+  const QuadratureRule& gl = gauss_legendre_rule(kRadial);
+  Stress s;
+  for (int i = 0; i < kRadial; ++i) {
+    const double t = 0.5 * (1.0 + gl.x[i]);  // in (0, 1)
+    // Uniform: dA / (pi a^2) = d(rho^2) dtheta / 2 pi, nodes in v = rho^2. Hertz:
+    // p dA = 3 sqrt(1 - rho^2) rho d rho dtheta / 2 pi = 3 u^2 du dtheta / 2 pi, u = sqrt(1 - rho^2).
+    const double rho = profile == PatchProfile::Uniform ? std::sqrt(t) : std::sqrt(1.0 - t * t);
+    const double w = 0.5 * gl.w[i] * (profile == PatchProfile::Uniform ? 1.0 : 3.0 * t * t) / kAngles;
+    for (int j = 0; j < kAngles; ++j) {
+      const double theta = 2.0 * std::numbers::pi * (j + 0.5) / kAngles;
+      s += correction(f, x - a * rho * std::cos(theta), y - a * rho * std::sin(theta), z) * w;
+    }
+  }
   return s;
 }
 

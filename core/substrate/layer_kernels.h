@@ -125,6 +125,13 @@ class PointLoadCorrection {
   // correction() per load here; a table may sum them faster (StackDepthTable: SIMD).
   virtual Stress normal_loads_correction(double x, double y, double z, long n, const double* px, const double* py,
                                          const double* fz) const;
+  // (substrate - half-space) of force f spread over a disc of radius a (the profile's pressure):
+  // the point correction averaged over the disc (four points for a <= smoothing_length / 10;
+  // else a product rule of 4 Gauss nodes in the radius with the profile's weight and 8 angles,
+  // 8 and 16 for a > smoothing_length / 2), the correction being smooth on smoothing_length(z);
+  // a <= 0: correction(). Error against the Hankel quadrature of the patch: see
+  // tests/unit/test_stack_fft_plane.cpp (PatchPlanes*).
+  Stress patch_correction(const Vec3& f, double a, PatchProfile profile, double x, double y, double z) const;
 };
 
 struct LayerTableOptions {

@@ -393,12 +393,7 @@ double StackTables::build_seconds() const {
   return s;
 }
 
-std::vector<Stress> StackTables::evaluate(const ContactLoads& loads, const std::vector<Vec3>& points, bool half_space) {
-  if (!tangential_)
-    for (const ContactLoad& l : loads)
-      if (l.force.x() != 0.0 || l.force.y() != 0.0)
-        throw std::invalid_argument("StackTables: tangential load on normal-load tables");
-  if (loads.empty()) return std::vector<Stress>(points.size());
+std::vector<const StackDepthTable*> StackTables::tables_for(const ContactLoads& loads, const std::vector<Vec3>& points) {
   // Each depth's table reaches the farthest corner of the loads' bounding box (and of the reach
   // box) from its points.
   std::map<double, double> reach;
@@ -420,6 +415,16 @@ std::vector<Stress> StackTables::evaluate(const ContactLoads& loads, const std::
   prepare(requests);  // the depths of one octave in one pass
   for (const auto& [z, r] : reach) of_depth[z] = &at(z, std::max(r, 1e-3));
   for (std::size_t i = 0; i < points.size(); ++i) table[i] = of_depth.at(points[i].z());
+  return table;
+}
+
+std::vector<Stress> StackTables::evaluate(const ContactLoads& loads, const std::vector<Vec3>& points, bool half_space) {
+  if (!tangential_)
+    for (const ContactLoad& l : loads)
+      if (l.force.x() != 0.0 || l.force.y() != 0.0)
+        throw std::invalid_argument("StackTables: tangential load on normal-load tables");
+  if (loads.empty()) return std::vector<Stress>(points.size());
+  const std::vector<const StackDepthTable*> table = tables_for(loads, points);
   const double nu = stack_.surface_poisson();
   if (!has_tangential_loads(loads)) {  // the half-space's SIMD sums, then the tables' (normal_sum)
     std::vector<Stress> out = half_space ? superpose_point_loads(loads, points, nu) : std::vector<Stress>(points.size());
@@ -454,6 +459,34 @@ std::vector<Stress> StackTables::superpose(const ContactLoads& loads, const std:
 
 std::vector<Stress> StackTables::correction(const ContactLoads& loads, const std::vector<Vec3>& points) {
   return evaluate(loads, points, /*half_space =*/false);
+}
+
+std::vector<Stress> StackTables::patch_correction(const ContactLoads& loads, const std::vector<Vec3>& points, PatchProfile profile) {
+  if (loads.empty()) return std::vector<Stress>(points.size());
+  const std::vector<const StackDepthTable*> table = tables_for(loads, points);
+  std::vector<Stress> out(points.size());
+  const long n = static_cast<long>(points.size());
+#pragma omp parallel for schedule(static)
+  for (long i = 0; i < n; ++i) {
+    const Vec3& p = points[i];
+    const double delta = stack_correction_length(stack_, p.z()), nu = stack_.surface_poisson();
+    PatchKernelOptions po;
+    po.profile = profile;
+    Stress s;
+    for (const ContactLoad& l : loads) {
+      const double dx = p.x() - l.position.x(), dy = p.y() - l.position.y(), a = l.contact_radius;
+      // The averaged table holds to 6.3e-6 of the mean pressure up to a = delta (tested); a wider
+      // patch by the Hankel quadrature (its correction: the stack's patch minus the half-space's).
+      if (a <= delta) {
+        s += table[i]->patch_correction(l.force, a, profile, dx, dy, p.z());
+      } else {
+        s += stack_point_load(l.force, a, profile, dx, dy, p.z(), stack_);
+        s += patch_load(l.force, a, dx, dy, p.z(), nu, po) * -1.0;
+      }
+    }
+    out[i] = s;
+  }
+  return out;
 }
 
 }  // namespace depostress

@@ -123,6 +123,10 @@ class StackTables {
   std::vector<Stress> superpose(const ContactLoads& loads, const std::vector<Vec3>& points);
   // The correction alone (no half-space part) at the points.
   std::vector<Stress> correction(const ContactLoads& loads, const std::vector<Vec3>& points);
+  // The correction of patch loads (radius contact_radius, the profile's pressure) at the points:
+  // the tables averaged over each patch (PointLoadCorrection::patch_correction) where the radius
+  // is at most the correction length, the Hankel quadrature of the patch beyond.
+  std::vector<Stress> patch_correction(const ContactLoads& loads, const std::vector<Vec3>& points, PatchProfile profile);
   // Tables for superpose / correction reach at least over this box [m] (the maps' extent, where
   // the deposit will be), so that a spreading deposit does not rebuild them level by level.
   void reach_over(double x_min, double x_max, double y_min, double y_max) {
@@ -131,6 +135,8 @@ class StackTables {
 
  private:
   std::vector<Stress> evaluate(const ContactLoads& loads, const std::vector<Vec3>& points, bool half_space);
+  // Each point's table, reaching over the loads' bounding box (and the reach box) from it.
+  std::vector<const StackDepthTable*> tables_for(const ContactLoads& loads, const std::vector<Vec3>& points);
   // (octave of delta, reach level) of a request, and the reach of that level [m].
   std::pair<int, int> key_of(double depth, double reach, double* r_max) const;
   LayerStack stack_;

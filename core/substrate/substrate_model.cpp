@@ -63,8 +63,12 @@ const char* substrate_kind_name(SubstrateKind k) {
 
 struct SubstrateModel::Correction {
   virtual ~Correction() = default;
-  // The whole stress (half-space part included) at arbitrary points: lines, probes, CSV points.
+  // The whole stress (half-space part included) at arbitrary points: CSV points (`stress`), and
+  // by default lines and probes.
   virtual std::vector<Stress> points(const ContactLoads& loads, const std::vector<Vec3>& points) = 0;
+  // The same at a run's lines and probes, where a model may take a faster method than the
+  // reference `points` (its error stated where it does).
+  virtual std::vector<Stress> set_points(const ContactLoads& loads, const std::vector<Vec3>& pts) { return points(loads, pts); }
   // The correction on a plane grid; `key` names the plane (sets: their index; volume layers:
   // n_sets + layer) so that its plans are made once and reused frame after frame.
   virtual std::vector<Stress> plane(std::size_t key, const PlaneGrid& grid, const ContactLoads& loads) = 0;
@@ -167,17 +171,28 @@ struct SubstrateModel::StackCorrection final : SubstrateModel::Correction {
     o.patch = *patch;
     return superpose_stack_loads(loads, points, patch->profile, tables.stack(), o);
   }
+  // Patches at a run's lines and probes: the half-space's patch sums plus the tables averaged over
+  // each patch (StackTables::patch_correction: within 6.3e-6 of the mean pressure of the Hankel
+  // quadrature that `points` takes, at ~1 ms per load and point).
+  std::vector<Stress> set_points(const ContactLoads& loads, const std::vector<Vec3>& pts) override {
+    if (!patch) return tables.superpose(loads, pts);
+    std::vector<Stress> out = superpose_patch_loads(loads, pts, tables.stack().surface_poisson(), *patch);
+    const std::vector<Stress> c = tables.patch_correction(loads, pts, patch->profile);
+    for (std::size_t i = 0; i < out.size(); ++i) out[i] += c[i];
+    return out;
+  }
   std::vector<Stress> plane(std::size_t key, const PlaneGrid& grid, const ContactLoads& loads) override {
-    if (patch) throw std::invalid_argument("layered substrate: planes of patch loads are not available");
     // A grid coarser than the correction's length cannot carry it (the convolution would alias):
     // the table at every node instead (exact to the table's error, n_nodes x n_loads look-ups).
+    // Patch loads: the table averaged over each patch at every node (PointLoadCorrection::
+    // patch_correction: 32 look-ups per load and node).
     const double delta = stack_correction_length(tables.stack(), grid.depth);
-    if (std::max(grid.hx, grid.hy) > 0.25 * delta) {
+    if (patch || std::max(grid.hx, grid.hy) > 0.25 * delta) {
       std::vector<Vec3> nodes;
       nodes.reserve(static_cast<std::size_t>(grid.nx) * grid.ny);
       for (int j = 0; j < grid.ny; ++j)
         for (int i = 0; i < grid.nx; ++i) nodes.emplace_back(grid.x0 + i * grid.hx, grid.y0 + j * grid.hy, grid.depth);
-      return tables.correction(loads, nodes);
+      return patch ? tables.patch_correction(loads, nodes, patch->profile) : tables.correction(loads, nodes);
     }
     // The grid samples the correction at every offset between its nodes and its load region (the
     // plane itself: the loads of interest lie over it), and adds the loads beyond that region by
@@ -201,7 +216,6 @@ struct SubstrateModel::StackCorrection final : SubstrateModel::Correction {
     return slot.grid->evaluate(loads);
   }
   const PointLoadCorrection* plane_kernel(const PlaneGrid& grid, int margin, const ContactLoads& loads) override {
-    if (patch) return nullptr;
     // The kernel's samples span every offset between the load grid and the plane; loads beyond
     // the load grid are added at every node directly.
     const double x1 = grid.x0 + (grid.nx - 1) * grid.hx, y1 = grid.y0 + (grid.ny - 1) * grid.hy;
@@ -230,15 +244,6 @@ SubstrateModel::SubstrateModel(const SubstrateOptions& options, std::vector<Eval
                          options_.stack.base == StackBase::RigidSmooth ? LayerSpec::Base::Smooth : LayerSpec::Base::Bonded};
     correction_ = std::make_unique<LayerCorrection>(spec, options_.patch, tangential, planes);
   } else if (kind_ == SubstrateKind::Stack) {
-    if (options_.patch) {
-      const bool plane = std::any_of(sets_.begin(), sets_.end(), [](const EvaluationSet& s) {
-        return s.kind == SetKind::Plane && s.nx >= 4 && s.ny >= 4;
-      });
-      if (plane || volume_)
-        throw std::invalid_argument(
-            "the layered model evaluates patch loads point by point (Hankel integrals, ~1 ms per load and point), "
-            "too slow for planes and the volume metric (24): use the point kernel there, or lines and probes");
-    }
     correction_ = std::make_unique<StackCorrection>(options_.stack, options_.patch, tangential, planes);
   }
   for (const EvaluationSet& s : sets_)
@@ -322,7 +327,7 @@ FrameStress SubstrateModel::evaluate_loads(const ContactLoads& loads) {
                                (method == PlaneMethod::Auto && auto_uses_fft(loads.size(), set.points.size())));
     std::vector<Stress> correction;
     if (correction_ && !grid) {
-      s.tensor = correction_->points(loads, set.points);  // lines and probes, point by point
+      s.tensor = correction_->set_points(loads, set.points);  // lines and probes, point by point
     } else {
       const PointLoadCorrection* kernel = nullptr;  // the substrate's correction inside the FFT kernel
       if (fft) {
@@ -352,7 +357,9 @@ FrameStress SubstrateModel::evaluate_loads(const ContactLoads& loads) {
       fs.volume_metric = volume_metric_fft(loads);
     } else {
       std::vector<Stress> stress;
-      if (correction_ && !options_.patch) {  // the half-space sums plus the correction grid of each cell layer
+      // The half-space sums plus the correction grid of each cell layer (on a stack also for
+      // patches: the tables averaged over each patch, not the Hankel integrals point by point).
+      if (correction_ && (!options_.patch || kind_ == SubstrateKind::Stack)) {
         stress = direct(loads, midpoints(*volume_));
         const std::size_t per = static_cast<std::size_t>(volume_->nx) * volume_->ny;
         for (int m = 0; m < volume_->nz; ++m) {
@@ -402,7 +409,7 @@ double SubstrateModel::peak_under_loads(const EvaluationSet& set, const ContactL
   // have no separate correction plane to read).
   if (kind_ == SubstrateKind::Stack) {
     double peak = 0.0;
-    for (const Stress& s : correction_->points(loads, below)) peak = std::max(peak, deviatoric_norm(s));
+    for (const Stress& s : correction_->set_points(loads, below)) peak = std::max(peak, deviatoric_norm(s));
     return peak;
   }
   std::vector<Stress> at = direct(loads, below);

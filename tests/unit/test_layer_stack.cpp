@@ -199,18 +199,10 @@ TEST(LayerStack, ShearFreeFacesAreFound) {
 #include "substrate/point_kernels.h"
 #include "substrate/stack_kernels.h"
 
-namespace {
-double max_abs(const ds::Stress& s) {
-  double m = 0.0;
-  for (int c = 0; c < 6; ++c) m = std::max(m, std::abs(s.data()[c]));
-  return m;
-}
-double max_abs_difference(const ds::Stress& a, const ds::Stress& b) {
-  double m = 0.0;
-  for (int c = 0; c < 6; ++c) m = std::max(m, std::abs(a.data()[c] - b.data()[c]));
-  return m;
-}
-}  // namespace
+#include "../plane_compare.h"
+
+using depostress::testing::max_abs;
+using depostress::testing::max_abs_difference;
 
 TEST(StackPointLoad, IdenticalLayersOverTheSameHalfSpaceGiveBoussinesqAndCerruti) {
   // A point force with every component, at depths in each layer and in the base: 1e-12 of the

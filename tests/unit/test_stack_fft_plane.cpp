@@ -11,10 +11,14 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <numbers>
 #include <random>
 #include <stdexcept>
 
 namespace ds = depostress;
+using depostress::testing::max_abs;
+using depostress::testing::max_abs_difference;
 using depostress::testing::relative_difference;
 
 namespace {
@@ -144,4 +148,85 @@ TEST(StackFftPlane, AFrameDependsOnItsOwnLoadsAlone) {
       for (int c = 0; c < 6; ++c)
         ASSERT_EQ(a.sets[k].tensor[i].data()[c], b.sets[k].tensor[i].data()[c]) << sets[k].name << " point " << i;
   EXPECT_EQ(a.volume_metric, b.volume_metric);
+}
+
+// ---- patch loads on a stack: the tables averaged over each patch --------------------------------
+
+TEST(StackPatchPlanes, TheAveragedTableIsTheHankelQuadratureOfThePatch) {
+  // Half-space patch + the point-load table averaged over the disc (four points up to
+  // a = delta / 10, 4 radii x 8 angles up to delta / 2, 8 x 16 beyond) against the Hankel quadrature of the patch on the stack
+  // (stack_point_load with a > 0), at the coat's base (delta = 0.02 m) and in the base
+  // (delta = z), uniform and Hertz, offsets from the axis to 5 radii. Error in units of the mean
+  // pressure F / (pi a^2): below 1e-5 up to a = delta (measured <= 6.3e-6; the four points at
+  // delta / 4 would give 1e-4; at a = 2 delta, which
+  // StackTables hands to the quadrature, 7e-5 uniform and 1.2e-3 Hertz), and the point table
+  // alone (no average) fails that from a = delta / 2 on (4e-2 .. 0.7 q).
+  const ds::LayerStack stack = coating();
+  ds::StackTables tables(stack, /*tangential =*/false);
+  const ds::Vec3 f(0.0, 0.0, 1.0);
+  for (const ds::PatchProfile profile : {ds::PatchProfile::Uniform, ds::PatchProfile::Hertz})
+    for (const double z : {0.02, 0.1}) {
+      const double delta = ds::stack_correction_length(stack, z);
+      const ds::StackDepthTable& table = tables.at(z, 1.0);
+      for (const double a : {0.05 * delta, 0.1 * delta, 0.11 * delta, 0.5 * delta, 0.51 * delta, 1.0 * delta}) {
+        const double q = 1.0 / (std::numbers::pi * a * a);
+        ds::PatchKernelOptions po;
+        po.profile = profile;
+        double worst = 0.0, worst_point = 0.0;
+        for (const double r : {0.0, 0.4 * a, 1.3 * a, 5.0 * a}) {
+          const ds::Stress want = ds::stack_point_load(f, a, profile, r, 0.5 * r, z, stack);
+          ds::Stress got = ds::patch_load(f, a, r, 0.5 * r, z, stack.surface_poisson(), po);
+          ds::Stress point = got;
+          got += table.patch_correction(f, a, profile, r, 0.5 * r, z);
+          point += table.correction(f, r, 0.5 * r, z);
+          worst = std::max(worst, max_abs_difference(got, want) / q);
+          worst_point = std::max(worst_point, max_abs_difference(point, want) / q);
+        }
+        std::printf("patch on the stack, z %.2f a/delta %.2f %s: averaged table %.1e q, point table %.1e q\n", z, a / delta,
+                    profile == ds::PatchProfile::Uniform ? "uniform" : "hertz", worst, worst_point);
+        EXPECT_LT(worst, 1e-5) << "z " << z << " a " << a;
+        if (a > 0.1 * delta) {
+          EXPECT_GT(worst_point, 1e-5) << "the average is needed at z " << z << " a " << a;
+        }
+      }
+    }
+}
+
+TEST(StackPatchPlanes, TheModelsFftAndDirectPlanesAndVolumeAgree) {
+  // Patch loads (contact radius 2-6 mm) on the coating: the model's FFT plane (the kernel carries
+  // the tables, the near field the averaged tables) against its Direct plane (half-space patch
+  // sums plus the averaged tables node by node) and (24) by both, and a few nodes against the
+  // Hankel quadrature of every patch (the reference, `stress` on CSV points).
+  ds::SubstrateOptions o;
+  o.stack = coating();
+  o.normal_only = true;
+  o.patch = ds::PatchKernelOptions{};
+  std::vector<ds::EvaluationSet> sets(1);
+  ds::EvaluationSet& s = sets.front();
+  const double h = 0.01, depth = 0.02;
+  s.name = "coat_base", s.kind = ds::SetKind::Plane, s.nx = s.ny = 21, s.depth = depth;
+  for (int j = 0; j < 21; ++j)
+    for (int i = 0; i < 21; ++i) s.points.emplace_back(-10 * h + i * h, -10 * h + j * h, depth);
+  const ds::BoxZone box{-0.1, 0.1, -0.1, 0.1, 0.03, 0.1, 8, 8, 2};
+  o.plane_method = ds::PlaneMethod::Fft;
+  ds::SubstrateModel fft(o, sets, box);
+  o.plane_method = ds::PlaneMethod::Direct;
+  ds::SubstrateModel direct(o, sets, box);
+  const ds::PlaneGrid g{-0.08, -0.08, 0.008, 0.008, 21, 21, depth};
+  ds::ContactLoads loads = normal_loads(24, g, 0.0, 5);
+  for (std::size_t k = 0; k < loads.size(); ++k) loads[k].contact_radius = 0.002 + 0.001 * static_cast<double>(k % 5);
+  const ds::FrameStress a = fft.evaluate(loads), b = direct.evaluate(loads);
+  std::printf("patch planes on the stack: FFT vs direct %.1e of the peak, (24) %.1e\n",
+              relative_difference(a.sets[0].tensor, b.sets[0].tensor), std::abs(a.volume_metric / b.volume_metric - 1.0));
+  EXPECT_LT(relative_difference(a.sets[0].tensor, b.sets[0].tensor), 2e-4);
+  EXPECT_NEAR(a.volume_metric, b.volume_metric, 1e-4 * b.volume_metric);
+  const std::vector<ds::Vec3> probe = {s.points[0], s.points[220]};  // the quadrature: ~1 ms per load and point
+  const std::vector<ds::Stress> want = ds::superpose_stack_loads(loads, probe, ds::PatchProfile::Uniform, o.stack);
+  double peak = 0.0;
+  for (const ds::Stress& t : b.sets[0].tensor) peak = std::max(peak, max_abs(t));
+  for (std::size_t i = 0; i < probe.size(); ++i) {
+    const std::size_t node = i == 0 ? 0 : 220;
+    std::printf("patch plane node %zu against the quadrature: %.1e of the peak\n", node, max_abs_difference(b.sets[0].tensor[node], want[i]) / peak);
+    EXPECT_LT(max_abs_difference(b.sets[0].tensor[node], want[i]), 1e-5 * peak) << "node " << node;
+  }
 }
