@@ -217,7 +217,6 @@ int cmd_stress(const std::string& loads_path, const std::string& points_path, co
     options.patch = patch;
   }
   options.normal_only = components == "normal";
-  if (substrate.model == "prestressed") options.residual_stress = substrate.residual_stress;
   std::unique_ptr<ds::SubstrateModel> model;
   try {
     model = std::make_unique<ds::SubstrateModel>(options, std::vector<ds::EvaluationSet>{}, std::nullopt);

@@ -37,12 +37,11 @@ struct LoadModel {
   std::string kernel = "point";      // point | patch
   std::string profile = "uniform";   // uniform | hertz (patch kernel)
   std::string components = "all";    // normal | all (tangential parts superposed or not)
-  std::string substrate = "halfspace";  // halfspace | layer | layered | prestressed
+  std::string substrate = "halfspace";  // halfspace | layer | layered
   double thickness = 0.0;            // [m] the layer's (layer), the layers' total (layered)
   std::string base = "bonded";       // bonded | smooth (layer); halfspace | bonded | smooth (layered)
   std::string stack;                 // layered: the stack in one line (LayerStack::describe); the
                                      // run's /scene holds its keys
-  double residual_stress = 0.0;      // [Pa] prestressed: sigma_xx = sigma_yy superposed everywhere
 };
 
 }  // namespace depostress

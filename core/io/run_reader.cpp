@@ -159,10 +159,6 @@ LoadModel RunReader::load_model(bool* stored) const {
         require_attribute(path_, g.id(), RunLayout::kLoadModel, "stack", false, "the layer stack in one line");
         m.stack = h5::read_attribute_string(g.id(), "stack");
       }
-      if (H5Aexists(g.id(), "residual_stress") > 0) {
-        require_attribute(path_, g.id(), RunLayout::kLoadModel, "residual_stress", true, "the residual stress in Pa");
-        m.residual_stress = h5::read_attribute_double(g.id(), "residual_stress");
-      }
     }
     return m;
   });

@@ -124,7 +124,6 @@ void RunWriter::write_load_model(const LoadModel& model) {
   h5::set_attribute(g.id(), "thickness", model.thickness);
   h5::set_attribute(g.id(), "base", model.base);
   if (!model.stack.empty()) h5::set_attribute(g.id(), "stack", model.stack);
-  if (model.substrate == "prestressed") h5::set_attribute(g.id(), "residual_stress", model.residual_stress);
 }
 
 std::uintmax_t RunWriter::frame_bytes(std::size_t n_particles, std::size_t n_loads, bool stress) const {

@@ -41,7 +41,6 @@ SubstrateOptions substrate_options_of(const Scene& scene) {
   opt.normal_only = o.load_components == LoadComponents::Normal;
   opt.plane_method = plane_method_of(o);
   opt.fft_correction_radius = o.fft_correction_radius;
-  if (scene.substrate.model == "prestressed") opt.residual_stress = scene.substrate.residual_stress;
   return opt;
 }
 
@@ -51,7 +50,6 @@ LoadModel load_model_of(const OutputParams& o, const SubstrateParams& s) {
               o.load_components == LoadComponents::Normal ? "normal" : "all", s.model,
               s.model == "halfspace" ? 0.0 : s.model == "layer" ? s.thickness : stack.depth(), s.base, ""};
   if (s.model == "layered") m.stack = stack.describe();
-  if (s.model == "prestressed") m.residual_stress = s.residual_stress;
   return m;
 }
 

@@ -127,7 +127,6 @@ struct SubstrateParams {
   std::vector<SubstrateLayerParams> layers;
   double base_youngs = 0.0;   // [Pa] base = "halfspace" of model = "layered"
   double base_poisson = 0.3;
-  double residual_stress = 0.0;  // [Pa] model = "prestressed": sigma_xx = sigma_yy everywhere (tension > 0)
   bool friction = true;           // wall uses the contact friction law
   bool bonding = true;            // wall uses the contact bonding law (if bonding enabled)
 

@@ -147,9 +147,9 @@ std::vector<SceneKey> build_table() {
       vector("substrate.velocity", K::Vector3, "m/s", "[0.0, 0.0, 0.0]", "constant surface velocity (a moving print bed)"),
       vector("substrate.velocity_table", K::Rows, "s, m/s", "none",
              "rows [t, vx, vy, vz], times strictly increasing, piecewise linear; overrides `velocity`", D::None),
-      choice("substrate.model", "\"halfspace\"", {"halfspace", "layer", "layered", "prestressed"},
-             "superposition on the half-space (the paper), on one elastic layer of `thickness` on a rigid base, "
-             "on a stack of `layers`, or on the half-space under a uniform `residual_stress`"),
+      choice("substrate.model", "\"halfspace\"", {"halfspace", "layer", "layered"},
+             "superposition on the half-space (the paper), on one elastic layer of `thickness` on a rigid base, or "
+             "on a stack of `layers`"),
       number("substrate.youngs", "Pa", "70e9", pos,
              "E of the solid (Hertz wall law, FEM reference); not with `layered` (each layer has its own)"),
       number("substrate.poisson", "", "0.3", poisson, "ν of the solid (a choice: docs/MODEL.md); not with `layered`"),
@@ -163,8 +163,6 @@ std::vector<SceneKey> build_table() {
              D::Computed),
       required("substrate.base_youngs", "Pa", pos, "E of the half-space base (`layered` with base = \"halfspace\")"),
       number("substrate.base_poisson", "", "0.3", poisson, "ν of the half-space base (`layered` with base = \"halfspace\")"),
-      number("substrate.residual_stress", "Pa", "0.0", any,
-             "`prestressed` only: the uniform in-plane residual stress σ_xx = σ_yy (tension > 0) added to every point"),
       boolean("substrate.friction", "true", "apply the contact friction law at the wall"),
       boolean("substrate.bonding", "true", "apply the contact bonding law at the wall (when bonding is enabled)"),
       section("substrate.layers", K::TableArray,

@@ -262,13 +262,6 @@ void read_substrate(TableReader r, SubstrateParams& s, ErrorSink& errors) {
     s.thickness = r.number("thickness", s.thickness);
     s.base = r.choice("base", s.base, {"bonded", "smooth"});  // the table's "halfspace" is layered's only
   }
-  if (s.model == "prestressed") {
-    s.residual_stress = r.number("residual_stress", s.residual_stress);
-  } else if (r.has("residual_stress")) {
-    r.consume("residual_stress");
-    errors.add(r.where("residual_stress"), r.path() + ".residual_stress",
-               "a residual stress belongs to model = \"prestressed\" (expected model = \"prestressed\", or remove this key)");
-  }
   s.friction = r.boolean("friction", s.friction);
   s.bonding = r.boolean("bonding", s.bonding);
   r.finish();

@@ -50,17 +50,11 @@ SubstrateKind substrate_kind(const LayerStack& stack) {
   return SubstrateKind::Stack;
 }
 
-SubstrateKind substrate_kind(const SubstrateOptions& options) {
-  if (options.residual_stress != 0.0 && options.stack.layers.empty()) return SubstrateKind::Prestressed;
-  return substrate_kind(options.stack);
-}
-
 const char* substrate_kind_name(SubstrateKind k) {
   switch (k) {
     case SubstrateKind::HalfSpace: return "halfspace";
     case SubstrateKind::Layer: return "layer";
     case SubstrateKind::Stack: return "layered";
-    case SubstrateKind::Prestressed: return "prestressed";
   }
   return "?";
 }
@@ -220,36 +214,11 @@ struct SubstrateModel::StackCorrection final : SubstrateModel::Correction {
   double table_seconds() const override { return tables.build_seconds(); }
 };
 
-// The half-space under a uniform equibiaxial residual stress s_r (sigma_xx = sigma_yy = s_r): a
-// stress state that meets equilibrium and leaves the surface free, so linear superposition adds it
-// to the loads' field unchanged at every depth.
-struct SubstrateModel::PrestressCorrection final : SubstrateModel::Correction {
-  double residual;  // [Pa]
-  double nu;
-  std::optional<PatchKernelOptions> patch;
-  PrestressCorrection(double s_r, double poisson, const std::optional<PatchKernelOptions>& p)
-      : residual(s_r), nu(poisson), patch(p) {}
-  Stress uniform() const {
-    Stress s;
-    s.xx = residual, s.yy = residual;
-    return s;
-  }
-  std::vector<Stress> points(const ContactLoads& loads, const std::vector<Vec3>& points) override {
-    std::vector<Stress> out = patch ? superpose_patch_loads(loads, points, nu, *patch) : superpose_point_loads(loads, points, nu);
-    for (Stress& s : out) s += uniform();
-    return out;
-  }
-  std::vector<Stress> plane(std::size_t, const PlaneGrid& grid, const ContactLoads&) override {
-    return std::vector<Stress>(static_cast<std::size_t>(grid.nx) * grid.ny, uniform());
-  }
-  double table_seconds() const override { return 0.0; }
-};
-
 // ---- The model ---------------------------------------------------------------------------------
 
 SubstrateModel::SubstrateModel(const SubstrateOptions& options, std::vector<EvaluationSet> sets,
                                std::optional<BoxZone> volume)
-    : options_(options), kind_(substrate_kind(options)), sets_(std::move(sets)), volume_(volume),
+    : options_(options), kind_(substrate_kind(options.stack)), sets_(std::move(sets)), volume_(volume),
       nu_(options.stack.surface_poisson()) {
   options_.stack.validate();
   fft_.resize(sets_.size());
@@ -271,8 +240,6 @@ SubstrateModel::SubstrateModel(const SubstrateOptions& options, std::vector<Eval
             "too slow for planes and the volume metric (24): use the point kernel there, or lines and probes");
     }
     correction_ = std::make_unique<StackCorrection>(options_.stack, options_.patch, tangential, planes);
-  } else if (kind_ == SubstrateKind::Prestressed) {
-    correction_ = std::make_unique<PrestressCorrection>(options_.residual_stress, nu_, options_.patch);
   }
   for (const EvaluationSet& s : sets_)
     for (const Vec3& p : s.points) check_point(p);

@@ -32,7 +32,7 @@
 namespace depostress {
 
 enum class PlaneMethod { Auto, Direct, Fft };
-enum class SubstrateKind { HalfSpace, Layer, Stack, Prestressed };
+enum class SubstrateKind { HalfSpace, Layer, Stack };
 
 struct SubstrateOptions {
   // The substrate. No layers over a HalfSpace base: the homogeneous half-space of base_poisson.
@@ -42,16 +42,12 @@ struct SubstrateOptions {
   bool normal_only = false;  // drop the tangential part of every load before the superposition
   PlaneMethod plane_method = PlaneMethod::Auto;
   double fft_correction_radius = 10.0;  // half-space FFT planes' near-field radius, in spacings
-  // [Pa] Prestressed: a uniform equibiaxial in-plane residual stress sigma_xx = sigma_yy (tension
-  // > 0) superposed on the half-space's field; 0: none (any other model).
-  double residual_stress = 0.0;
 
   static SubstrateOptions half_space(double poisson, double youngs = 70e9);
 };
 
 SubstrateKind substrate_kind(const LayerStack& stack);
-SubstrateKind substrate_kind(const SubstrateOptions& options);  // the stack's, or Prestressed
-const char* substrate_kind_name(SubstrateKind k);  // "halfspace" | "layer" | "layered" | "prestressed"
+const char* substrate_kind_name(SubstrateKind k);  // "halfspace" | "layer" | "layered"
 
 class SubstrateModel {
  public:
@@ -82,7 +78,6 @@ class SubstrateModel {
   struct Correction;        // (substrate - half-space of the surface material), per model
   struct LayerCorrection;   // SubstrateKind::Layer
   struct StackCorrection;   // SubstrateKind::Stack
-  struct PrestressCorrection;  // SubstrateKind::Prestressed
 
   SubstrateOptions options_;
   SubstrateKind kind_;

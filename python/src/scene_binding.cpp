@@ -65,7 +65,6 @@ py::dict substrate_of(const Scene& scene) {
     d["youngs"] = s.youngs;
     d["thickness"] = s.thickness;
     d["base"] = s.base;
-    if (s.model == "prestressed") d["residual_stress"] = s.residual_stress;
     return d;
   }
   d["thickness"] = s.thickness;

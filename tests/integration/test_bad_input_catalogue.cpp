@@ -303,8 +303,6 @@ std::vector<BadInput> catalogue() {
        {"error: {D}/out:0: -o: another depostress run (pid " + std::to_string(::getpid()) + ") is writing this folder"},
        "{D}/out/run.h5", [](const fs::path& d) { hold_run_lock(d / "out"); }},
       // ---- layered substrates (issue 22): scenes and stress --substrate-file -----------------------
-      scene("residual_stress_without_prestressed", kSource + "[substrate]\nresidual_stress = 1e6\n",
-            {"error: {D}/s.toml:4: substrate.residual_stress: a residual stress belongs to model = \"prestressed\""}),
       scene("layered_without_layers", kSource + "[substrate]\nmodel = \"layered\"\nbase = \"bonded\"\n",
             {"error: {D}/s.toml:3: substrate.layers: model = \"layered\" needs at least one [[substrate.layers]] table"}),
       scene("layered_thickness_zero",

@@ -404,40 +404,6 @@ TEST(Cli, LoadModelIsStoredAndStressFromFollowsIt) {
   EXPECT_FALSE(fs::exists(bad));
 }
 
-// Recipe check (docs/developer.md "Add a substrate model"): a prestressed run stores its model in
-// /load_model, stress --from rebuilds it bit for bit from /scene, and --set changes s_r there.
-TEST(Cli, PrestressedRunStoresItsModelAndStressFromFollowsIt) {
-  const fs::path scene = write("depostress_prestressed.toml",
-                               "[[sources]]\ncount = 30\ncylinder_radius = 0.2\nz_min = 0.06\nz_max = 0.4\n"
-                               "[simulation]\nduration = 0.3\n[substrate]\nmodel = \"prestressed\"\nresidual_stress = 1e5\n"
-                               "[output]\nframe_interval = 0.3\n"
-                               "[[output.planes]]\nname = \"top\"\ndepth = 0.05\nx_min = -0.5\nx_max = 0.5\n"
-                               "y_min = -0.5\ny_max = 0.5\nnx = 9\nny = 9\n");
-  const fs::path out = depostress::testing::scratch_dir() / ("depostress_prestressed_" + std::to_string(::getpid()));
-  fs::remove_all(out);
-  ASSERT_EQ(run("run " + scene.string() + " -q -o " + out.string()), 0);
-  const std::string h5 = (out / "run.h5").string(), again = (out / "again.h5").string(), more = (out / "more.h5").string();
-  std::string msg;
-  ASSERT_EQ(run("stress --from " + h5 + " -o " + again, &msg), 0) << msg;
-  ASSERT_EQ(run("stress --from " + h5 + " --set substrate.residual_stress=3e5 -o " + more, &msg), 0) << msg;
-  ds::h5::Handle a = ds::h5::open_file(h5), b = ds::h5::open_file(again), c = ds::h5::open_file(more);
-  ds::h5::Handle model = ds::h5::open_group(a.id(), "load_model");
-  EXPECT_EQ(ds::h5::read_attribute_string(model.id(), "substrate"), "prestressed");
-  EXPECT_EQ(ds::h5::read_attribute_double(model.id(), "residual_stress"), 1e5);
-  ds::h5::Handle more_model = ds::h5::open_group(c.id(), "load_model");
-  EXPECT_EQ(ds::h5::read_attribute_double(more_model.id(), "residual_stress"), 3e5);
-  const auto t0 = ds::h5::read_doubles(a.id(), "frames/000001/stress/top/tensor");
-  const auto t1 = ds::h5::read_doubles(b.id(), "frames/000001/stress/top/tensor");
-  const auto t2 = ds::h5::read_doubles(c.id(), "frames/000001/stress/top/tensor");
-  ASSERT_EQ(t0.size(), 6u * 81u);
-  for (std::size_t i = 0; i < t0.size(); ++i) {
-    EXPECT_EQ(t1[i], t0[i]) << i;
-    const int c6 = static_cast<int>(i % 6);
-    EXPECT_NEAR(t2[i] - t0[i], c6 < 2 ? 2e5 : 0.0, 1e-9 * 3e5) << i;
-  }
-  fs::remove_all(out);
-}
-
 TEST(Cli, StressCsvNormalComponentsAndTheSurface) {
   const fs::path loads = write("depostress_loads_n.csv", "x,y,fx,fy,fz,a\n0.0,0.0,0.5,0.0,10.0,0.01\n");
   const fs::path points = write("depostress_points_n.csv", "x,y,z\n0.0,0.0,0.0\n0.02,0.0,0.0\n");

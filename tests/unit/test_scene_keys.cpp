@@ -30,7 +30,6 @@ const std::vector<std::string>& contexts() {
       "[[substrate.layers]]\nthickness = 0.1\nyoungs = 1e9\n[[substrate.layers]]\nthickness = 0.2\nyoungs = 2e9\n",
       "[[sources]]\ncount = 1\n[substrate]\nvelocity_table = [[0.0, 0.0, 0.0, 0.0], [1.0, 0.0, 0.0, 0.0]]\n"
       "[fields]\nmagnetic_gradient = [[0.0, 0.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]]\n",
-      "[[sources]]\ncount = 1\n[substrate]\nmodel = \"prestressed\"\n",
   };
   return c;
 }
