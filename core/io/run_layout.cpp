@@ -31,19 +31,19 @@ std::string set_stress_group(int frame, const std::string& set) { return stress_
 
 std::string set_group(const std::string& set) { return std::string(RunLayout::kSets) + "/" + set; }
 
-std::string set_points_path(const std::string& set) { return "/" + set_group(set) + "/points"; }
+std::string set_points_path(const std::string& set) { return "/" + set_group(set) + "/" + SetLayout::kPoints; }
 
-std::string set_display_points_path(const std::string& set) { return "/" + set_group(set) + "/display_points"; }
+std::string set_display_points_path(const std::string& set) { return "/" + set_group(set) + "/" + SetLayout::kDisplayPoints; }
 
 std::string timeseries_group(int realization) {
   if (realization == 0) return RunLayout::kTimeseries;
   return realization_base(realization) + "/" + RunLayout::kTimeseries;
 }
 
-std::string volume_metric_series() { return timeseries_group(0) + "/volume_metric"; }
+std::string volume_metric_series() { return timeseries_group(0) + "/" + TimeseriesLayout::kVolumeMetric; }
 
 std::string statistics_frame_group(int frame) {
-  return std::string(RunLayout::kStatistics) + "/frames/" + frame_name(frame);
+  return std::string(RunLayout::kStatistics) + "/" + RunLayout::kFrames + "/" + frame_name(frame);
 }
 
 std::string statistics_set_group(int frame, const std::string& set) {
@@ -78,10 +78,10 @@ void write_contact_loads(hid_t frame_group_id, const ContactLoads& loads) {
   const ContactLoadColumns c = ContactLoadColumns::of(loads);
   h5::Handle g = h5::create_group(frame_group_id, ContactLoadColumns::kGroup);
   h5::set_attribute(g.id(), "frame", std::string("substrate frame; force is the load ON the substrate, fz > 0 presses"));
-  h5::write_int64(g.id(), "particle_id", c.particle_id);
-  h5::write_doubles(g.id(), "position", c.position, c.size(), 2, "m");
-  h5::write_doubles(g.id(), "force", c.force, c.size(), 3, "N");
-  h5::write_doubles(g.id(), "contact_radius", c.contact_radius, c.size(), 1, "m");
+  h5::write_int64(g.id(), ContactLoadColumns::kParticleId, c.particle_id);
+  h5::write_doubles(g.id(), ContactLoadColumns::kPosition, c.position, c.size(), 2, "m");
+  h5::write_doubles(g.id(), ContactLoadColumns::kForce, c.force, c.size(), 3, "N");
+  h5::write_doubles(g.id(), ContactLoadColumns::kContactRadius, c.contact_radius, c.size(), 1, "m");
   // For display, as /sets/*/display_points: world-like axes with the surface at z = 0, so the
   // glyph of a load that presses points down.
   std::vector<double> display_position, display_force;
@@ -90,8 +90,8 @@ void write_contact_loads(hid_t frame_group_id, const ContactLoads& loads) {
     display_position.insert(display_position.end(), {l.position.x(), l.position.y(), 0.0});
     display_force.insert(display_force.end(), {shown.x(), shown.y(), shown.z()});
   }
-  h5::write_doubles(g.id(), "display_position", display_position, c.size(), 3, "m");
-  h5::write_doubles(g.id(), "display_force", display_force, c.size(), 3, "N");
+  h5::write_doubles(g.id(), ContactLoadColumns::kDisplayPosition, display_position, c.size(), 3, "m");
+  h5::write_doubles(g.id(), ContactLoadColumns::kDisplayForce, display_force, c.size(), 3, "N");
 }
 
 }  // namespace depostress

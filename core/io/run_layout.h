@@ -1,6 +1,7 @@
 // The layout of run.h5 in one place (docs/user-guide.md "Outputs"): the names of its top-level
-// objects, of the realization, frame, set, stress, time-series and statistics groups, and the
-// contact-load record of a frame: its datasets, their shapes and units.
+// objects, of the realization, frame, set, stress, time-series and statistics groups, of the
+// datasets and attributes inside them, and the contact-load record of a frame: its datasets,
+// their shapes and units.
 // The writer, the reader (and through it `stress --from` and the FEM comparison) and the
 // checkpoints go through these functions only.
 #pragma once
@@ -27,6 +28,83 @@ struct RunLayout {
   static constexpr const char* kTimeseries = "timeseries";      // in the file's root or a realization's
 };
 
+// The attributes of /load_model (common/contact_load.h, LoadModel).
+struct LoadModelLayout {
+  static constexpr const char* kKernel = "kernel";          // point | patch
+  static constexpr const char* kProfile = "profile";        // uniform | hertz
+  static constexpr const char* kComponents = "components";  // normal | all
+  static constexpr const char* kSubstrate = "substrate";    // halfspace | layer | layered
+  static constexpr const char* kThickness = "thickness";    // [m]
+  static constexpr const char* kBase = "base";
+  static constexpr const char* kStack = "stack";            // layered only
+};
+
+// A frame group's attribute.
+struct FrameLayout {
+  static constexpr const char* kTime = "time";  // [s] (also on a statistics frame group)
+};
+
+// A frame's particles group: one row per particle.
+struct ParticleColumns {
+  static constexpr const char* kId = "id";                            // int64
+  static constexpr const char* kPosition = "position";                // x, y, z [m] (world frame)
+  static constexpr const char* kVelocity = "velocity";                // [m/s]
+  static constexpr const char* kAngularVelocity = "angular_velocity";  // [rad/s]
+  static constexpr const char* kRadius = "radius";                    // [m]
+  static constexpr const char* kMass = "mass";                        // [kg]
+};
+
+// An evaluation set: /sets/<set> (its points and attributes) and frames/NNNNNN/stress/<set> (its
+// stress at those points, one row per point).
+struct SetLayout {
+  static constexpr const char* kKind = "kind";                     // attribute: plane | line | probes
+  static constexpr const char* kNx = "nx";                         // attribute: plane shape, x fastest
+  static constexpr const char* kNy = "ny";
+  static constexpr const char* kPoints = "points";                 // x, y, depth [m] (stress group: a hard link)
+  static constexpr const char* kDisplayPoints = "display_points";  // x, y, -depth [m] (ParaView)
+  static constexpr const char* kTensor = "tensor";                 // xx, yy, zz, xy, yz, zx [Pa]
+  static constexpr const char* kDevNorm = "dev_norm";              // ||s'|| [Pa]
+  static constexpr const char* kVonMises = "von_mises";            // [Pa]
+  // Attributes on /sets/<set> (and, for the volume metric, on timeseries/volume_metric).
+  static constexpr const char* kValidityPointKernelError = "validity_point_kernel_error";
+  static constexpr const char* kValidityHalfspaceError = "validity_halfspace_error";
+  static constexpr const char* kValidityFiniteDepth = "validity_finite_depth";
+  static constexpr const char* kVolumeMetric = "volume_metric";    // attribute of a frame's stress group [Pa]
+};
+
+// A time-series group: one row per accepted step (row 0: the initial state), and the frame_*
+// datasets one row per output frame.
+struct TimeseriesLayout {
+  static constexpr const char* kTime = "time";                        // [s]
+  static constexpr const char* kDt = "dt";                            // [s]
+  static constexpr const char* kIterations = "iterations";
+  static constexpr const char* kRestarts = "restarts";
+  static constexpr const char* kKineticEnergy = "kinetic_energy";     // [J]
+  static constexpr const char* kSubstrateForce = "substrate_force";   // x, y, z [N]
+  static constexpr const char* kNWallContacts = "n_wall_contacts";
+  static constexpr const char* kNPairContacts = "n_pair_contacts";
+  static constexpr const char* kNParticles = "n_particles";
+  static constexpr const char* kFrameTime = "frame_time";             // [s] per frame
+  static constexpr const char* kVolumeMetric = "volume_metric";       // (24) [Pa] per frame
+  static constexpr const char* kFrameNLoads = "frame_n_loads";        // per frame
+  static std::string peak_dev_norm(const std::string& set) { return "peak_dev_norm_" + set; }  // [Pa] per frame
+};
+
+// The statistics over the realizations: one row per frame (the group's datasets), and per frame
+// and set (statistics_set_group) one row per point.
+struct StatisticsLayout {
+  static constexpr const char* kRealizations = "realizations";  // attribute: how many
+  static constexpr const char* kFrameTime = "frame_time";       // [s]
+  static constexpr const char* kVolumeMetricMean = "volume_metric_mean";  // [Pa]
+  static constexpr const char* kVolumeMetricStd = "volume_metric_std";
+  static constexpr const char* kVolumeMetricMax = "volume_metric_max";
+  static constexpr const char* kVolumeMetricCi95Low = "volume_metric_ci95_low";  // 95 % band of the mean
+  static constexpr const char* kVolumeMetricCi95High = "volume_metric_ci95_high";
+  static constexpr const char* kDevNormMean = "dev_norm_mean";  // [Pa] per point
+  static constexpr const char* kDevNormStd = "dev_norm_std";
+  static constexpr const char* kDevNormMax = "dev_norm_max";
+};
+
 std::string frame_name(int frame);                   // "000042"
 std::string frame_group(int frame);                  // "frames/000042" (realization 0)
 std::string realization_base(int realization);       // "" for 0, "/realizations/0003" otherwise
@@ -46,6 +124,12 @@ std::string statistics_set_group(int frame, const std::string& set);  // statist
 // the substrate, Fz > 0 presses; common/contact_load.h), plus the display copies for ParaView.
 struct ContactLoadColumns {
   static constexpr const char* kGroup = "contact_loads";
+  static constexpr const char* kParticleId = "particle_id";            // int64
+  static constexpr const char* kPosition = "position";                 // x, y [m]
+  static constexpr const char* kForce = "force";                       // fx, fy, fz [N]
+  static constexpr const char* kContactRadius = "contact_radius";      // a [m]
+  static constexpr const char* kDisplayPosition = "display_position";  // x, y, 0 [m] (ParaView)
+  static constexpr const char* kDisplayForce = "display_force";        // world-like axes [N] (ParaView)
   std::vector<std::int64_t> particle_id;
   std::vector<double> position;        // x, y per load [m]
   std::vector<double> force;           // fx, fy, fz per load [N]

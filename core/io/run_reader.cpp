@@ -143,21 +143,22 @@ LoadModel RunReader::load_model(bool* stored) const {
     if (stored) *stored = here;
     if (!here) return m;
     h5::Handle g = h5::open_group(file_.id(), RunLayout::kLoadModel);
-    for (const char* name : {"kernel", "profile", "components"})
+    using L = LoadModelLayout;
+    for (const char* name : {L::kKernel, L::kProfile, L::kComponents})
       require_attribute(path_, g.id(), RunLayout::kLoadModel, name, false, "a name");
-    m.kernel = h5::read_attribute_string(g.id(), "kernel");
-    m.profile = h5::read_attribute_string(g.id(), "profile");
-    m.components = h5::read_attribute_string(g.id(), "components");
-    if (H5Aexists(g.id(), "substrate") > 0) {
-      require_attribute(path_, g.id(), RunLayout::kLoadModel, "substrate", false, "a name");
-      require_attribute(path_, g.id(), RunLayout::kLoadModel, "thickness", true, "the layer thickness in m");
-      require_attribute(path_, g.id(), RunLayout::kLoadModel, "base", false, "a name");
-      m.substrate = h5::read_attribute_string(g.id(), "substrate");
-      m.thickness = h5::read_attribute_double(g.id(), "thickness");
-      m.base = h5::read_attribute_string(g.id(), "base");
-      if (H5Aexists(g.id(), "stack") > 0) {
-        require_attribute(path_, g.id(), RunLayout::kLoadModel, "stack", false, "the layer stack in one line");
-        m.stack = h5::read_attribute_string(g.id(), "stack");
+    m.kernel = h5::read_attribute_string(g.id(), L::kKernel);
+    m.profile = h5::read_attribute_string(g.id(), L::kProfile);
+    m.components = h5::read_attribute_string(g.id(), L::kComponents);
+    if (H5Aexists(g.id(), L::kSubstrate) > 0) {
+      require_attribute(path_, g.id(), RunLayout::kLoadModel, L::kSubstrate, false, "a name");
+      require_attribute(path_, g.id(), RunLayout::kLoadModel, L::kThickness, true, "the layer thickness in m");
+      require_attribute(path_, g.id(), RunLayout::kLoadModel, L::kBase, false, "a name");
+      m.substrate = h5::read_attribute_string(g.id(), L::kSubstrate);
+      m.thickness = h5::read_attribute_double(g.id(), L::kThickness);
+      m.base = h5::read_attribute_string(g.id(), L::kBase);
+      if (H5Aexists(g.id(), L::kStack) > 0) {
+        require_attribute(path_, g.id(), RunLayout::kLoadModel, L::kStack, false, "the layer stack in one line");
+        m.stack = h5::read_attribute_string(g.id(), L::kStack);
       }
     }
     return m;
@@ -183,19 +184,22 @@ std::vector<int> RunReader::frames() const {
 double RunReader::frame_time(int frame) const {
   return guarded(path_, [&] {
     h5::Handle g = h5::open_group(file_.id(), frame_group(frame));
-    require_attribute(path_, g.id(), frame_group(frame), "time", true, "the frame's time in s");
-    return h5::read_attribute_double(g.id(), "time");
+    require_attribute(path_, g.id(), frame_group(frame), FrameLayout::kTime, true, "the frame's time in s");
+    return h5::read_attribute_double(g.id(), FrameLayout::kTime);
   });
 }
 
 std::size_t RunReader::contact_load_count(int frame) const {
-  const std::string g = frame_group(frame) + "/" + ContactLoadColumns::kGroup + "/";
-  const hsize_t n = dataset_values(path_, file_.id(), g + "particle_id", H5T_INTEGER, "the loaded particles' ids");
+  using C = ContactLoadColumns;
+  const std::string g = frame_group(frame) + "/" + C::kGroup + "/";
+  const hsize_t n = dataset_values(path_, file_.id(), g + C::kParticleId, H5T_INTEGER, "the loaded particles' ids");
   const std::string per = std::to_string(n) + " loads";
-  require_count(path_, g + "position", dataset_values(path_, file_.id(), g + "position", H5T_FLOAT, "x, y per load"), 2 * n, per);
-  require_count(path_, g + "force", dataset_values(path_, file_.id(), g + "force", H5T_FLOAT, "fx, fy, fz per load"), 3 * n, per);
-  require_count(path_, g + "contact_radius",
-                dataset_values(path_, file_.id(), g + "contact_radius", H5T_FLOAT, "a per load"), n, per);
+  const auto column = [&](const char* name, const char* expected, hsize_t count) {
+    require_count(path_, g + name, dataset_values(path_, file_.id(), g + name, H5T_FLOAT, expected), count, per);
+  };
+  column(C::kPosition, "x, y per load", 2 * n);
+  column(C::kForce, "fx, fy, fz per load", 3 * n);
+  column(C::kContactRadius, "a per load", n);
   return n;
 }
 
@@ -206,10 +210,10 @@ ContactLoads RunReader::contact_loads(int frame) const {
       throw InputError("error: " + path_ + ":0: --frames: no frame " + std::to_string(frame) + " in the run");
     (void)contact_load_count(frame);
     ContactLoadColumns c;
-    c.particle_id = h5::read_int64(file_.id(), g + "particle_id");
-    c.position = h5::read_doubles(file_.id(), g + "position");
-    c.force = h5::read_doubles(file_.id(), g + "force");
-    c.contact_radius = h5::read_doubles(file_.id(), g + "contact_radius");
+    c.particle_id = h5::read_int64(file_.id(), g + ContactLoadColumns::kParticleId);
+    c.position = h5::read_doubles(file_.id(), g + ContactLoadColumns::kPosition);
+    c.force = h5::read_doubles(file_.id(), g + ContactLoadColumns::kForce);
+    c.contact_radius = h5::read_doubles(file_.id(), g + ContactLoadColumns::kContactRadius);
     return c.loads();
   });
 }
@@ -223,15 +227,16 @@ std::vector<StoredSet> RunReader::sets() const {
       s.name = name;
       const std::string where = set_group(name);
       h5::Handle sg = h5::open_group(g.id(), s.name);
-      require_attribute(path_, sg.id(), where, "kind", false, "plane, line or probes");
-      require_attribute(path_, sg.id(), where, "nx", true, "the points along x");
-      require_attribute(path_, sg.id(), where, "ny", true, "the points along y");
-      s.kind = h5::read_attribute_string(sg.id(), "kind");
-      s.nx = count_attribute(path_, sg.id(), where, "nx");
-      s.ny = count_attribute(path_, sg.id(), where, "ny");
-      const hsize_t n = dataset_values(path_, file_.id(), where + "/points", H5T_FLOAT, "x, y, depth per point");
-      if (n % 3 != 0) bad(path_, where + "/points", "holds " + std::to_string(n) + " values (expected 3 per point)");
-      const auto p = h5::read_doubles(sg.id(), "points");
+      require_attribute(path_, sg.id(), where, SetLayout::kKind, false, "plane, line or probes");
+      require_attribute(path_, sg.id(), where, SetLayout::kNx, true, "the points along x");
+      require_attribute(path_, sg.id(), where, SetLayout::kNy, true, "the points along y");
+      s.kind = h5::read_attribute_string(sg.id(), SetLayout::kKind);
+      s.nx = count_attribute(path_, sg.id(), where, SetLayout::kNx);
+      s.ny = count_attribute(path_, sg.id(), where, SetLayout::kNy);
+      const std::string points = where + "/" + SetLayout::kPoints;
+      const hsize_t n = dataset_values(path_, file_.id(), points, H5T_FLOAT, "x, y, depth per point");
+      if (n % 3 != 0) bad(path_, points, "holds " + std::to_string(n) + " values (expected 3 per point)");
+      const auto p = h5::read_doubles(sg.id(), SetLayout::kPoints);
       for (std::size_t i = 0; i + 2 < p.size(); i += 3) s.points.emplace_back(p[i], p[i + 1], p[i + 2]);
       out.push_back(std::move(s));
     }
@@ -240,12 +245,12 @@ std::vector<StoredSet> RunReader::sets() const {
 }
 
 bool RunReader::has_stress(int frame, const std::string& set) const {
-  return guarded(path_, [&] { return h5::exists(file_.id(), set_stress_group(frame, set) + "/tensor"); });
+  return guarded(path_, [&] { return h5::exists(file_.id(), set_stress_group(frame, set) + "/" + SetLayout::kTensor); });
 }
 
 std::vector<Stress> RunReader::stress(int frame, const std::string& set) const {
   return guarded(path_, [&] {
-    const std::string path = set_stress_group(frame, set) + "/tensor";
+    const std::string path = set_stress_group(frame, set) + "/" + SetLayout::kTensor;
     const hsize_t n = dataset_values(path_, file_.id(), path, H5T_FLOAT, "6 stress components per point");
     if (n % 6 != 0) bad(path_, path, "holds " + std::to_string(n) + " values (expected 6 per point)");
     const auto t = h5::read_doubles(file_.id(), path);

@@ -53,14 +53,14 @@ RunWriter::RunWriter(const std::string& h5_path, const std::string& resolved_sce
   h5::Handle g = h5::create_group(file_.id(), RunLayout::kSets);
   for (const EvaluationSet& s : sets_) {
     h5::Handle sg = h5::create_group(g.id(), s.name);
-    h5::set_attribute(sg.id(), "kind", std::string(kind_name(s.kind)));
-    h5::set_attribute(sg.id(), "nx", static_cast<double>(s.nx));
-    h5::set_attribute(sg.id(), "ny", static_cast<double>(s.ny));
-    h5::write_doubles(sg.id(), "points", flatten(s.points), s.points.size(), 3, "m");
+    h5::set_attribute(sg.id(), SetLayout::kKind, std::string(kind_name(s.kind)));
+    h5::set_attribute(sg.id(), SetLayout::kNx, static_cast<double>(s.nx));
+    h5::set_attribute(sg.id(), SetLayout::kNy, static_cast<double>(s.ny));
+    h5::write_doubles(sg.id(), SetLayout::kPoints, flatten(s.points), s.points.size(), 3, "m");
     // For display: world-like coordinates (x, y, -depth) with the surface at z = 0.
     std::vector<Vec3> display = s.points;
     for (Vec3& q : display) q.z() = -q.z();
-    h5::write_doubles(sg.id(), "display_points", flatten(display), s.points.size(), 3, "m");
+    h5::write_doubles(sg.id(), SetLayout::kDisplayPoints, flatten(display), s.points.size(), 3, "m");
   }
   flush();
 }
@@ -94,9 +94,9 @@ void RunWriter::load_state(ArchiveReader& a) {
 namespace {
 void set_validity_attributes(hid_t object, double point_kernel_error, double halfspace_error,
                              const std::string& finite_depth) {
-  h5::set_attribute(object, "validity_point_kernel_error", point_kernel_error);
-  h5::set_attribute(object, "validity_halfspace_error", halfspace_error);
-  h5::set_attribute(object, "validity_finite_depth", finite_depth);
+  h5::set_attribute(object, SetLayout::kValidityPointKernelError, point_kernel_error);
+  h5::set_attribute(object, SetLayout::kValidityHalfspaceError, halfspace_error);
+  h5::set_attribute(object, SetLayout::kValidityFiniteDepth, finite_depth);
 }
 }  // namespace
 
@@ -117,13 +117,14 @@ void RunWriter::write_volume_validity(double point_kernel_error, double halfspac
 void RunWriter::write_load_model(const LoadModel& model) {
   h5::Handle g = h5::exists(file_.id(), RunLayout::kLoadModel) ? h5::open_group(file_.id(), RunLayout::kLoadModel)
                                                               : h5::create_group(file_.id(), RunLayout::kLoadModel);
-  h5::set_attribute(g.id(), "kernel", model.kernel);
-  h5::set_attribute(g.id(), "profile", model.profile);
-  h5::set_attribute(g.id(), "components", model.components);
-  h5::set_attribute(g.id(), "substrate", model.substrate);
-  h5::set_attribute(g.id(), "thickness", model.thickness);
-  h5::set_attribute(g.id(), "base", model.base);
-  if (!model.stack.empty()) h5::set_attribute(g.id(), "stack", model.stack);
+  using L = LoadModelLayout;
+  h5::set_attribute(g.id(), L::kKernel, model.kernel);
+  h5::set_attribute(g.id(), L::kProfile, model.profile);
+  h5::set_attribute(g.id(), L::kComponents, model.components);
+  h5::set_attribute(g.id(), L::kSubstrate, model.substrate);
+  h5::set_attribute(g.id(), L::kThickness, model.thickness);
+  h5::set_attribute(g.id(), L::kBase, model.base);
+  if (!model.stack.empty()) h5::set_attribute(g.id(), L::kStack, model.stack);
 }
 
 std::uintmax_t RunWriter::frame_bytes(std::size_t n_particles, std::size_t n_loads, bool stress) const {
@@ -160,33 +161,33 @@ void RunWriter::write_frame(int realization, int frame, double time, const Parti
 void RunWriter::write_frame_data(const std::string& path, const ParticleSet& p, const ContactLoads& loads,
                                  const FrameStress* stress, double time) {
   h5::Handle fg = ensure_group(file_.id(), path);
-  h5::set_attribute(fg.id(), "time", time);
+  h5::set_attribute(fg.id(), FrameLayout::kTime, time);
   if (write_particles_) {
     h5::Handle pg = h5::create_group(fg.id(), RunLayout::kParticles);
-    h5::write_int64(pg.id(), "id", p.id);
-    h5::write_doubles(pg.id(), "position", flatten(p.position), p.size(), 3, "m");
-    h5::write_doubles(pg.id(), "velocity", flatten(p.velocity), p.size(), 3, "m/s");
-    h5::write_doubles(pg.id(), "angular_velocity", flatten(p.angular_velocity), p.size(), 3, "rad/s");
-    h5::write_doubles(pg.id(), "radius", p.radius, p.size(), 1, "m");
-    h5::write_doubles(pg.id(), "mass", p.mass, p.size(), 1, "kg");
+    h5::write_int64(pg.id(), ParticleColumns::kId, p.id);
+    h5::write_doubles(pg.id(), ParticleColumns::kPosition, flatten(p.position), p.size(), 3, "m");
+    h5::write_doubles(pg.id(), ParticleColumns::kVelocity, flatten(p.velocity), p.size(), 3, "m/s");
+    h5::write_doubles(pg.id(), ParticleColumns::kAngularVelocity, flatten(p.angular_velocity), p.size(), 3, "rad/s");
+    h5::write_doubles(pg.id(), ParticleColumns::kRadius, p.radius, p.size(), 1, "m");
+    h5::write_doubles(pg.id(), ParticleColumns::kMass, p.mass, p.size(), 1, "kg");
   }
   write_contact_loads(fg.id(), loads);
   if (stress) {
     h5::Handle sg = h5::create_group(fg.id(), RunLayout::kStress);
-    h5::set_attribute(sg.id(), "volume_metric", stress->volume_metric);
+    h5::set_attribute(sg.id(), SetLayout::kVolumeMetric, stress->volume_metric);
     for (std::size_t k = 0; k < sets_.size(); ++k) {
       const SetStress& s = stress->sets[k];
       h5::Handle g = h5::create_group(sg.id(), sets_[k].name);
       // The points never change: a hard link to /sets/<name>/points keeps the layout at no cost.
-      if (H5Lcreate_hard(file_.id(), set_points_path(sets_[k].name).c_str(), g.id(), "points", H5P_DEFAULT,
+      if (H5Lcreate_hard(file_.id(), set_points_path(sets_[k].name).c_str(), g.id(), SetLayout::kPoints, H5P_DEFAULT,
                          H5P_DEFAULT) < 0)
         throw std::runtime_error("HDF5: linking the points of set " + sets_[k].name + " failed");
       std::vector<double> t;
       t.reserve(6 * s.tensor.size());
       for (const Stress& x : s.tensor) t.insert(t.end(), {x.xx, x.yy, x.zz, x.xy, x.yz, x.zx});
-      h5::write_doubles(g.id(), "tensor", t, s.tensor.size(), 6, "Pa");
-      h5::write_doubles(g.id(), "dev_norm", s.derived.dev_norm, s.tensor.size(), 1, "Pa");
-      h5::write_doubles(g.id(), "von_mises", s.derived.von_mises, s.tensor.size(), 1, "Pa");
+      h5::write_doubles(g.id(), SetLayout::kTensor, t, s.tensor.size(), 6, "Pa");
+      h5::write_doubles(g.id(), SetLayout::kDevNorm, s.derived.dev_norm, s.tensor.size(), 1, "Pa");
+      h5::write_doubles(g.id(), SetLayout::kVonMises, s.derived.von_mises, s.tensor.size(), 1, "Pa");
     }
   }
 }
@@ -196,7 +197,7 @@ void RunWriter::write_timeseries(int realization, const std::vector<TimeseriesRo
   const std::string path = timeseries_group(realization);
   auto& [steps_done, frames_done] = series_written_[realization];
   h5::Handle g = ensure_group(file_.id(), path);
-  if (steps_done == 0 && frames_done == 0 && !h5::exists(g.id(), "time"))
+  if (steps_done == 0 && frames_done == 0 && !h5::exists(g.id(), TimeseriesLayout::kTime))
     h5::set_attribute(g.id(), "rows", std::string("one row per accepted step (row 0: initial state); frame_* per output frame"));
   std::vector<double> time, dt, it, rs, ke, sf, nw, np, npart;
   // Rows from where the last complete write ended (or the end of a shorter series: the file's
@@ -209,26 +210,26 @@ void RunWriter::write_timeseries(int realization, const std::vector<TimeseriesRo
     sf.insert(sf.end(), {r.substrate_force.x(), r.substrate_force.y(), r.substrate_force.z()});
     nw.push_back(r.n_wall_contacts), np.push_back(r.n_pair_contacts), npart.push_back(r.n_particles);
   }
-  h5::write_rows(g.id(), "time", time, 1, s0, "s");
-  h5::write_rows(g.id(), "dt", dt, 1, s0, "s");
-  h5::write_rows(g.id(), "iterations", it, 1, s0, "1");
-  h5::write_rows(g.id(), "restarts", rs, 1, s0, "1");
-  h5::write_rows(g.id(), "kinetic_energy", ke, 1, s0, "J");
-  h5::write_rows(g.id(), "substrate_force", sf, 3, s0, "N");
-  h5::write_rows(g.id(), "n_wall_contacts", nw, 1, s0, "1");
-  h5::write_rows(g.id(), "n_pair_contacts", np, 1, s0, "1");
-  h5::write_rows(g.id(), "n_particles", npart, 1, s0, "1");
+  h5::write_rows(g.id(), TimeseriesLayout::kTime, time, 1, s0, "s");
+  h5::write_rows(g.id(), TimeseriesLayout::kDt, dt, 1, s0, "s");
+  h5::write_rows(g.id(), TimeseriesLayout::kIterations, it, 1, s0, "1");
+  h5::write_rows(g.id(), TimeseriesLayout::kRestarts, rs, 1, s0, "1");
+  h5::write_rows(g.id(), TimeseriesLayout::kKineticEnergy, ke, 1, s0, "J");
+  h5::write_rows(g.id(), TimeseriesLayout::kSubstrateForce, sf, 3, s0, "N");
+  h5::write_rows(g.id(), TimeseriesLayout::kNWallContacts, nw, 1, s0, "1");
+  h5::write_rows(g.id(), TimeseriesLayout::kNPairContacts, np, 1, s0, "1");
+  h5::write_rows(g.id(), TimeseriesLayout::kNParticles, npart, 1, s0, "1");
   std::vector<double> ft, vm, nl;
   for (std::size_t k = f0; k < frames.size(); ++k)
     ft.push_back(frames[k].time), vm.push_back(frames[k].volume_metric), nl.push_back(frames[k].n_loads);
-  h5::write_rows(g.id(), "frame_time", ft, 1, f0, "s");
-  h5::write_rows(g.id(), "volume_metric", vm, 1, f0, "Pa");
-  h5::write_rows(g.id(), "frame_n_loads", nl, 1, f0, "1");
+  h5::write_rows(g.id(), TimeseriesLayout::kFrameTime, ft, 1, f0, "s");
+  h5::write_rows(g.id(), TimeseriesLayout::kVolumeMetric, vm, 1, f0, "Pa");
+  h5::write_rows(g.id(), TimeseriesLayout::kFrameNLoads, nl, 1, f0, "1");
   for (std::size_t s = 0; s < sets_.size(); ++s) {
     std::vector<double> peak;
     for (std::size_t k = f0; k < frames.size(); ++k)
       peak.push_back(s < frames[k].peak_dev_norm.size() ? frames[k].peak_dev_norm[s] : 0.0);
-    h5::write_rows(g.id(), "peak_dev_norm_" + sets_[s].name, peak, 1, f0, "Pa");
+    h5::write_rows(g.id(), TimeseriesLayout::peak_dev_norm(sets_[s].name), peak, 1, f0, "Pa");
   }
   flush();
   steps_done = steps.size(), frames_done = frames.size();
@@ -240,7 +241,7 @@ void RunWriter::write_statistics(const std::vector<double>& frame_times,
                                  const std::vector<std::vector<std::vector<double>>>& set_max,
                                  const std::vector<std::vector<double>>& metric_samples) {
   h5::Handle g = ensure_group(file_.id(), RunLayout::kStatistics);
-  h5::set_attribute(g.id(), "realizations", static_cast<double>(metric_samples.size()));
+  h5::set_attribute(g.id(), StatisticsLayout::kRealizations, static_cast<double>(metric_samples.size()));
   const std::size_t nf = frame_times.size();
   std::vector<double> mean(nf, 0.0), sd(nf, 0.0), mx(nf, 0.0), lo(nf), hi(nf);
   const double m = static_cast<double>(metric_samples.size());
@@ -254,21 +255,21 @@ void RunWriter::write_statistics(const std::vector<double>& frame_times,
     const double half = m > 1 ? student_t_975(static_cast<int>(m) - 1) * sd[f] / std::sqrt(m) : 0.0;
     lo[f] = mu - half, hi[f] = mu + half;
   }
-  h5::write_doubles(g.id(), "frame_time", frame_times, nf, 1, "s");
-  h5::write_doubles(g.id(), "volume_metric_mean", mean, nf, 1, "Pa");
-  h5::write_doubles(g.id(), "volume_metric_std", sd, nf, 1, "Pa");
-  h5::write_doubles(g.id(), "volume_metric_max", mx, nf, 1, "Pa");
-  h5::write_doubles(g.id(), "volume_metric_ci95_low", lo, nf, 1, "Pa");
-  h5::write_doubles(g.id(), "volume_metric_ci95_high", hi, nf, 1, "Pa");
+  h5::write_doubles(g.id(), StatisticsLayout::kFrameTime, frame_times, nf, 1, "s");
+  h5::write_doubles(g.id(), StatisticsLayout::kVolumeMetricMean, mean, nf, 1, "Pa");
+  h5::write_doubles(g.id(), StatisticsLayout::kVolumeMetricStd, sd, nf, 1, "Pa");
+  h5::write_doubles(g.id(), StatisticsLayout::kVolumeMetricMax, mx, nf, 1, "Pa");
+  h5::write_doubles(g.id(), StatisticsLayout::kVolumeMetricCi95Low, lo, nf, 1, "Pa");
+  h5::write_doubles(g.id(), StatisticsLayout::kVolumeMetricCi95High, hi, nf, 1, "Pa");
   for (std::size_t f = 0; f < set_mean.size(); ++f) {
     h5::Handle fg = ensure_group(file_.id(), statistics_frame_group(static_cast<int>(f)));
-    h5::set_attribute(fg.id(), "time", frame_times[f]);
+    h5::set_attribute(fg.id(), FrameLayout::kTime, frame_times[f]);
     for (std::size_t k = 0; k < sets_.size(); ++k) {
       h5::Handle sg = h5::create_group(fg.id(), sets_[k].name);
       const std::size_t n = set_mean[f][k].size();
-      h5::write_doubles(sg.id(), "dev_norm_mean", set_mean[f][k], n, 1, "Pa");
-      h5::write_doubles(sg.id(), "dev_norm_std", set_std[f][k], n, 1, "Pa");
-      h5::write_doubles(sg.id(), "dev_norm_max", set_max[f][k], n, 1, "Pa");
+      h5::write_doubles(sg.id(), StatisticsLayout::kDevNormMean, set_mean[f][k], n, 1, "Pa");
+      h5::write_doubles(sg.id(), StatisticsLayout::kDevNormStd, set_std[f][k], n, 1, "Pa");
+      h5::write_doubles(sg.id(), StatisticsLayout::kDevNormMax, set_max[f][k], n, 1, "Pa");
     }
   }
   flush();
@@ -330,10 +331,10 @@ void RunWriter::write_xdmf_text(std::ostream& x) const {
       const std::string n = std::to_string(f.n_particles);
       open_grid("particles_" + std::to_string(f.frame), f.time);
       x << "  <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\"/>\n"
-        << "  <Geometry GeometryType=\"XYZ\">" << hdf_item(n + " 3", fp + "position") << "</Geometry>\n";
-      attribute("radius", "Scalar", hdf_item(n, fp + "radius"));
-      attribute("velocity", "Vector", hdf_item(n + " 3", fp + "velocity"));
-      attribute("angular_velocity", "Vector", hdf_item(n + " 3", fp + "angular_velocity"));
+        << "  <Geometry GeometryType=\"XYZ\">" << hdf_item(n + " 3", fp + ParticleColumns::kPosition) << "</Geometry>\n";
+      attribute("radius", "Scalar", hdf_item(n, fp + ParticleColumns::kRadius));
+      attribute("velocity", "Vector", hdf_item(n + " 3", fp + ParticleColumns::kVelocity));
+      attribute("angular_velocity", "Vector", hdf_item(n + " 3", fp + ParticleColumns::kAngularVelocity));
       x << " </Grid>\n";
     }
     x << "</Grid>\n";
@@ -346,9 +347,9 @@ void RunWriter::write_xdmf_text(std::ostream& x) const {
     const std::string n = std::to_string(f.n_loads);
     open_grid("contact_loads_" + std::to_string(f.frame), f.time);
     x << "  <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\"/>\n"
-      << "  <Geometry GeometryType=\"XYZ\">" << hdf_item(n + " 3", cp + "display_position") << "</Geometry>\n";
-    attribute("force", "Vector", hdf_item(n + " 3", cp + "display_force"));
-    attribute("contact_radius", "Scalar", hdf_item(n, cp + "contact_radius"));
+      << "  <Geometry GeometryType=\"XYZ\">" << hdf_item(n + " 3", cp + ContactLoadColumns::kDisplayPosition) << "</Geometry>\n";
+    attribute("force", "Vector", hdf_item(n + " 3", cp + ContactLoadColumns::kDisplayForce));
+    attribute("contact_radius", "Scalar", hdf_item(n, cp + ContactLoadColumns::kContactRadius));
     x << " </Grid>\n";
   }
   x << "</Grid>\n";
@@ -372,11 +373,11 @@ void RunWriter::write_xdmf_text(std::ostream& x) const {
       }
       x << "  <Geometry GeometryType=\"XYZ\">" << hdf_item(ms + " 3", h5 + ":" + set_display_points_path(s.name))
         << "</Geometry>\n";
-      attribute("dev_norm", "Scalar", hdf_item(ms, sp + "dev_norm"));
-      attribute("von_mises", "Scalar", hdf_item(ms, sp + "von_mises"));
+      attribute("dev_norm", "Scalar", hdf_item(ms, sp + SetLayout::kDevNorm));
+      attribute("von_mises", "Scalar", hdf_item(ms, sp + SetLayout::kVonMises));
       // Substrate frame (z = depth), in the order xx, yy, zz, xy, yz, zx: VTK's symmetric-tensor
       // order, so ParaView names the components XX, YY, ZZ, XY, YZ, XZ.
-      attribute("stress", "Tensor6", hdf_item(ms + " 6", sp + "tensor"));
+      attribute("stress", "Tensor6", hdf_item(ms + " 6", sp + SetLayout::kTensor));
       x << " </Grid>\n";
     }
     x << "</Grid>\n";

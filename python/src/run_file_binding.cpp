@@ -242,8 +242,8 @@ void register_run_file(py::module_& m) {
             d["points"] = to_numpy(std::move(p), {static_cast<py::ssize_t>(s.points.size()), 3});
             const std::string where = set_group(s.name);
             py::dict validity;
-            if (auto e = f.attribute(where, "validity_point_kernel_error")) validity["point_kernel_error"] = *e;
-            if (auto e = f.attribute(where, "validity_halfspace_error")) validity["halfspace_error"] = *e;
+            if (auto e = f.attribute(where, SetLayout::kValidityPointKernelError)) validity["point_kernel_error"] = *e;
+            if (auto e = f.attribute(where, SetLayout::kValidityHalfspaceError)) validity["halfspace_error"] = *e;
             d["validity"] = validity;
             out.append(d);
           }
@@ -268,7 +268,7 @@ void register_run_file(py::module_& m) {
       .def("volume_metric", [](RunFile& f, int frame) {
         return f.read([&] {
           f.require_frame(frame);
-          return f.attribute(stress_group(frame), "volume_metric");
+          return f.attribute(stress_group(frame), SetLayout::kVolumeMetric);
         });
       }, py::arg("frame"))
       .def("realizations", [](RunFile& f) { return f.read([&] { return f.realizations(); }); })
