@@ -198,3 +198,10 @@ set_tests_properties(scene_reference_up_to_date PROPERTIES LABELS unit TIMEOUT 6
 add_test(NAME include_rules COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                                     -P ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_include_rules.cmake)
 set_tests_properties(include_rules PROPERTIES LABELS unit TIMEOUT 60)
+# The docs' file paths, links and anchors, and the developer guide's room table, against the tree.
+if(Python3_EXECUTABLE)
+  add_test(NAME doc_paths COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                                  ${CMAKE_CURRENT_SOURCE_DIR}/docs/test_doc_paths.py)
+  set_tests_properties(doc_paths PROPERTIES LABELS unit TIMEOUT 60 FIXTURES_REQUIRED tmpdir
+                       ENVIRONMENT "DEPOSTRESS_SOURCE_DIR=${PROJECT_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
+endif()
