@@ -14,13 +14,14 @@
 
 namespace depostress::testing {
 
-// A fresh folder under the system temp folder ($TMPDIR), removed with everything in it when the
-// object goes. Only the process that made it removes it: a forked child that exits leaves the
-// parent's folder alone.
+// A fresh folder under `parent` (default: the system temp folder, $TMPDIR), removed with
+// everything in it when the object goes. Only the process that made it removes it: a forked child
+// that exits leaves the parent's folder alone.
 class TempDir {
  public:
-  explicit TempDir(const std::string& prefix = "depostress_test") {
-    std::string name = (std::filesystem::temp_directory_path() / (prefix + "_XXXXXX")).string();
+  explicit TempDir(const std::string& prefix = "depostress_test",
+                   const std::filesystem::path& parent = std::filesystem::temp_directory_path()) {
+    std::string name = (parent / (prefix + "_XXXXXX")).string();
     if (::mkdtemp(name.data()) == nullptr)
       throw std::runtime_error("TempDir: mkdtemp " + name + ": " + std::strerror(errno));
     path_ = name;
@@ -48,5 +49,12 @@ inline const std::filesystem::path& scratch_dir() {
   static const TempDir dir("depostress_test");
   return dir.path();
 }
+
+// A folder of its own for one test (or one call) under scratch_dir(), removed when it goes: also
+// when an ASSERT leaves the test early.
+class ScratchFolder : public TempDir {
+ public:
+  explicit ScratchFolder(const std::string& tag) : TempDir(tag, scratch_dir()) {}
+};
 
 }  // namespace depostress::testing

@@ -71,20 +71,10 @@ int run_command(const std::string& cmd, const fs::path& log) {
   return WIFEXITED(s) ? WEXITSTATUS(s) : -1;
 }
 
-// A scratch folder the test removes.
-struct Scratch {
-  fs::path dir;
-  explicit Scratch(const std::string& tag) : dir(depostress::testing::scratch_dir() / ("depostress_cmp_model_" + tag + "_" + std::to_string(::getpid()))) {
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-  }
-  ~Scratch() { fs::remove_all(dir); }
-};
-
 }  // namespace
 
 TEST(CompareModel, PaperFramesOnALayerAgreeWithTheFemToItsEstimateWhereTheHalfSpaceIsOff) {
-  const Scratch s("paper");
+  const depostress::testing::ScratchFolder s("depostress_cmp_model_paper");
   const std::string scene = std::string(DEPOSTRESS_SOURCE_DIR) + "/paper_figures/scenes/zohdi2016.toml";
   // The paper scene for 0.4 s on its own block as a layer model. Sets: `bottom` at the base over the
   // stream's footprint (+-0.6 m, 25 x 25), `wide` 2 x 2 points at the base +-1.5 m (they make the
@@ -97,24 +87,24 @@ TEST(CompareModel, PaperFramesOnALayerAgreeWithTheFemToItsEstimateWhereTheHalfSp
            {"planes[1].x_min", "-0.6"}, {"planes[1].x_max", "0.6"}, {"planes[1].y_min", "-0.6"}, {"planes[1].y_max", "0.6"},
            {"planes[1].nx", "25"}, {"planes[1].ny", "25"}, {"lines[0].start", "[0.0,0.0,0.25]"}, {"lines[0].n", "6"}})
     sets += " --set output." + k + "=" + v;
-  const fs::path run = s.dir / "run";
+  const fs::path run = s.path() / "run";
   ASSERT_EQ(run_command(std::string(DEPOSTRESS_EXE) + " run " + scene + " -o " + run.string() +
                             " --quiet --set simulation.duration=0.4 --set substrate.model=layer --set output.particles=false"
                             " --set output.volume.enabled=false" + sets,
-                        s.dir / "run.log"),
+                        s.path() / "run.log"),
             0)
-      << slurp(s.dir / "run.log");
+      << slurp(s.path() / "run.log");
   const std::vector<int> frames = ds::RunReader((run / "run.h5").string()).frames();
   ASSERT_GE(frames.size(), 3u);
   const int mid = frames[frames.size() / 2], last = frames.back();
   // Cells of H/4 near the loads on the first mesh: the base sees each load's resultant (as
   // verification/validity's study_paper_frames `base` meshes).
-  const fs::path cmp = s.dir / "cmp";
+  const fs::path cmp = s.path() / "cmp";
   const int status = run_command(std::string(DEPOSTRESS_FEM_EXE) + " compare " + (run / "run.h5").string() + " --frames " +
                                      std::to_string(mid) + " " + std::to_string(last) +
                                      " --cell-size 0.125 --max-dofs 300000 -o " + cmp.string(),
-                                 s.dir / "cmp.log");
-  const std::string log = slurp(s.dir / "cmp.log");
+                                 s.path() / "cmp.log");
+  const std::string log = slurp(s.path() / "cmp.log");
   ASSERT_EQ(status, 0) << log;
   std::cout << log;
   EXPECT_NE(log.find("run's model: layer (layer)"), std::string::npos) << log;
@@ -148,7 +138,7 @@ TEST(CompareModel, PaperFramesOnALayerAgreeWithTheFemToItsEstimateWhereTheHalfSp
 }
 
 TEST(CompareModel, FilmOnSubstrateSinglePatchAxisStressesWithinOnePercentOfTheFem) {
-  const Scratch s("film");
+  const depostress::testing::ScratchFolder s("depostress_cmp_model_film");
   // A 20 mm film ten times stiffer than the 100 mm substrate under it, on a bonded rigid base.
   const std::string scene_text = R"([[sources]]
 count = 1
@@ -178,16 +168,16 @@ load_components = "normal"
   ds::ContactLoads loads(1);
   loads[0].force = ds::Vec3(0.0, 0.0, force), loads[0].contact_radius = a;
   {
-    ds::RunWriter w((s.dir / "run.h5").string(), scene.resolved_toml, "film.toml", {axis, wide}, false);
+    ds::RunWriter w((s.path() / "run.h5").string(), scene.resolved_toml, "film.toml", {axis, wide}, false);
     w.write_load_model(ds::load_model_of(scene.output, scene.substrate));
     const ds::FrameStress fs_ = ds::evaluator_for(scene, {axis, wide})->evaluate(loads);
     w.write_frame(0, 0, 0.0, ds::ParticleSet{}, loads, &fs_);
   }
-  const fs::path cmp = s.dir / "cmp";
-  const int status = run_command(std::string(DEPOSTRESS_FEM_EXE) + " compare " + (s.dir / "run.h5").string() +
+  const fs::path cmp = s.path() / "cmp";
+  const int status = run_command(std::string(DEPOSTRESS_FEM_EXE) + " compare " + (s.path() / "run.h5").string() +
                                      " --cell-size 0.005 --target-error 0.005 --max-dofs 450000 -o " + cmp.string(),
-                                 s.dir / "cmp.log");
-  const std::string log = slurp(s.dir / "cmp.log");
+                                 s.path() / "cmp.log");
+  const std::string log = slurp(s.path() / "cmp.log");
   ASSERT_EQ(status, 0) << log;
   std::cout << log;
   EXPECT_NE(log.find("run's model: layered (layered)"), std::string::npos) << log;

@@ -55,9 +55,8 @@ struct SinglePatchRun {
 };
 
 SinglePatchRun run_single_patch(const std::string& tag, const std::string& args) {
-  const fs::path dir = depostress::testing::scratch_dir() / ("depostress_fem_est_" + tag + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const depostress::testing::ScratchFolder scratch("depostress_fem_est_" + tag);
+  const fs::path& dir = scratch.path();
   const std::string cmd = std::string(DEPOSTRESS_FEM_EXE) + " single-patch " + args + " -o " + (dir / "out.csv").string() +
                           " > " + (dir / "log.txt").string() + " 2>&1";
   SinglePatchRun r;
@@ -65,7 +64,6 @@ SinglePatchRun run_single_patch(const std::string& tag, const std::string& args)
   r.status = WIFEXITED(s) ? WEXITSTATUS(s) : -1;
   r.log = slurp(dir / "log.txt");
   if (fs::exists(dir / "out.csv")) r.table = read_csv(dir / "out.csv");
-  fs::remove_all(dir);
   return r;
 }
 

@@ -13,7 +13,9 @@
 #include "scene/scene_parser.h"
 #include "substrate/patch_closed_forms.h"
 #include "substrate/superposition.h"
+#include "../layered_reference.h"
 #include "../temp_dir.h"
+#include "one_load_run.h"
 
 #include <deal.II/base/mpi.h>
 #include <gtest/gtest.h>
@@ -276,34 +278,14 @@ TEST(FemLayered, GmshMeshWithAnInterfaceOnItsNodePlanesIsExactAndAMisalignedOneI
 }
 
 TEST(FemLayered, CompareTakesTheStackFromASubstrateFile) {
-  // A synthetic run.h5 (one load, a plane 5a deep, as FemCompare in test_fem_single_patch) and a
+  // A synthetic run.h5 (one_load_run.h: one load, a plane 5a deep, as FemCompare in test_fem_single_patch) and a
   // stack of two 10a layers over a half-space base, all of the scene's material: the FEM block has
   // cell faces at 10a and 20a and must still give the uniform-disc value under the load. (Thin
   // layers under coarse cells make flat cells: more CG iterations and DoFs than this test needs.)
   namespace fs = std::filesystem;
-  const fs::path dir = depostress::testing::scratch_dir() / ("depostress_cmp_layered_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  const std::string scene_text = "[[sources]]\ncount = 1\n[substrate]\nthickness = 0.4\npoisson = 0.3\n";
-  const ds::Scene scene = ds::parse_scene(scene_text, "cmp.toml");
-  ds::EvaluationSet plane{"mid", ds::SetKind::Plane, {}, 5, 5, 0.05};
-  for (int j = 0; j < 5; ++j)
-    for (int i = 0; i < 5; ++i) plane.points.emplace_back(-0.04 + 0.02 * i, -0.04 + 0.02 * j, 0.05);
-  // Two probes that make the block 0.4 m wide (a narrow column would carry the load differently).
-  ds::EvaluationSet wide{"frame", ds::SetKind::Probes, {ds::Vec3(-0.2, -0.2, 0.1), ds::Vec3(0.2, 0.2, 0.1)}, 2, 1, 0.0};
-  ds::ContactLoads loads(1);
-  loads[0].force = ds::Vec3(0.0, 0.0, 10.0), loads[0].contact_radius = 0.01;
-  {
-    ds::RunWriter w((dir / "run.h5").string(), scene.resolved_toml, "cmp.toml", {plane, wide}, false);
-    ds::FrameStress fs_;
-    for (const auto* set : {&plane, &wide}) {
-      ds::SetStress st;
-      st.tensor = ds::superpose_point_loads(loads, set->points, 0.3);
-      st.derived = ds::derive_fields(st.tensor);
-      fs_.sets.push_back(st);
-    }
-    w.write_frame(0, 0, 0.0, ds::ParticleSet{}, loads, &fs_);
-  }
+  const depostress::testing::ScratchFolder scratch("depostress_cmp_layered");
+  const fs::path& dir = scratch.path();
+  depostress::testing::write_one_load_run(dir / "run.h5");
   // substrate.thickness: the block's depth over the half-space base (the scene's key and default, 0.5 m).
   std::ofstream(dir / "S.toml") << "[substrate]\nmodel = \"layered\"\nbase = \"halfspace\"\nthickness = 0.4\nbase_youngs = 70e9\n"
                                    "base_poisson = 0.3\n[[substrate.layers]]\nthickness = 0.1\nyoungs = 70e9\npoisson = 0.3\n"
@@ -332,46 +314,7 @@ TEST(FemLayered, CompareTakesTheStackFromASubstrateFile) {
   EXPECT_NEAR(fem_dev[12], disc_dev, 0.02 * disc_dev);
   EXPECT_LE(std::abs(fem_dev[12] - disc_dev), err[12]);
   EXPECT_LT(err[12], 0.06 * disc_dev);
-  fs::remove_all(dir);
 }
-
-namespace {
-
-// One row of a tests/reference/layered table: stresses per unit q at (x, y, z), on the `side`
-// (above | below | inside) of an interface.
-struct ReferenceRow {
-  double x, y, z;
-  std::string side;
-  ds::Stress s;
-};
-
-std::vector<ReferenceRow> read_reference(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  std::vector<ReferenceRow> rows;
-  std::string line;
-  bool header = false;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    if (!header) {
-      header = true;
-      EXPECT_EQ(line, "x,y,z,side,sxx,syy,szz,sxy,syz,szx") << path;
-      continue;
-    }
-    std::stringstream ss(line);
-    std::string cell;
-    std::vector<std::string> c;
-    while (std::getline(ss, cell, ',')) c.push_back(cell);
-    if (c.size() != 10) continue;
-    ReferenceRow r;
-    r.x = std::stod(c[0]), r.y = std::stod(c[1]), r.z = std::stod(c[2]), r.side = c[3];
-    r.s.xx = std::stod(c[4]), r.s.yy = std::stod(c[5]), r.s.zz = std::stod(c[6]);
-    r.s.xy = std::stod(c[7]), r.s.yz = std::stod(c[8]), r.s.zx = std::stod(c[9]);
-    rows.push_back(r);
-  }
-  return rows;
-}
-
-}  // namespace
 
 TEST(FemLayered, TwoLayersOnABondedRigidBaseMatchTheIndependentReferenceOnTheAxisWithinTheEstimate) {
   // Case (v) of tests/reference/layered (Burmister/Love solution in extended precision, written
@@ -379,7 +322,7 @@ TEST(FemLayered, TwoLayersOnABondedRigidBaseMatchTheIndependentReferenceOnTheAxi
   // bonded rigid base, a uniform disc a = 10 mm. The FEM reads the reference's own [substrate]
   // file; the block is 20a wide with free sides (the reference's layers are laterally infinite).
   const std::filesystem::path dir = std::filesystem::path(DEPOSTRESS_SOURCE_DIR) / "tests/reference/layered";
-  const std::vector<ReferenceRow> rows = read_reference(dir / "two_layers_bonded_base.csv");
+  const std::vector<ds::testing::LayeredReferenceRow> rows = ds::testing::read_layered_reference(dir / "two_layers_bonded_base.csv");
   ASSERT_FALSE(rows.empty());
   const fem::SubstrateStack stack = fem::read_substrate_file((dir / "two_layers_bonded_base.toml").string());
   const double a = 0.01, q = 1e5;
@@ -390,12 +333,12 @@ TEST(FemLayered, TwoLayersOnABondedRigidBaseMatchTheIndependentReferenceOnTheAxi
   ds::ContactLoads loads(1);
   loads[0].force = ds::Vec3(0, 0, q * M_PI * a * a), loads[0].contact_radius = a;
   fem::EstimateQuery axis;
-  std::vector<const ReferenceRow*> used;
-  for (const ReferenceRow& r : rows) {
-    if (r.x != 0.0 || r.y != 0.0) continue;
+  std::vector<const ds::testing::LayeredReferenceRow*> used;
+  for (const ds::testing::LayeredReferenceRow& r : rows) {
+    if (r.point.x() != 0.0 || r.point.y() != 0.0) continue;
     // "below": just under the interface (an interface point itself is the layer above's).
-    axis.points.emplace_back(0.0, 0.0, r.side == "below" ? r.z + 1e-5 * a : r.z);
-    axis.point_targets.push_back(std::max(p.refine_target, 0.5 * r.z));
+    axis.points.emplace_back(0.0, 0.0, r.side == "below" ? r.point.z() + 1e-5 * a : r.point.z());
+    axis.point_targets.push_back(std::max(p.refine_target, 0.5 * r.point.z()));
     used.push_back(&r);
   }
   axis.scale = q;
@@ -406,15 +349,15 @@ TEST(FemLayered, TwoLayersOnABondedRigidBaseMatchTheIndependentReferenceOnTheAxi
   double worst = 0.0, worst_estimate = 0.0;
   for (std::size_t k = 0; k < used.size(); ++k) worst_estimate = std::max({worst_estimate, e.error[k].zz, e.error[k].xx}) ;
   for (std::size_t k = 0; k < used.size(); ++k) {
-    const ReferenceRow& r = *used[k];
+    const ds::testing::LayeredReferenceRow& r = *used[k];
     const double dz = std::abs(e.value[k].zz - q * r.s.zz), dx = std::abs(e.value[k].xx - q * r.s.xx);
     worst = std::max({worst, dz / q, dx / q});
-    std::cout << "  z = " << r.z << " " << r.side << ": szz " << e.value[k].zz / q << " (ref " << r.s.zz << ", est "
+    std::cout << "  z = " << r.point.z() << " " << r.side << ": szz " << e.value[k].zz / q << " (ref " << r.s.zz << ", est "
               << e.error[k].zz / q << "), sxx " << e.value[k].xx / q << " (ref " << r.s.xx << ", est " << e.error[k].xx / q
               << ")\n";
     // Each point within its own estimate plus a floor of a tenth of the set's largest one.
-    EXPECT_LE(dz, e.error[k].zz + 0.1 * worst_estimate) << "szz at z = " << r.z << " " << r.side;
-    EXPECT_LE(dx, e.error[k].xx + 0.1 * worst_estimate) << "sxx at z = " << r.z << " " << r.side;
+    EXPECT_LE(dz, e.error[k].zz + 0.1 * worst_estimate) << "szz at z = " << r.point.z() << " " << r.side;
+    EXPECT_LE(dx, e.error[k].xx + 0.1 * worst_estimate) << "sxx at z = " << r.point.z() << " " << r.side;
   }
   std::cout << "  " << result.levels.size() << " meshes, " << result.last_info.n_dofs << " DoFs, stopped: " << result.stopped_by
             << "; largest |FEM - reference| " << worst << " q, largest estimate " << worst_estimate / q << " q\n";

@@ -19,13 +19,6 @@ namespace {
 
 constexpr double kRadius = 0.01, kForce = 10.0;
 
-fs::path scratch(const std::string& tag) {
-  const fs::path dir = depostress::testing::scratch_dir() / ("depostress_fem_" + tag + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
-
 double axis_error(const fem::BlockElasticity& block) {
   return ds::testing::worst_axis_error(block, fem::PatchProfile::Uniform, kRadius, kForce, 0.3);
 }
@@ -77,7 +70,8 @@ TEST(FemGmshMesh, KellyRefinementReducesTheAxisError) {
 }
 
 TEST(FemGmshMesh, UnreadableOrUntaggedMeshesAreInputErrors) {
-  const fs::path dir = scratch("badmesh");
+  const depostress::testing::ScratchFolder scratch("depostress_fem_badmesh");
+  const fs::path& dir = scratch.path();
   std::ofstream(dir / "garbage.msh") << "this is not a mesh\n";
   fem::BlockParameters p;
   p.mesh_file = (dir / "garbage.msh").string();
@@ -88,7 +82,6 @@ TEST(FemGmshMesh, UnreadableOrUntaggedMeshesAreInputErrors) {
     EXPECT_NE(std::string(e.what()).find("garbage.msh"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("(mesh)"), std::string::npos) << e.what();
   }
-  fs::remove_all(dir);
 }
 
 int main(int argc, char** argv) {

@@ -43,9 +43,8 @@ std::string slurp(const fs::path& path) {
 }  // namespace
 
 TEST(FemMpi, TwoRanksGiveTheSerialStressesAndOneVtuPerRank) {
-  const fs::path dir = depostress::testing::scratch_dir() / ("depostress_fem_mpi_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const depostress::testing::ScratchFolder scratch("depostress_fem_mpi");
+  const fs::path& dir = scratch.path();
   const std::string args = " single-patch --radius 0.01 --force 10 --tangential 1.5 --cell-size 0.01 --points 30 --min-meshes 2 --max-dofs 100000";
   const std::string serial = std::string(DEPOSTRESS_FEM_EXE) + args + " -o " + (dir / "np1.csv").string() + " > " +
                              (dir / "np1.log").string() + " 2>&1";
@@ -72,6 +71,5 @@ TEST(FemMpi, TwoRanksGiveTheSerialStressesAndOneVtuPerRank) {
   const std::string record = slurp(dir / "vtu" / "single_patch_0000.pvtu");
   EXPECT_NE(record.find("von_mises"), std::string::npos);
   EXPECT_NE(record.find("single_patch_0000.1.vtu"), std::string::npos);
-  fs::remove_all(dir);
 }
 

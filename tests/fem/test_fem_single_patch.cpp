@@ -13,6 +13,7 @@
 #include <fstream>
 #include "substrate/patch_closed_forms.h"
 #include "../temp_dir.h"
+#include "one_load_run.h"
 
 #include <deal.II/base/mpi.h>
 #include <gtest/gtest.h>
@@ -112,30 +113,11 @@ TEST(FemPatch, PatchSmallerThanTheFaceQuadratureIsAppliedAtItsCentre) {
 }
 
 TEST(FemCompare, DeepBlockAgreesWithTheStoredSuperpositionAwayFromTheSurface) {
-  // A synthetic run.h5: one contact load, a plane 5 contact radii below the surface.
+  // A synthetic run.h5: one contact load, a plane 5 contact radii below the surface (one_load_run.h).
   namespace fs = std::filesystem;
-  const fs::path dir = depostress::testing::scratch_dir() / ("depostress_cmp_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  const std::string scene_text = "[[sources]]\ncount = 1\n[substrate]\nthickness = 0.4\npoisson = 0.3\n";
-  const ds::Scene scene = ds::parse_scene(scene_text, "cmp.toml");
-  ds::EvaluationSet plane{"mid", ds::SetKind::Plane, {}, 5, 5, 0.05};
-  for (int j = 0; j < 5; ++j)
-    for (int i = 0; i < 5; ++i) plane.points.emplace_back(-0.04 + 0.02 * i, -0.04 + 0.02 * j, 0.05);
-  ds::EvaluationSet wide{"frame", ds::SetKind::Probes, {ds::Vec3(-0.2, -0.2, 0.1), ds::Vec3(0.2, 0.2, 0.1)}, 2, 1, 0.0};
-  ds::ContactLoads loads(1);
-  loads[0].force = ds::Vec3(0.0, 0.0, 10.0), loads[0].contact_radius = 0.01;
-  {
-    ds::RunWriter w((dir / "run.h5").string(), scene.resolved_toml, "cmp.toml", {plane, wide}, false);
-    ds::FrameStress fs_;
-    for (const auto* set : {&plane, &wide}) {
-      ds::SetStress s;
-      s.tensor = ds::superpose_point_loads(loads, set->points, 0.3);
-      s.derived = ds::derive_fields(s.tensor);
-      fs_.sets.push_back(s);
-    }
-    w.write_frame(0, 0, 0.0, ds::ParticleSet{}, loads, &fs_);
-  }
+  const depostress::testing::ScratchFolder scratch("depostress_cmp");
+  const fs::path& dir = scratch.path();
+  depostress::testing::write_one_load_run(dir / "run.h5");
   fem::CompareOptions o;
   o.run_path = (dir / "run.h5").string();
   o.output_dir = (dir / "out").string();
@@ -207,7 +189,6 @@ TEST(FemCompare, DeepBlockAgreesWithTheStoredSuperpositionAwayFromTheSurface) {
   ASSERT_EQ(model_dev.size(), 25u);
   for (std::size_t i = 0; i < 25; ++i) EXPECT_NEAR(model_dev[i], an_dev[i], 1e-12 * an_dev[12]) << i;
   EXPECT_NEAR(rel_model[12], std::abs(fem_dev[12] - an_dev[12]) / an_dev[12], 1e-9);
-  fs::remove_all(dir);
 }
 
 int main(int argc, char** argv) {

@@ -30,14 +30,9 @@ namespace {
 
 // Writes `text` to a scratch S.toml and reads it as depostress-fem does (core's reader).
 struct ScratchFile {
-  std::filesystem::path dir, file;
-  explicit ScratchFile(const std::string& text) {
-    dir = depostress::testing::scratch_dir() / ("depostress_fem_sfile_" + std::to_string(::getpid()));
-    fs::create_directories(dir);
-    file = dir / "S.toml";
-    std::ofstream(file) << text;
-  }
-  ~ScratchFile() { fs::remove_all(dir); }
+  depostress::testing::ScratchFolder dir{"depostress_fem_sfile"};
+  std::filesystem::path file = dir / "S.toml";
+  explicit ScratchFile(const std::string& text) { std::ofstream(file) << text; }
 };
 
 fem::SubstrateStack read(const std::string& text) {
@@ -255,9 +250,8 @@ struct CliRun {
 
 // depostress-fem single-patch with the stack `toml` in a scratch folder the call removes.
 CliRun run_single_patch(const std::string& tag, const std::string& toml, const std::string& args) {
-  const fs::path dir = depostress::testing::scratch_dir() / ("depostress_fem_stack_" + tag + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const depostress::testing::ScratchFolder scratch("depostress_fem_stack_" + tag);
+  const fs::path& dir = scratch.path();
   const fs::path file = dir / "S.toml";
   std::ofstream(file) << toml;
   const std::string cmd = std::string(DEPOSTRESS_FEM_EXE) + " single-patch --substrate-file " + file.string() + " " + args +
@@ -269,7 +263,6 @@ CliRun run_single_patch(const std::string& tag, const std::string& toml, const s
   r.log.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   r.wrote_output = fs::exists(dir / "out.csv");
   if (r.wrote_output) r.table = read_csv(dir / "out.csv");
-  fs::remove_all(dir);
   return r;
 }
 

@@ -2,17 +2,14 @@
 # Issue 22 speed targets, end to end: the coated paper scene (paper_figures/scenes/
 # zohdi2016_coated.toml: three layers over a half-space) against the same scene on the
 # half-space of its base material (the layers and base keys dropped), one thread, each run 3
-# times, the minimum wall time kept (the machine is shared: timings are noisy); then the kernels
+# times, the minimum wall time kept (scene_bench.sh); then the kernels
 # (depostress_bench_stack: the 256^2 plane with 2000 loads, lines and probes per load and point).
 #   verification/benchmarks/bench_stack.sh [build-dir] [extra depostress run arguments]
 set -euo pipefail
 build=${1:-build}
 shift || true
-here=$(cd "$(dirname "$0")/../.." && pwd)
-exe=$build/core/depostress
+source "$(dirname "$0")/scene_bench.sh"  # here, exe, tmp; min_of_three
 coated=$here/paper_figures/scenes/zohdi2016_coated.toml
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
 # The half-space twin: [[substrate.layers]] tables and base* keys removed, model = "halfspace".
 awk '
   /^\[\[substrate\.layers\]\]/ { skip = 1; next }
@@ -24,15 +21,7 @@ awk '
 echo "| scene (2000 particles, 2 s, 101 frames, 1 thread) | wall [s] (min of 3) | DEM [s] | stress [s] (same run) | all walls [s] |"
 echo "|---|---|---|---|---|"
 for scene in "$tmp/halfspace.toml" "$coated"; do
-  best=""; dem=""; stress=""; all=""
-  for rep in 1 2 3; do
-    "$exe" run "$scene" -q -o "$tmp/run" --overwrite --threads 1 "$@" >"$tmp/log" 2>&1 || { cat "$tmp/log"; exit 1; }
-    w=$(sed -n 's/.*wall time *: \([0-9.e+-]*\) s.*/\1/p' "$tmp/log")
-    d=$(sed -n 's/.*(DEM \([0-9.e+-]*\) s.*/\1/p' "$tmp/log")
-    s=$(sed -n 's/.* stress \([0-9.e+-]*\) s.*/\1/p' "$tmp/log")
-    all="$all $w"
-    if [ -z "$best" ] || awk -v a="$w" -v b="$best" 'BEGIN{exit !(a<b)}'; then best=$w; dem=$d; stress=$s; fi
-  done
+  min_of_three "$scene" --threads 1 "$@" || exit 1
   echo "| $(basename "$scene" .toml) | $best | $dem | $stress |$all |"
 done
 "$build"/verification/benchmarks/depostress_bench_stack
