@@ -87,7 +87,6 @@ struct TimeseriesLayout {
   static constexpr const char* kFrameTime = "frame_time";             // [s] per frame
   static constexpr const char* kVolumeMetric = "volume_metric";       // (24) [Pa] per frame
   static constexpr const char* kFrameNLoads = "frame_n_loads";        // per frame
-  static constexpr const char* kFramePeakLoad = "frame_peak_load";    // [N] per frame: the largest Fz
   static std::string peak_dev_norm(const std::string& set) { return "peak_dev_norm_" + set; }  // [Pa] per frame
 };
 

@@ -6,7 +6,6 @@
 
 #include "substrate/statistics.h"
 
-#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <filesystem>
@@ -40,12 +39,6 @@ h5::Handle ensure_group(hid_t file, const std::string& path) {
 }
 
 }  // namespace
-
-double peak_normal_load(const ContactLoads& loads) {
-  double peak = 0.0;
-  for (const ContactLoad& l : loads) peak = std::max(peak, l.force.z());
-  return peak;
-}
 
 RunWriter::RunWriter(const std::string& h5_path, const std::string& resolved_scene, const std::string& scene_file,
                      const std::vector<EvaluationSet>& sets, bool write_particles)
@@ -226,14 +219,12 @@ void RunWriter::write_timeseries(int realization, const std::vector<TimeseriesRo
   h5::write_rows(g.id(), TimeseriesLayout::kNWallContacts, nw, 1, s0, "1");
   h5::write_rows(g.id(), TimeseriesLayout::kNPairContacts, np, 1, s0, "1");
   h5::write_rows(g.id(), TimeseriesLayout::kNParticles, npart, 1, s0, "1");
-  std::vector<double> ft, vm, nl, pl;
+  std::vector<double> ft, vm, nl;
   for (std::size_t k = f0; k < frames.size(); ++k)
-    ft.push_back(frames[k].time), vm.push_back(frames[k].volume_metric), nl.push_back(frames[k].n_loads),
-        pl.push_back(frames[k].peak_load);
+    ft.push_back(frames[k].time), vm.push_back(frames[k].volume_metric), nl.push_back(frames[k].n_loads);
   h5::write_rows(g.id(), TimeseriesLayout::kFrameTime, ft, 1, f0, "s");
   h5::write_rows(g.id(), TimeseriesLayout::kVolumeMetric, vm, 1, f0, "Pa");
   h5::write_rows(g.id(), TimeseriesLayout::kFrameNLoads, nl, 1, f0, "1");
-  h5::write_rows(g.id(), TimeseriesLayout::kFramePeakLoad, pl, 1, f0, "N");
   for (std::size_t s = 0; s < sets_.size(); ++s) {
     std::vector<double> peak;
     for (std::size_t k = f0; k < frames.size(); ++k)

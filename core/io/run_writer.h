@@ -32,10 +32,7 @@ struct FrameSeriesRow {
   double volume_metric;
   std::vector<double> peak_dev_norm;  // per evaluation set
   int n_loads;
-  double peak_load = 0.0;  // [N] the frame's largest normal load Fz (0 without loads)
 };
-// [N] the largest Fz of `loads` (0 for none): FrameSeriesRow::peak_load.
-double peak_normal_load(const ContactLoads& loads);
 
 class RunWriter {
  public:

@@ -75,8 +75,7 @@ void RealizationObserver::save_state(ArchiveWriter& a) const {
   a.section("realization_observer");
   a.put_vector(steps);
   a.put<std::uint64_t>(frames.size());
-  for (const FrameSeriesRow& f : frames)
-    a.put(f.time), a.put(f.volume_metric), a.put_vector(f.peak_dev_norm), a.put(f.n_loads), a.put(f.peak_load);
+  for (const FrameSeriesRow& f : frames) a.put(f.time), a.put(f.volume_metric), a.put_vector(f.peak_dev_norm), a.put(f.n_loads);
   a.put(max_contact_radius), a.put(max_total_load), put_loads(a, heaviest_loads);
   a.put<std::uint64_t>(dev_norm_frames.size());
   for (const auto& f : dev_norm_frames) a.put_nested(f);
@@ -88,8 +87,7 @@ void RealizationObserver::load_state(ArchiveReader& a) {
   a.section("realization_observer");
   a.get_vector(steps);
   frames.resize(a.get<std::uint64_t>());
-  for (FrameSeriesRow& f : frames)
-    a.get(f.time), a.get(f.volume_metric), a.get_vector(f.peak_dev_norm), a.get(f.n_loads), a.get(f.peak_load);
+  for (FrameSeriesRow& f : frames) a.get(f.time), a.get(f.volume_metric), a.get_vector(f.peak_dev_norm), a.get(f.n_loads);
   a.get(max_contact_radius), a.get(max_total_load), get_loads(a, heaviest_loads);
   dev_norm_frames.resize(a.get<std::uint64_t>());
   for (auto& f : dev_norm_frames) a.get_nested(f);
@@ -130,7 +128,7 @@ void RealizationObserver::evaluate(FrameJob& job) {
 }
 
 void RealizationObserver::write(const FrameView& job) {
-  FrameSeriesRow row{job.time, 0.0, {}, static_cast<int>(job.loads.size()), peak_normal_load(job.loads)};
+  FrameSeriesRow row{job.time, 0.0, {}, static_cast<int>(job.loads.size())};
   if (job.stress) {
     stress_seconds += job.seconds;
     row.volume_metric = job.stress->volume_metric;

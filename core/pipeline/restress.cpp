@@ -20,7 +20,7 @@ RestressSummary restress_run(const RunReader& run, const Scene& scene, const std
     const double time = run.frame_time(f);
     const FrameStress fs = evaluator->evaluate(loads);
     writer.write_frame(0, f, time, ParticleSet{}, loads, &fs);
-    FrameSeriesRow row{time, fs.volume_metric, {}, static_cast<int>(loads.size()), peak_normal_load(loads)};
+    FrameSeriesRow row{time, fs.volume_metric, {}, static_cast<int>(loads.size())};
     for (const SetStress& s : fs.sets) row.peak_dev_norm.push_back(s.peak_dev_norm);
     rows.push_back(row);
   }

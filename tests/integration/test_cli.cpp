@@ -404,37 +404,6 @@ TEST(Cli, LoadModelIsStoredAndStressFromFollowsIt) {
   EXPECT_FALSE(fs::exists(bad));
 }
 
-// Recipe check (docs/developer.md "Add an output"): timeseries/frame_peak_load is, per frame, the
-// largest Fz of that frame's stored contact loads, in N, one row per frame, also after stress --from.
-TEST(Cli, FramePeakLoadIsTheLargestStoredNormalLoadOfEachFrame) {
-  const fs::path out = depostress::testing::scratch_dir() / ("depostress_peak_load_" + std::to_string(::getpid()));
-  fs::remove_all(out);
-  ASSERT_EQ(run("run " + std::string(DEPOSTRESS_SOURCE_DIR) + "/tests/golden/small.toml -q -o " + out.string()), 0);
-  const std::string again = (out / "again.h5").string();
-  ASSERT_EQ(run("stress --from " + (out / "run.h5").string() + " -o " + again), 0);
-  for (const std::string& file : {(out / "run.h5").string(), again}) {
-    ds::h5::Handle f = ds::h5::open_file(file);
-    const auto peak = ds::h5::read_doubles(f.id(), "timeseries/frame_peak_load");
-    const auto frame_time = ds::h5::read_doubles(f.id(), "timeseries/frame_time");
-    ASSERT_EQ(peak.size(), frame_time.size()) << file;
-    ASSERT_GT(peak.size(), 1u);
-    const ds::h5::Handle d(H5Dopen2(f.id(), "timeseries/frame_peak_load", H5P_DEFAULT), H5Dclose);
-    EXPECT_EQ(ds::h5::read_attribute_string(d.id(), "units"), "N");
-    double largest = 0.0;
-    for (std::size_t k = 0; k < peak.size(); ++k) {
-      char name[64];
-      std::snprintf(name, sizeof name, "frames/%06zu/contact_loads/force", k);
-      const auto force = ds::h5::read_doubles(f.id(), name);
-      double fz = 0.0;
-      for (std::size_t i = 2; i < force.size(); i += 3) fz = std::max(fz, force[i]);
-      EXPECT_EQ(peak[k], fz) << file << " frame " << k;
-      largest = std::max(largest, fz);
-    }
-    EXPECT_GT(largest, 0.0) << file;  // the frames carry loads, so the comparison means something
-  }
-  fs::remove_all(out);
-}
-
 TEST(Cli, StressCsvNormalComponentsAndTheSurface) {
   const fs::path loads = write("depostress_loads_n.csv", "x,y,fx,fy,fz,a\n0.0,0.0,0.5,0.0,10.0,0.01\n");
   const fs::path points = write("depostress_points_n.csv", "x,y,z\n0.0,0.0,0.0\n0.02,0.0,0.0\n");
