@@ -51,7 +51,7 @@ struct CompareOptions {
   bool bottom_given = false;        // --bottom on the command line (must agree with a rigid base)
 };
 
-// Per-point metrics of one set (pure; tests/fem/test_fem_compare_metrics.cpp).
+// Per-point metrics of one set (pure; tests/fem/test_fem_layer.cpp).
 struct SetMetrics {
   std::vector<double> rel_finite_depth, rel_near_field;  // per point (NaN where unresolved, for (ii))
   std::vector<int> unresolved;                          // 1 where fe_error_i > |fem_i - patch_i| / 3

@@ -121,7 +121,7 @@ struct SubstrateParams {
   // `thickness`, `youngs`, `poisson` on a rigid base, substrate/layer_kernels.h; base "bonded"
   // (u = 0) or "smooth") or "layered" (`layers` top down over base "halfspace" (base_youngs,
   // base_poisson), "bonded" or "smooth"; youngs and poisson are then the top layer's).
-  // pipeline/substrate_of.h turns these into the substrate model's typed options.
+  // pipeline/frame_stress.h turns these into the substrate model's typed options.
   std::string model = "halfspace";
   std::string base = "bonded";
   std::vector<SubstrateLayerParams> layers;

@@ -5,7 +5,8 @@ verification/ and tests/) exists, as written or relative to core/ (the developer
 by room, `io/run_layout.h`), with `{h,cpp}` expanded; every relative link reaches a file and every
 `#anchor` into a Markdown file a heading of it; and the developer guide's room table lists exactly
 the folders of core/. Placeholders (`<name>`, `*`, `$VAR`) and generated outputs without a folder
-(`run.h5`, `summary.csv`) are not paths and are skipped.
+(`run.h5`, `summary.csv`) are not paths and are skipped. The code's comments cite files too (the
+repository's own only): every such path in a `//` comment of the C++ sources exists as well.
 """
 import os
 import pathlib
@@ -76,6 +77,25 @@ def broken_links(path, text):
     return out
 
 
+def comment_paths(text):
+    """File paths (with an extension) in the `//` comments of C++ source text."""
+    for line in text.splitlines():
+        at = line.find("//")
+        if at < 0:
+            continue
+        for m in re.finditer(r"([A-Za-z_][\w.{},-]*(?:/[\w.{},-]+)+\.(?:h|cpp|md|py|toml|sh|cmake|csv))", line[at:]):
+            if m.group(1).split("/")[0] in TOP + tuple(ROOMS):
+                yield m.group(1)
+
+
+def test_code_comments_cite_files_that_exist():
+    sources = [p for d in ("core", "fem_reference", "python/src", "tests") for p in sorted((ROOT / d).rglob("*"))
+               if p.suffix in (".h", ".cpp")]
+    bad = [f"{f.relative_to(ROOT)}: {c}" for f in sources for t in comment_paths(f.read_text(errors="replace"))
+           for c in expand(t) if not any((base / c).exists() for base in (ROOT, ROOT / "core", f.parent))]
+    assert not bad, "paths cited in code comments that do not exist:\n" + "\n".join(bad)
+
+
 def test_every_backquoted_repository_path_exists():
     bad = [f"{f.relative_to(ROOT)}: `{p}`" for f in doc_files() for p in missing_paths(f.read_text())]
     assert not bad, "paths named in the docs that do not exist:\n" + "\n".join(bad)
@@ -100,6 +120,8 @@ def test_the_checker_sees_a_missing_path_and_a_broken_link():
     text = ("`core/io/run_layout.h`, `io/run_writer.{h,cpp}`, `verification/<name>/`, "
             "`core/io/no_such_file.cpp`, `substrate/gone.{h,cpp}`")
     assert missing_paths(text) == ["core/io/no_such_file.cpp", "substrate/gone.h", "substrate/gone.cpp"]
+    assert list(comment_paths('x = "a/b.h";  // see io/run_layout.h and docs/developer.md, not x/y.h\n')) == [
+        "io/run_layout.h", "docs/developer.md"]
     doc = ROOT / "docs" / "virtual.md"
     text = ("# A title, with `code`\n[ok](#a-title-with-code) [bad](#no-title) [gone](b.md) "
             "[there](developer.md#add-a-substrate-model) [not there](developer.md#add-a-kitchen)\n")
