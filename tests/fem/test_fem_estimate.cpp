@@ -3,6 +3,7 @@
 // error against closed forms (half-space, H/a = 40) and against the layer solution (H/a = 2,
 // bonded and smooth base), and the defaults must meet 1 % on 0.25a <= z <= 5a.
 #include "../temp_dir.h"
+#include "csv_table.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -21,27 +22,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Table {
-  std::map<std::string, std::vector<double>> col;
-  std::size_t rows = 0;
-};
-
-Table read_csv(const fs::path& path) {
-  std::ifstream in(path);
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> names;
-  std::stringstream hs(line);
-  std::string cell;
-  while (std::getline(hs, cell, ',')) names.push_back(cell);
-  Table t;
-  while (std::getline(in, line)) {
-    std::stringstream ss(line);
-    for (std::size_t c = 0; c < names.size() && std::getline(ss, cell, ','); ++c) t.col[names[c]].push_back(std::stod(cell));
-    ++t.rows;
-  }
-  return t;
-}
+using Table = depostress::testing::CsvTable;
+using depostress::testing::read_csv_table;
 
 std::string slurp(const fs::path& path) {
   std::ifstream in(path);
@@ -63,7 +45,7 @@ SinglePatchRun run_single_patch(const std::string& tag, const std::string& args)
   const int s = std::system(cmd.c_str());
   r.status = WIFEXITED(s) ? WEXITSTATUS(s) : -1;
   r.log = slurp(dir / "log.txt");
-  if (fs::exists(dir / "out.csv")) r.table = read_csv(dir / "out.csv");
+  if (fs::exists(dir / "out.csv")) r.table = read_csv_table(dir / "out.csv");
   return r;
 }
 

@@ -6,6 +6,7 @@
 
 #include "common/types.h"
 #include "../temp_dir.h"
+#include "csv_table.h"
 #include "pipeline/frame_stress.h"
 #include "scene/scene_parser.h"
 
@@ -219,27 +220,8 @@ TEST(SubstrateFile, EveryBadInputNamesTheFileTheLineAndTheKey) {
 
 namespace {
 
-struct Table {
-  std::map<std::string, std::vector<double>> col;
-  std::size_t rows = 0;
-};
-
-Table read_csv(const fs::path& path) {
-  std::ifstream in(path);
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> names;
-  std::stringstream hs(line);
-  std::string cell;
-  while (std::getline(hs, cell, ',')) names.push_back(cell);
-  Table t;
-  while (std::getline(in, line)) {
-    std::stringstream ss(line);
-    for (std::size_t c = 0; c < names.size() && std::getline(ss, cell, ','); ++c) t.col[names[c]].push_back(std::stod(cell));
-    ++t.rows;
-  }
-  return t;
-}
+using Table = depostress::testing::CsvTable;
+using depostress::testing::read_csv_table;
 
 struct CliRun {
   int status = -1;
@@ -262,7 +244,7 @@ CliRun run_single_patch(const std::string& tag, const std::string& toml, const s
   std::ifstream in(dir / "log.txt");
   r.log.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   r.wrote_output = fs::exists(dir / "out.csv");
-  if (r.wrote_output) r.table = read_csv(dir / "out.csv");
+  if (r.wrote_output) r.table = read_csv_table(dir / "out.csv");
   return r;
 }
 
