@@ -6,6 +6,7 @@
 
 #include "common/types.h"
 #include "../temp_dir.h"
+#include "csv_table.h"
 #include "pipeline/frame_stress.h"
 #include "scene/scene_parser.h"
 
@@ -30,14 +31,9 @@ namespace {
 
 // Writes `text` to a scratch S.toml and reads it as depostress-fem does (core's reader).
 struct ScratchFile {
-  std::filesystem::path dir, file;
-  explicit ScratchFile(const std::string& text) {
-    dir = depostress::testing::scratch_dir() / ("depostress_fem_sfile_" + std::to_string(::getpid()));
-    fs::create_directories(dir);
-    file = dir / "S.toml";
-    std::ofstream(file) << text;
-  }
-  ~ScratchFile() { fs::remove_all(dir); }
+  depostress::testing::ScratchFolder dir{"depostress_fem_sfile"};
+  std::filesystem::path file = dir / "S.toml";
+  explicit ScratchFile(const std::string& text) { std::ofstream(file) << text; }
 };
 
 fem::SubstrateStack read(const std::string& text) {
@@ -224,27 +220,8 @@ TEST(SubstrateFile, EveryBadInputNamesTheFileTheLineAndTheKey) {
 
 namespace {
 
-struct Table {
-  std::map<std::string, std::vector<double>> col;
-  std::size_t rows = 0;
-};
-
-Table read_csv(const fs::path& path) {
-  std::ifstream in(path);
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> names;
-  std::stringstream hs(line);
-  std::string cell;
-  while (std::getline(hs, cell, ',')) names.push_back(cell);
-  Table t;
-  while (std::getline(in, line)) {
-    std::stringstream ss(line);
-    for (std::size_t c = 0; c < names.size() && std::getline(ss, cell, ','); ++c) t.col[names[c]].push_back(std::stod(cell));
-    ++t.rows;
-  }
-  return t;
-}
+using Table = depostress::testing::CsvTable;
+using depostress::testing::read_csv_table;
 
 struct CliRun {
   int status = -1;
@@ -255,9 +232,8 @@ struct CliRun {
 
 // depostress-fem single-patch with the stack `toml` in a scratch folder the call removes.
 CliRun run_single_patch(const std::string& tag, const std::string& toml, const std::string& args) {
-  const fs::path dir = depostress::testing::scratch_dir() / ("depostress_fem_stack_" + tag + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const depostress::testing::ScratchFolder scratch("depostress_fem_stack_" + tag);
+  const fs::path& dir = scratch.path();
   const fs::path file = dir / "S.toml";
   std::ofstream(file) << toml;
   const std::string cmd = std::string(DEPOSTRESS_FEM_EXE) + " single-patch --substrate-file " + file.string() + " " + args +
@@ -268,8 +244,7 @@ CliRun run_single_patch(const std::string& tag, const std::string& toml, const s
   std::ifstream in(dir / "log.txt");
   r.log.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   r.wrote_output = fs::exists(dir / "out.csv");
-  if (r.wrote_output) r.table = read_csv(dir / "out.csv");
-  fs::remove_all(dir);
+  if (r.wrote_output) r.table = read_csv_table(dir / "out.csv");
   return r;
 }
 
