@@ -5,7 +5,13 @@
 //   depostress_bench_scale N [threads] [t_begin t_end] [fused | plain]
 // Under `valgrind --tool=callgrind --instr-atstart=no --cache-sim=yes` only the window is
 // instrumented: its instruction and cache-miss counts are the bytes a particle-step moves.
-// Prints one markdown row; `verification/benchmarks/bench_scale.sh` runs the table.
+// With BENCH_WINDOW_MARKS set, the window's CLOCK_MONOTONIC bounds go to stderr, for
+// `perf record -k CLOCK_MONOTONIC` then `perf report --time BEGIN,END` (the window's samples only).
+// Prints one markdown row; `verification/benchmarks/bench_scale.sh` runs the table. Beside the
+// times, the work a particle-step holds (what differs between a small and a large pile): force
+// evaluations (fixed-point iterations) per step, pair candidates and touching pairs per particle
+// (means over the window's steps), and the CPU time per candidate evaluated (candidates x
+// evaluations, each step at the list it started with: the cost the memory traffic shows in).
 #include "dynamics/force_model.h"
 #include "dynamics/simulation.h"
 #include "scene/scene_parser.h"
@@ -16,6 +22,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <ctime>
 #include <fstream>
 #include <string>
@@ -27,6 +34,12 @@ namespace {
 double cpu_seconds() {
   timespec t{};
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
+double monotonic_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_MONOTONIC, &t);
   return t.tv_sec + 1e-9 * t.tv_nsec;
 }
 
@@ -64,17 +77,36 @@ int main(int argc, char** argv) {
   ds::Simulation sim(scene, 1);
   while (sim.time() < t_begin) sim.advance(t_begin);
   const std::int64_t steps0 = sim.steps(), builds0 = sim.neighbor_builds();
+  const bool marks = std::getenv("BENCH_WINDOW_MARKS") != nullptr;
+  const double mono0 = monotonic_seconds();
   const double cpu0 = cpu_seconds();
   const auto wall0 = std::chrono::steady_clock::now();
+  const std::int64_t evals0 = sim.evaluations();
+  double candidate_evals = 0.0, candidates = 0.0, pair_contacts = 0.0, wall_contacts = 0.0;
   CALLGRIND_START_INSTRUMENTATION;
-  while (sim.time() < t_end) sim.advance(t_end);
+  while (sim.time() < t_end) {
+    const double listed = static_cast<double>(sim.neighbors().n_pairs());
+    const std::int64_t e = sim.evaluations();
+    sim.advance(t_end);
+    candidate_evals += listed * static_cast<double>(sim.evaluations() - e);
+    candidates += listed;
+    pair_contacts += sim.forces().n_pair_contacts;
+    wall_contacts += sim.forces().n_wall_contacts;
+  }
   CALLGRIND_STOP_INSTRUMENTATION;
   const double cpu = cpu_seconds() - cpu0;
+  if (marks) std::fprintf(stderr, "window %.6f,%.6f\n", mono0, monotonic_seconds());
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   const double particle_steps = static_cast<double>(n) * static_cast<double>(sim.steps() - steps0);
-  std::printf("| %ld | %d | %.3f-%.3f s | %s%s | %lld | %lld | %.1f | %.1f | %.0f | %.0f |\n", n, threads, t_begin, t_end,
-              argc > 5 ? argv[5] : "fused", "", static_cast<long long>(sim.steps() - steps0),
+  const double steps = static_cast<double>(sim.steps() - steps0);
+  double load1 = 0.0;
+  std::ifstream("/proc/loadavg") >> load1;
+  std::printf("| %ld | %d | %.3f-%.3f s | %s%s | %lld | %lld | %.1f | %.1f | %.0f | %.0f | %.2f | %.2f | %.2f | %.3f | %.2f | %.1f |\n",
+              n, threads, t_begin, t_end, argc > 5 ? argv[5] : "fused", "", static_cast<long long>(steps),
               static_cast<long long>(sim.neighbor_builds() - builds0), 1e9 * cpu / particle_steps,
-              1e9 * wall / particle_steps, peak_rss_kb() / 1024.0, peak_rss_kb() * 1024.0 / static_cast<double>(n));
+              1e9 * wall / particle_steps, peak_rss_kb() / 1024.0, peak_rss_kb() * 1024.0 / static_cast<double>(n),
+              static_cast<double>(sim.evaluations() - evals0) / steps, candidates / steps / static_cast<double>(n),
+              pair_contacts / steps / static_cast<double>(n), wall_contacts / steps / static_cast<double>(n),
+              1e9 * cpu / candidate_evals, load1);
   return 0;
 }
