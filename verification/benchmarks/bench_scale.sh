@@ -5,7 +5,9 @@
 # for ROUNDS rounds (default 2), the fastest CPU time of each kept. Ends with the ratios to the
 # 2 000-particle figure and the serial fraction of a step at 100 000 (Amdahl). T0, T1 set
 # another window.
-#   verification/benchmarks/bench_scale.sh [build-dir] [--quick]   (--quick: no 10^6 row)
+# Then where a particle-step's time goes at 2 000 and 100 000 particles (bench_scale_passes.sh,
+# perf) and, without --quick, the bytes it moves (bench_scale_bytes.sh, callgrind's caches).
+#   verification/benchmarks/bench_scale.sh [build-dir] [--quick]   (--quick: no 10^6 row, no callgrind)
 set -euo pipefail
 build=${1:-build}
 quick=${2:-}
@@ -30,8 +32,8 @@ for _ in $(seq "$rounds"); do
     fi
   done
 done
-echo "| particles | threads | window | sweep | steps | neighbour builds | ns per particle-step (CPU) | ns per particle-step (wall) | peak RSS [MB] | peak RSS per particle [B] |"
-echo "|---|---|---|---|---|---|---|---|---|---|"
+echo "| particles | threads | window | sweep | steps | neighbour builds | ns per particle-step (CPU) | ns per particle-step (wall) | peak RSS [MB] | peak RSS per particle [B] | evaluations per step | pair candidates per particle | touching pairs per particle | wall contacts per particle | CPU ns per candidate evaluated | load average (1 min) |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"
 for c in "${cases[@]}"; do set -- $c; cat "$tmp/$1_$2"; done
 col() { awk -F'|' -v k="$2" '{ print $k }' "$tmp/$1"; }
 echo
@@ -43,3 +45,10 @@ done
 # Amdahl from the CPU-clock figures would hide idle waits: the wall figures of 1 and 2 threads.
 awk -v t1="$(col 100000_1 9)" -v t2="$(col 100000_2 9)" 'BEGIN {
   s = t1 / t2; printf "100 000 particles, 2 threads: speed-up %.2f (wall), serial fraction of a step 2 / S - 1 = %.2f\n", s, 2 / s - 1 }'
+here=$(dirname "$0")
+echo
+ROUNDS=$rounds bash "$here/bench_scale_passes.sh" "$build"
+if [ "$quick" != "--quick" ]; then
+  echo
+  bash "$here/bench_scale_bytes.sh" "$build"
+fi
