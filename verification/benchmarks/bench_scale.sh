@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Per-core O(N) of the DEM (issue 23): depostress_bench_scale at 2 000, 100 000 and 1 000 000
 # particles on one thread, 100 000 on two, each timed over the same window of the landing
-# stream (0.3-0.6 s: the same stream density and the same phase of the run), rows taking turns
+# stream (0.3-0.4 s: the same stream density and the same phase of the run), rows taking turns
 # for ROUNDS rounds (default 2), the fastest CPU time of each kept. Ends with the ratios to the
 # 2 000-particle figure and the serial fraction of a step at 100 000 (Amdahl). T0, T1 set
 # another window.
@@ -17,14 +17,14 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 cases=("2000 1" "100000 1" "100000 2")
 [ "$quick" = "--quick" ] || cases+=("1000000 1")
-echo "DEM per particle-step, window ${T0:-0.3}-${T1:-0.6} s of the paper stream widened to N at the same density;"
+echo "DEM per particle-step, window ${T0:-0.3}-${T1:-0.4} s of the paper stream widened to N at the same density;"
 echo "$(date -u +%Y-%m-%d), $(nproc) cores, $(lscpu | sed -n 's/^Model name: *//p' | head -1), load average $(cut -d' ' -f1-3 /proc/loadavg),"
 echo "fastest of $rounds round(s); command: $0 $build $quick"
 echo
 for _ in $(seq "$rounds"); do
   for c in "${cases[@]}"; do
     set -- $c
-    line=$("$exe" "$1" "$2" "${T0:-0.3}" "${T1:-0.6}")
+    line=$("$exe" "$1" "$2" "${T0:-0.3}" "${T1:-0.4}")
     key="$1_$2"
     cpu=$(echo "$line" | awk -F'|' '{ print $8 }')
     if [ ! -f "$tmp/$key" ] || awk -v a="$cpu" -v b="$(awk -F'|' '{ print $8 }' "$tmp/$key")" 'BEGIN { exit !(a < b) }'; then

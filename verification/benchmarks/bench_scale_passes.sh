@@ -36,6 +36,7 @@ for n in "$small" "$large"; do
     bash -c "for i in \$(seq $reps); do '$exe' $n 1 $t0 $t1; done" 2> "$tmp/marks.$n" > /dev/null
   windows=$(sed -n 's/^window //p' "$tmp/marks.$n" | paste -sd' ')
   perf report -i "$tmp/perf.$n" --time "$windows" --stdio --no-children --sort symbol -g none --percent-limit 0 2>/dev/null |
+    tee "$tmp/symbols.$n" |
     awk '/%/ && $2 ~ /^\[/ { p = $1; sub(/%/, "", p); $1 = ""; $2 = ""; g = "other"
       if ($0 ~ /list_touching/) g = "candidates"
       else if ($0 ~ /pair_contacts|walk_entries|scatter_bonds|add_rows/) g = "contacts"
@@ -75,3 +76,11 @@ awk -F'|' -v small="$small" -v large="$large" -v rs="$(best "$small")" -v rl="$(
     printf "\n%s / %s particles, CPU ns per particle-step: %.2f (the issue'"'"'s ratio) = %.2f (more work per particle: the %s-particle run'"'"'s work priced at the %s-particle unit costs) x %.2f (the same work costing more: the fair ratio)\n",
       large, small, tb / ta, same_cost / ta, large, small, tb / same_cost
   }'
+# The functions behind the groups, with their shares of the window's samples. Serial at any
+# thread count (Amdahl's serial sections): NeighborList::build outside its sweep lambda (cell
+# binning, the rows' counting sort, the wall list) and ContactHistory::rebuild.
+for n in "$small" "$large"; do
+  echo
+  echo "$n particles, the window's CPU samples by function (top 14):"
+  awk '/%/ && $2 ~ /^\[/ { line = $0; sub(/^ */, "", line); sub(/\(std::vector.*\)::\{lambda\(int\)#2\}::operator\(\)/, " sweep lambda", line); sub(/<depostress::ContactLaws.*/, "<laws>", line); sub(/\(std::vector.*/, "", line); print "    " substr(line, 1, 110) }' "$tmp/symbols.$n" | head -14
+done

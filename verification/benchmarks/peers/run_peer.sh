@@ -13,6 +13,7 @@ if ! command -v lmp >/dev/null; then
   exit 77
 fi
 mkdir -p "$work"
+work=$(cd "$work" && pwd)  # absolute: the LAMMPS runs cd there
 export OMP_NUM_THREADS=1  # like for like: LAMMPS runs as one serial process
 calc() { awk "BEGIN { print $1 }"; }
 exe="$build/core/depostress"
@@ -22,9 +23,15 @@ scene="$root/paper_figures/scenes/zohdi2016.toml"
 at_rest=(--set "sources[0].velocity=[0.0, 0.0, 0.0]")
 large=(--set sources[0].count=100000 --set sources[0].cylinder_radius=3.181980515 --set sources[0].max_attempts=50000000
        --set simulation.duration=0.6 --set output.frame_interval=0.3 --set output.particles=false --no-stress)
-# Wall time in seconds of a command whose output goes to the file $1.
-timed() { local log=$1 t0 t1; shift; t0=$(date +%s.%N); "$@" > "$log"; t1=$(date +%s.%N); calc "$t1 - $t0"; }
-min() { calc "$1 < $2 ? $1 : $2"; }
+# "wall cpu" in seconds of a command whose output goes to the file $1 (cpu = user + sys of the
+# process: what other sessions on a shared machine move least; both are kept, wall is the target's).
+timed() {
+  local log=$1; shift
+  /usr/bin/time -f '%e %U %S' -o "$work/time.txt" "$@" > "$log"
+  awk '{ printf "%s %.2f\n", $1, $2 + $3 }' "$work/time.txt"
+}
+# Element-wise minimum of two "wall cpu" pairs.
+min() { awk -v a="$1" -v b="$2" 'BEGIN { split(a, x, " "); split(b, y, " "); printf "%s %s\n", (x[1] < y[1] ? x[1] : y[1]), (x[2] < y[2] ? x[2] : y[2]) }'; }
 "$exe" run "$scene" "${at_rest[@]}" -o "$work/dem" --overwrite --no-stress -q > "$work/dem.txt"
 /usr/bin/python3 "$root/verification/benchmarks/peers/make_lammps_data.py" "$work/dem/run.h5" "$work/stream.data" >/dev/null
 cp "$root/verification/benchmarks/peers/in.stream" "$work/"
@@ -41,7 +48,8 @@ fi
 # Like for like: LAMMPS as the deck is (no output), and writing the particle state every 80 steps
 # (depostress's 0.02 s frames) as a binary dump.
 rounds=${PEER_ROUNDS:-3}
-dem_s=1e9 bare_s=1e9 full_s=1e9 lmp_s=1e9 lmp_frames_s=1e9 big_s=1e9 lmp_big_s=1e9
+inf="1e9 1e9"
+dem_s=$inf bare_s=$inf full_s=$inf lmp_s=$inf lmp_frames_s=$inf big_s=$inf lmp_big_s=$inf
 for _ in $(seq "$rounds"); do
   dem_s=$(min "$dem_s" "$(timed "$work/dem.txt" "$exe" run "$scene" "${at_rest[@]}" -o "$work/dem" --overwrite --no-stress -q)")
   lmp_frames_s=$(min "$lmp_frames_s" "$(cd "$work" && timed /dev/null lmp -var frames 1 -in in.stream -log lammps_frames.log -screen none)")
@@ -53,15 +61,17 @@ for _ in $(seq "$rounds"); do
     lmp_big_s=$(min "$lmp_big_s" "$(cd "$work" && timed /dev/null lmp -var steps 2400 -in in.large -log lammps_large.log -screen none)")
   fi
 done
-echo "fastest of $rounds interleaved rounds, one thread each, $(date -u +%Y-%m-%d), $(lscpu | sed -n 's/^Model name: *//p' | head -1), load average $(cut -d' ' -f1-3 /proc/loadavg)"
-printf "%-66s %8s %10s\n" "run" "wall [s]" "/ LAMMPS"
-printf "%-66s %8.2f %10.2f\n" "LAMMPS gran/hooke/history, no output" "$lmp_s" 1
-printf "%-66s %8.2f %10.2f\n" "LAMMPS, particle dump every 80 steps" "$lmp_frames_s" "$(calc "$lmp_frames_s / $lmp_s")"
-printf "%-66s %8.2f %10.2f\n" "depostress --no-stress, particle frames (vs LAMMPS + dump)" "$dem_s" "$(calc "$dem_s / $lmp_frames_s")"
-printf "%-66s %8.2f %10.2f\n" "depostress --no-stress, no particle frames" "$bare_s" "$(calc "$bare_s / $lmp_s")"
-printf "%-66s %8.2f %10.2f\n" "depostress full pipeline (vs LAMMPS DEM, no output)" "$full_s" "$(calc "$full_s / $lmp_s")"
+echo "fastest of $rounds interleaved rounds, one thread each, $(date -u '+%Y-%m-%d %H:%M UTC'), $(lscpu | sed -n 's/^Model name: *//p' | head -1), load average $(cut -d' ' -f1-3 /proc/loadavg)"
+printf "%-70s %8s %10s %8s %10s\n" "run" "wall [s]" "/ LAMMPS" "CPU [s]" "/ LAMMPS"
+# One line: label, "wall cpu" of the run, "wall cpu" of its LAMMPS reference.
+line() { awk -v l="$1" -v a="$2" -v b="$3" 'BEGIN { split(a, x, " "); split(b, y, " "); printf "%-70s %8.2f %10.2f %8.2f %10.2f\n", l, x[1], x[1] / y[1], x[2], x[2] / y[2] }'; }
+line "LAMMPS gran/hooke/history, no output" "$lmp_s" "$lmp_s"
+line "LAMMPS, particle dump every 80 steps" "$lmp_frames_s" "$lmp_s"
+line "depostress --no-stress, particle frames (vs LAMMPS + dump)" "$dem_s" "$lmp_frames_s"
+line "depostress --no-stress, no particle frames" "$bare_s" "$lmp_s"
+line "depostress full pipeline (vs LAMMPS DEM, no output)" "$full_s" "$lmp_s"
 if [ "$large_on" = 1 ]; then
-  printf "%-66s %8.2f %10.2f\n" "LAMMPS, 100 000 particles, 0.6 s, no output" "$lmp_big_s" 1
-  printf "%-66s %8.2f %10.2f\n" "depostress --no-stress, 100 000 particles, 0.6 s, no particle frames" "$big_s" "$(calc "$big_s / $lmp_big_s")"
+  line "LAMMPS, 100 000 particles, 0.6 s, no output" "$lmp_big_s" "$lmp_big_s"
+  line "depostress --no-stress, 100 000 particles, 0.6 s, no particle frames" "$big_s" "$lmp_big_s"
 fi
 grep -E "Loop time" "$work/lammps.log" || true
