@@ -21,7 +21,9 @@ int list_touching_impl(const double* __restrict x, const int* __restrict row, co
     const int touching = (load3(x, col[k]) - load3(x, row[k])).squaredNorm() < touch2[k] ? 1 : 0;
     list[n] = k;  // branch-free append: write always, advance on a hit
     n += touching;
-    if (bonded) bonded[k] *= touching;  // a candidate that does not touch holds no bond
+    // A candidate that does not touch holds no bond. Written only when that clears a flag (rare):
+    // storing every flag dirtied the whole array each evaluation, written back once it outgrows L2.
+    if (bonded && (bonded[k] != 0) & (touching == 0)) bonded[k] = 0;
   }
   return n;
 }

@@ -76,7 +76,11 @@ void Simulation::check_energy() const {
 
 void Simulation::evaluate_at(const StateRef& s, double t, double dt, bool update_bonds, bool body_done) {
   const WallState wall{scene_.substrate.surface_at(t), scene_.substrate.velocity_at(t)};
-  if (body_done) model_.add_contact_loads(particles_, s, nl_, wall, dt, history_, work_, loads_);
+  // With the body forces in place, the one-thread fused sweep (nothing to do per block after
+  // it): each block's loads are summed while its candidates and contacts are in cache, instead
+  // of one reduction pass over the whole list. The same numbers (ForceModel::add_contact_loads_then).
+  static const ForceModel::BlockPass nothing = [](int, int, int) { return 0; };
+  if (body_done) model_.add_contact_loads_then(particles_, s, nl_, wall, dt, history_, work_, loads_, nothing);
   else model_.evaluate(particles_, s, nl_, wall, dt, history_, work_, loads_);
   if (update_bonds) model_.accept_bonds(nl_, history_);
   ++evaluations_;
