@@ -147,10 +147,11 @@ struct SubstrateModel::LayerCorrection final : SubstrateModel::Correction {
 };
 
 // N layers over a half-space or a rigid base (stack_kernels.h). Point kernel: one StackDepthTable
-// per depth asked; FFT planes and volume layers carry it in their kernel (plane_kernel), direct
-// planes add it by LayerCorrectionGrid convolutions (or node by node on grids coarser than a
-// quarter of the correction length), lines and probes by table look-ups. Patch kernel: lines and
-// probes by the Hankel integrals (planes and the volume are refused at construction).
+// per depth asked (the depths of one octave of delta made together); FFT planes and volume layers
+// carry it in their kernel (plane_kernel), direct planes add it by LayerCorrectionGrid
+// convolutions (or node by node on grids coarser than a quarter of the correction length), lines
+// and probes by table look-ups. Patch kernel: the same with the table averaged over each patch
+// (StackTables::patch_correction), except `stress` on CSV points (points()): the Hankel integrals.
 struct SubstrateModel::StackCorrection final : SubstrateModel::Correction {
   std::optional<PatchKernelOptions> patch;
   Extent planes;
