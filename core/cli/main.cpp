@@ -207,16 +207,14 @@ int cmd_stress(const std::string& loads_path, const std::string& points_path, co
     if (lt.column("a") >= 0 && kernel == "patch") l.contact_radius = r[lt.column("a")];
     loads.push_back(l);
   }
-  // The substrate model: the one the run uses for its lines and probes.
-  ds::SubstrateOptions options;
-  options.stack = ds::stack_of(substrate);
-  if (kernel == "patch") {
-    ds::PatchKernelOptions patch;
-    patch.profile = profile == "hertz" ? ds::PatchProfile::Hertz : ds::PatchProfile::Uniform;
-    patch.tolerance = tolerance;
-    options.patch = patch;
-  }
-  options.normal_only = components == "normal";
+  // The substrate model: the run's conversion of the substrate and kernel keys (the flags standing
+  // for the scene's output keys), with the flag's quadrature tolerance.
+  ds::OutputParams output;
+  output.kernel = kernel == "patch" ? ds::KernelKind::Patch : ds::KernelKind::Point;
+  output.patch_profile = profile == "hertz" ? "hertz" : "uniform";
+  output.load_components = components == "normal" ? ds::LoadComponents::Normal : ds::LoadComponents::All;
+  ds::SubstrateOptions options = ds::substrate_options_of(substrate, output);
+  if (options.patch) options.patch->tolerance = tolerance;
   std::unique_ptr<ds::SubstrateModel> model;
   try {
     model = std::make_unique<ds::SubstrateModel>(options, std::vector<ds::EvaluationSet>{}, std::nullopt);

@@ -33,10 +33,11 @@ LayerStack stack_of(const SubstrateParams& s) {
   return stack;
 }
 
-SubstrateOptions substrate_options_of(const Scene& scene) {
-  const OutputParams& o = scene.output;
+SubstrateOptions substrate_options_of(const Scene& scene) { return substrate_options_of(scene.substrate, scene.output); }
+
+SubstrateOptions substrate_options_of(const SubstrateParams& substrate, const OutputParams& o) {
   SubstrateOptions opt;
-  opt.stack = stack_of(scene.substrate);
+  opt.stack = stack_of(substrate);
   opt.patch = patch_options_of(o);
   opt.normal_only = o.load_components == LoadComponents::Normal;
   opt.plane_method = plane_method_of(o);

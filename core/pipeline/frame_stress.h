@@ -20,6 +20,9 @@ std::optional<PatchKernelOptions> patch_options_of(const OutputParams& o);
 // one layer on a rigid base; "layered" the scene's layers over its base.
 LayerStack stack_of(const SubstrateParams& s);
 SubstrateOptions substrate_options_of(const Scene& scene);
+// The same from a substrate table and the output's kernel keys (`stress` on CSV points builds its
+// OutputParams from its flags): the one conversion of substrate parameters into the model's options.
+SubstrateOptions substrate_options_of(const SubstrateParams& substrate, const OutputParams& output);
 // What run.h5's /load_model records of the model.
 LoadModel load_model_of(const OutputParams& o, const SubstrateParams& s);
 
