@@ -122,7 +122,10 @@ def test_the_checker_sees_a_missing_path_and_a_broken_link():
     assert missing_paths(text) == ["core/io/no_such_file.cpp", "substrate/gone.h", "substrate/gone.cpp"]
     assert list(comment_paths('x = "a/b.h";  // see io/run_layout.h and docs/developer.md, not x/y.h\n')) == [
         "io/run_layout.h", "docs/developer.md"]
-    doc = ROOT / "docs" / "virtual.md"
-    text = ("# A title, with `code`\n[ok](#a-title-with-code) [bad](#no-title) [gone](b.md) "
+    # The planted document and the missing one are named in parts, so that no file of the repo
+    # cites a document that does not exist.
+    doc = ROOT / "docs" / ("planted_doc" + ".md")
+    gone = "no_such_doc" + ".md"
+    text = ("# A title, with `code`\n[ok](#a-title-with-code) [bad](#no-title) [gone](" + gone + ") "
             "[there](developer.md#add-a-substrate-model) [not there](developer.md#add-a-kitchen)\n")
-    assert broken_links(doc, text) == ["#no-title (no such heading)", "b.md", "developer.md#add-a-kitchen (no such heading)"]
+    assert broken_links(doc, text) == ["#no-title (no such heading)", gone, "developer.md#add-a-kitchen (no such heading)"]
