@@ -230,6 +230,19 @@ void StackDepthTable::resample_normal_sums() {
   for (int s = 0; s < 4; ++s) q_[s] = q_[8 + s];  // u = -du: the image of u = du
 }
 
+namespace {
+// The normal sums' look-up, shared by normal_sum and normal_one: the cubic Lagrange weights of the
+// nodes i-1 .. i+2 at t = u - i + 1 in [1, 2) (node i-1 at 0), and the 4 sums read from the
+// 16 consecutive doubles of those nodes.
+inline void sqrt_node_weights(double t, double& w0, double& w1, double& w2, double& w3) {
+  const double a = t, b = t - 1.0, c = t - 2.0, d = t - 3.0;
+  w0 = -b * c * d / 6.0, w1 = a * c * d / 2.0, w2 = -a * b * d / 2.0, w3 = a * b * c / 6.0;
+}
+inline void read_normal_sums(const double* p, double w0, double w1, double w2, double w3, double* sums) {
+  for (int s = 0; s < 4; ++s) sums[s] = w0 * p[s] + w1 * p[4 + s] + w2 * p[8 + s] + w3 * p[12 + s];
+}
+}  // namespace
+
 // In blocks of loads, three passes: (1) SIMD over loads, each load's node index, Lagrange weights
 // and angle; (2) load by load, its 4 nodes x 4 sums read as 16 consecutive doubles (vector loads,
 // where one SIMD pass over loads would gather 16 scattered doubles per load: 3x slower, measured);
@@ -252,18 +265,12 @@ Stress StackDepthTable::normal_sum(double x, double y, long n, const double* px,
       const double r = std::sqrt(dx * dx + dy * dy);
       const double u = std::sqrt(r * inv_delta) * inv_du;
       const int i = std::min(static_cast<int>(u), last);  // q_ index of node floor(u) - 1
-      const double t = u - i + 1.0;                       // in [1, 2): nodes i-1 .. i+2 at 0 .. 3
-      const double a = t, b = t - 1.0, c = t - 2.0, d = t - 3.0;
-      w[0][j] = -b * c * d / 6.0, w[1][j] = a * c * d / 2.0, w[2][j] = -a * b * d / 2.0, w[3][j] = a * b * c / 6.0;
+      sqrt_node_weights(u - i + 1.0, w[0][j], w[1][j], w[2][j], w[3][j]);
       node[j] = 4 * i;
       const double inv_r = r > 0.0 ? 1.0 / r : 0.0;
       cs[j] = r > 0.0 ? dx * inv_r : 1.0, sn[j] = dy * inv_r;
     }
-    for (long j = 0; j < m; ++j) {
-      const double* p = q + node[j];
-      const double w0 = w[0][j], w1 = w[1][j], w2 = w[2][j], w3 = w[3][j];
-      for (int s = 0; s < 4; ++s) sums[j][s] = w0 * p[s] + w1 * p[4 + s] + w2 * p[8 + s] + w3 * p[12 + s];
-    }
+    for (long j = 0; j < m; ++j) read_normal_sums(q + node[j], w[0][j], w[1][j], w[2][j], w[3][j], sums[j]);
 #pragma omp simd reduction(+ : sxx, syy, szz, sxy, syz, szx)
     for (long j = 0; j < m; ++j) {
       const double I0 = sums[j][0], I2 = sums[j][1], It = sums[j][2], Iz = sums[j][3];
@@ -285,12 +292,9 @@ Stress StackDepthTable::normal_one(double dx, double dy, double fz) const {
   const double r = std::sqrt(dx * dx + dy * dy);
   const double u = std::sqrt(r / delta_) / du_;
   const int i = std::min(static_cast<int>(u), nq_ - 4);
-  const double t = u - i + 1.0;
-  const double a = t, b = t - 1.0, c = t - 2.0, d = t - 3.0;
-  const double w0 = -b * c * d / 6.0, w1 = a * c * d / 2.0, w2 = -a * b * d / 2.0, w3 = a * b * c / 6.0;
-  const double* p = q_.data() + 4 * i;
-  double I[4];
-  for (int s = 0; s < 4; ++s) I[s] = w0 * p[s] + w1 * p[4 + s] + w2 * p[8 + s] + w3 * p[12 + s];
+  double w0, w1, w2, w3, I[4];
+  sqrt_node_weights(u - i + 1.0, w0, w1, w2, w3);
+  read_normal_sums(q_.data() + 4 * i, w0, w1, w2, w3, I);
   const double inv_r = r > 0.0 ? 1.0 / r : 0.0;
   const double cs = r > 0.0 ? dx * inv_r : 1.0, sn = dy * inv_r, c2t = cs * cs - sn * sn, s2t = 2.0 * cs * sn;
   return Stress{fz * (I[0] - I[1] * c2t), fz * (I[0] + I[1] * c2t), fz * I[3], -fz * I[1] * s2t, -fz * I[2] * sn, -fz * I[2] * cs};
@@ -464,14 +468,15 @@ std::vector<Stress> StackTables::correction(const ContactLoads& loads, const std
 std::vector<Stress> StackTables::patch_correction(const ContactLoads& loads, const std::vector<Vec3>& points, PatchProfile profile) {
   if (loads.empty()) return std::vector<Stress>(points.size());
   const std::vector<const StackDepthTable*> table = tables_for(loads, points);
+  const double nu = stack_.surface_poisson();
+  PatchKernelOptions po;
+  po.profile = profile;
   std::vector<Stress> out(points.size());
   const long n = static_cast<long>(points.size());
 #pragma omp parallel for schedule(static)
   for (long i = 0; i < n; ++i) {
     const Vec3& p = points[i];
-    const double delta = stack_correction_length(stack_, p.z()), nu = stack_.surface_poisson();
-    PatchKernelOptions po;
-    po.profile = profile;
+    const double delta = stack_correction_length(stack_, p.z());
     Stress s;
     for (const ContactLoad& l : loads) {
       const double dx = p.x() - l.position.x(), dy = p.y() - l.position.y(), a = l.contact_radius;
