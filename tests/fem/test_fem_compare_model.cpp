@@ -10,6 +10,7 @@
 //    base (a stack the FEM block represents exactly but for its finite width): the layered model's
 //    axis stresses within 1 % of q of the FEM, the FEM's estimate printed beside them. Label study
 //    (three meshes up to 446 457 DoFs: 2-7 min on the 2-core VM).
+#include "../integration/command_runner.h"
 #include "../temp_dir.h"
 #include "common/types.h"
 #include "io/hdf5_file.h"
@@ -61,14 +62,9 @@ Rows read_summary(const fs::path& path) {
   return t;
 }
 
-std::string slurp(const fs::path& path) {
-  std::ifstream in(path);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
-
-int run_command(const std::string& cmd, const fs::path& log) {
-  const int s = std::system((cmd + " > " + log.string() + " 2>&1").c_str());
-  return WIFEXITED(s) ? WEXITSTATUS(s) : -1;
+// `depostress-fem compare RUN_H5 ARGS -o OUT`: its exit status, its output in *log.
+int compare(const fs::path& run_h5, const std::string& args, const fs::path& out, std::string* log) {
+  return ds::testing::run_command(std::string(DEPOSTRESS_FEM_EXE) + " compare " + run_h5.string() + " " + args + " -o " + out.string(), log);
 }
 
 }  // namespace
@@ -88,23 +84,23 @@ TEST(CompareModel, PaperFramesOnALayerAgreeWithTheFemToItsEstimateWhereTheHalfSp
            {"planes[1].nx", "25"}, {"planes[1].ny", "25"}, {"lines[0].start", "[0.0,0.0,0.25]"}, {"lines[0].n", "6"}})
     sets += " --set output." + k + "=" + v;
   const fs::path run = s.path() / "run";
-  ASSERT_EQ(run_command(std::string(DEPOSTRESS_EXE) + " run " + scene + " -o " + run.string() +
-                            " --quiet --set simulation.duration=0.4 --set substrate.model=layer --set output.particles=false"
-                            " --set output.volume.enabled=false" + sets,
-                        s.path() / "run.log"),
+  std::string run_log;
+  ASSERT_EQ(ds::testing::run_command(std::string(DEPOSTRESS_EXE) + " run " + scene + " -o " + run.string() +
+                                         " --quiet --set simulation.duration=0.4 --set substrate.model=layer --set output.particles=false"
+                                         " --set output.volume.enabled=false" + sets,
+                                     &run_log),
             0)
-      << slurp(s.path() / "run.log");
+      << run_log;
   const std::vector<int> frames = ds::RunReader((run / "run.h5").string()).frames();
   ASSERT_GE(frames.size(), 3u);
   const int mid = frames[frames.size() / 2], last = frames.back();
   // Cells of H/4 near the loads on the first mesh: the base sees each load's resultant (as
   // verification/validity's study_paper_frames `base` meshes).
   const fs::path cmp = s.path() / "cmp";
-  const int status = run_command(std::string(DEPOSTRESS_FEM_EXE) + " compare " + (run / "run.h5").string() + " --frames " +
-                                     std::to_string(mid) + " " + std::to_string(last) +
-                                     " --cell-size 0.125 --max-dofs 300000 -o " + cmp.string(),
-                                 s.path() / "cmp.log");
-  const std::string log = slurp(s.path() / "cmp.log");
+  std::string log;
+  const int status = compare(run / "run.h5", "--frames " + std::to_string(mid) + " " + std::to_string(last) +
+                                                 " --cell-size 0.125 --max-dofs 300000",
+                             cmp, &log);
   ASSERT_EQ(status, 0) << log;
   std::cout << log;
   EXPECT_NE(log.find("run's model: layer (layer)"), std::string::npos) << log;
@@ -174,10 +170,8 @@ load_components = "normal"
     w.write_frame(0, 0, 0.0, ds::ParticleSet{}, loads, &fs_);
   }
   const fs::path cmp = s.path() / "cmp";
-  const int status = run_command(std::string(DEPOSTRESS_FEM_EXE) + " compare " + (s.path() / "run.h5").string() +
-                                     " --cell-size 0.005 --target-error 0.005 --max-dofs 450000 -o " + cmp.string(),
-                                 s.path() / "cmp.log");
-  const std::string log = slurp(s.path() / "cmp.log");
+  std::string log;
+  const int status = compare(s.path() / "run.h5", "--cell-size 0.005 --target-error 0.005 --max-dofs 450000", cmp, &log);
   ASSERT_EQ(status, 0) << log;
   std::cout << log;
   EXPECT_NE(log.find("run's model: layered (layered)"), std::string::npos) << log;
