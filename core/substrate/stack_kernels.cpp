@@ -212,6 +212,7 @@ StackDepthTable::StackDepthTable(const StackTableGrid& grid, double depth, bool 
 // u = 0 is the mirror image of the one above, with no sign.
 void StackDepthTable::resample_normal_sums() {
   du_ = 1.0 / 64.0;
+  u_per_sqrt_r_ = 1.0 / (du_ * std::sqrt(delta_));
   const int n = static_cast<int>(std::ceil(std::sqrt(r_max_ / delta_) / du_)) + 1;
   nq_ = n + 1;
   q_.assign(static_cast<std::size_t>(nq_) * 4, 0.0);
@@ -243,19 +244,26 @@ inline void read_normal_sums(const double* p, double w0, double w1, double w2, d
 }
 }  // namespace
 
-// In blocks of loads, three passes: (1) SIMD over loads, each load's node index, Lagrange weights
-// and angle; (2) load by load, its 4 nodes x 4 sums read as 16 consecutive doubles (vector loads,
-// where one SIMD pass over loads would gather 16 scattered doubles per load: 3x slower, measured);
-// (3) SIMD over loads, the stresses from the sums and the angle.
+// Four doubles in one vector register (GCC vector extension: AVX in the x86-64-v3/v4 clones);
+// QuadIn reads them from any double array (unaligned, aliasing doubles).
+typedef double Quad __attribute__((vector_size(32)));
+typedef double QuadIn __attribute__((vector_size(32), aligned(8), may_alias));
+#define DEPOSTRESS_QUAD_AT(p) (*reinterpret_cast<const QuadIn*>(p))
+
+// In blocks of loads, per block: (1) SIMD over loads, each load's sqrt(r) and its angle terms as
+// two coefficient vectors over the 4 sums (I0, I2, It, Iz), shared by every depth of the column;
+// then per depth (2) SIMD over loads, the node index and the Lagrange weights (u = sqrt(r) /
+// (du sqrt(delta)): one multiply); (3) load by load, the 4 sums interpolated from the 16
+// consecutive doubles of its 4 nodes (4 vector FMAs) and accumulated against the coefficients
+// (2 vector FMAs; one SIMD pass over loads would gather 16 scattered doubles per load instead).
 DEPOSTRESS_SIMD_CLONES
-Stress StackDepthTable::normal_sum(double x, double y, long n, const double* px, const double* py, const double* fz) const {
-  double sxx = 0, syy = 0, szz = 0, sxy = 0, syz = 0, szx = 0;
-  if (q_.empty()) return Stress{};
-  const double* q = q_.data();
-  const double inv_delta = 1.0 / delta_, inv_du = 1.0 / du_;
-  const int last = nq_ - 4;  // first node of the last full stencil (indices in q_, mirror = 0)
+void StackDepthTable::normal_sums(const StackDepthTable* const* tables, int n_tables, double x, double y, long n,
+                                  const double* px, const double* py, const double* fz, Stress* out) {
+  for (int d = 0; d < n_tables; ++d) out[d] = Stress{};
   constexpr long kLoads = 128;  // a block: its passes stay in L1
-  alignas(64) double w[4][kLoads], cs[kLoads], sn[kLoads], sums[kLoads][4];
+  // sxx = A0 - A1, syy = A0 + A1, szx = -A2, szz = A3 with A = sum coef_a * I; sxy = -B1,
+  // syz = -B2 with B = sum coef_b * I (I = (I0, I2, It, Iz)).
+  alignas(64) double ca[kLoads][4], cb[kLoads][4], sr[kLoads], w[4][kLoads];
   alignas(64) int node[kLoads];
   for (long k0 = 0; k0 < n; k0 += kLoads) {
     const long m = std::min(kLoads, n - k0);
@@ -263,34 +271,60 @@ Stress StackDepthTable::normal_sum(double x, double y, long n, const double* px,
     for (long j = 0; j < m; ++j) {
       const double dx = x - px[k0 + j], dy = y - py[k0 + j];
       const double r = std::sqrt(dx * dx + dy * dy);
-      const double u = std::sqrt(r * inv_delta) * inv_du;
-      const int i = std::min(static_cast<int>(u), last);  // q_ index of node floor(u) - 1
-      sqrt_node_weights(u - i + 1.0, w[0][j], w[1][j], w[2][j], w[3][j]);
-      node[j] = 4 * i;
+      sr[j] = std::sqrt(r);
       const double inv_r = r > 0.0 ? 1.0 / r : 0.0;
-      cs[j] = r > 0.0 ? dx * inv_r : 1.0, sn[j] = dy * inv_r;
+      const double c = r > 0.0 ? dx * inv_r : 1.0, s = dy * inv_r, f = fz[k0 + j];
+      ca[j][0] = f, ca[j][1] = f * (c * c - s * s), ca[j][2] = f * c, ca[j][3] = f;
+      cb[j][0] = 0.0, cb[j][1] = f * (2.0 * c * s), cb[j][2] = f * s, cb[j][3] = 0.0;
     }
-    for (long j = 0; j < m; ++j) read_normal_sums(q + node[j], w[0][j], w[1][j], w[2][j], w[3][j], sums[j]);
-#pragma omp simd reduction(+ : sxx, syy, szz, sxy, syz, szx)
-    for (long j = 0; j < m; ++j) {
-      const double I0 = sums[j][0], I2 = sums[j][1], It = sums[j][2], Iz = sums[j][3];
-      const double c = cs[j], s = sn[j], c2t = c * c - s * s, s2t = 2.0 * c * s, f = fz[k0 + j];
-      sxx += f * (I0 - I2 * c2t);
-      syy += f * (I0 + I2 * c2t);
-      sxy -= f * I2 * s2t;
-      szx -= f * It * c;
-      syz -= f * It * s;
-      szz += f * Iz;
+    for (int d = 0; d < n_tables; ++d) {
+      const StackDepthTable& t = *tables[d];
+      if (t.q_.empty()) continue;
+      const double* q = t.q_.data();
+      const double scale = t.u_per_sqrt_r_;
+      const int last = t.nq_ - 4;  // first node of the last full stencil (indices in q_, mirror = 0)
+#pragma omp simd
+      for (long j = 0; j < m; ++j) {
+        const double u = sr[j] * scale;
+        const int i = std::min(static_cast<int>(u), last);  // q_ index of node floor(u) - 1
+        sqrt_node_weights(u - i + 1.0, w[0][j], w[1][j], w[2][j], w[3][j]);
+        node[j] = 4 * i;
+      }
+      // Two accumulator pairs: consecutive loads do not wait on one FMA chain.
+      Quad a0 = {0, 0, 0, 0}, a1 = a0, b0 = a0, b1 = a0;
+      long j = 0;
+      for (; j + 1 < m; j += 2) {
+        const double* p = q + node[j];
+        const double* r = q + node[j + 1];
+        const Quad v = w[0][j] * DEPOSTRESS_QUAD_AT(p) + w[1][j] * DEPOSTRESS_QUAD_AT(p + 4) + w[2][j] * DEPOSTRESS_QUAD_AT(p + 8) + w[3][j] * DEPOSTRESS_QUAD_AT(p + 12);
+        const Quad u = w[0][j + 1] * DEPOSTRESS_QUAD_AT(r) + w[1][j + 1] * DEPOSTRESS_QUAD_AT(r + 4) + w[2][j + 1] * DEPOSTRESS_QUAD_AT(r + 8) +
+                       w[3][j + 1] * DEPOSTRESS_QUAD_AT(r + 12);
+        a0 += DEPOSTRESS_QUAD_AT(ca[j]) * v, b0 += DEPOSTRESS_QUAD_AT(cb[j]) * v;
+        a1 += DEPOSTRESS_QUAD_AT(ca[j + 1]) * u, b1 += DEPOSTRESS_QUAD_AT(cb[j + 1]) * u;
+      }
+      if (j < m) {
+        const double* p = q + node[j];
+        const Quad v = w[0][j] * DEPOSTRESS_QUAD_AT(p) + w[1][j] * DEPOSTRESS_QUAD_AT(p + 4) + w[2][j] * DEPOSTRESS_QUAD_AT(p + 8) + w[3][j] * DEPOSTRESS_QUAD_AT(p + 12);
+        a0 += DEPOSTRESS_QUAD_AT(ca[j]) * v, b0 += DEPOSTRESS_QUAD_AT(cb[j]) * v;
+      }
+      const Quad a = a0 + a1, b = b0 + b1;
+      out[d] += Stress{a[0] - a[1], a[0] + a[1], a[3], -b[1], -b[2], -a[2]};
     }
   }
-  return Stress{sxx, syy, szz, sxy, syz, szx};
+}
+
+Stress StackDepthTable::normal_sum(double x, double y, long n, const double* px, const double* py, const double* fz) const {
+  const StackDepthTable* self = this;
+  Stress s;
+  normal_sums(&self, 1, x, y, n, px, py, fz, &s);
+  return s;
 }
 
 // One load (the FFT planes' near fields): normal_sum's three passes without the blocks.
 Stress StackDepthTable::normal_one(double dx, double dy, double fz) const {
   if (q_.empty()) return Stress{};
   const double r = std::sqrt(dx * dx + dy * dy);
-  const double u = std::sqrt(r / delta_) / du_;
+  const double u = std::sqrt(r) * u_per_sqrt_r_;
   const int i = std::min(static_cast<int>(u), nq_ - 4);
   double w0, w1, w2, w3, I[4];
   sqrt_node_weights(u - i + 1.0, w0, w1, w2, w3);
@@ -463,6 +497,38 @@ std::vector<Stress> StackTables::superpose(const ContactLoads& loads, const std:
 
 std::vector<Stress> StackTables::correction(const ContactLoads& loads, const std::vector<Vec3>& points) {
   return evaluate(loads, points, /*half_space =*/false);
+}
+
+std::vector<Stress> StackTables::correction_in_columns(const ContactLoads& loads, const std::vector<Vec3>& points,
+                                                       std::size_t n_columns) {
+  if (n_columns == 0 || points.size() % n_columns != 0)
+    throw std::invalid_argument("StackTables: points in columns must be n_columns per depth");
+  const std::size_t nd = points.size() / n_columns;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Vec3& top = points[i % n_columns];
+    if (points[i].x() != top.x() || points[i].y() != top.y())
+      throw std::invalid_argument("StackTables: the points of a column must share x and y");
+  }
+  if (loads.empty() || has_tangential_loads(loads)) return evaluate(loads, points, /*half_space =*/false);
+  const std::vector<const StackDepthTable*> table = tables_for(loads, points);  // every depth in one prepare
+  const std::size_t m = loads.size();
+  std::vector<double> lx(m), ly(m), fz(m);
+  for (std::size_t k = 0; k < m; ++k) lx[k] = loads[k].position.x(), ly[k] = loads[k].position.y(), fz[k] = loads[k].force.z();
+  std::vector<Stress> out(points.size());
+  const long nc = static_cast<long>(n_columns);
+#pragma omp parallel if (static_cast<long>(points.size() * m) >= 50 * parallel_threshold())
+  {
+    std::vector<const StackDepthTable*> t(nd);
+    std::vector<Stress> s(nd);
+#pragma omp for schedule(static)
+    for (long c = 0; c < nc; ++c) {
+      for (std::size_t d = 0; d < nd; ++d) t[d] = table[d * n_columns + static_cast<std::size_t>(c)];
+      StackDepthTable::normal_sums(t.data(), static_cast<int>(nd), points[c].x(), points[c].y(), static_cast<long>(m), lx.data(),
+                                   ly.data(), fz.data(), s.data());
+      for (std::size_t d = 0; d < nd; ++d) out[d * n_columns + static_cast<std::size_t>(c)] = s[d];
+    }
+  }
+  return out;
 }
 
 std::vector<Stress> StackTables::patch_correction(const ContactLoads& loads, const std::vector<Vec3>& points, PatchProfile profile) {

@@ -90,6 +90,10 @@ class StackDepthTable final : public PointLoadCorrection {
   // every load within r_max: the sum over loads runs 2-8 loads per SIMD instruction (no log, no
   // branch: the normal sums resampled on nodes uniform in sqrt(r / delta), see the .cpp).
   Stress normal_sum(double x, double y, long n, const double* px, const double* py, const double* fz) const;
+  // normal_sum of several tables (depths) at one column (x, y), into out[0 .. n_tables - 1]: the
+  // loads' radii and angles computed once for all depths (the volume box's layers).
+  static void normal_sums(const StackDepthTable* const* tables, int n_tables, double x, double y, long n,
+                          const double* px, const double* py, const double* fz, Stress* out);
   // normal_sum where every load lies within r_max of (x, y), else load by load (correction()).
   Stress normal_loads_correction(double x, double y, double z, long n, const double* px, const double* py,
                                  const double* fz) const override;
@@ -100,6 +104,7 @@ class StackDepthTable final : public PointLoadCorrection {
   int ns_ = 4, nr_ = 0;
   std::vector<double> v_;  // [r node][sum]
   double du_ = 0;          // node spacing in sqrt(r / delta)
+  double u_per_sqrt_r_ = 0;  // 1 / (du sqrt(delta)): a look-up's node coordinate u = sqrt(r) u_per_sqrt_r_
   int nq_ = 0;             // nodes of q_, the first one the mirror image u = -du
   std::vector<double> q_;  // [sqrt node][normal sum]
   StackDepthTable(const StackTableGrid& grid, double depth, bool tangential, std::vector<double> sums, double seconds);
@@ -123,6 +128,10 @@ class StackTables {
   std::vector<Stress> superpose(const ContactLoads& loads, const std::vector<Vec3>& points);
   // The correction alone (no half-space part) at the points.
   std::vector<Stress> correction(const ContactLoads& loads, const std::vector<Vec3>& points);
+  // The same at points in columns: points[d * n_columns + c] for depth d share column c's (x, y)
+  // (the volume box's layers); normal loads go through StackDepthTable::normal_sums, the loads'
+  // radii and angles once per column for every depth.
+  std::vector<Stress> correction_in_columns(const ContactLoads& loads, const std::vector<Vec3>& points, std::size_t n_columns);
   // The correction of patch loads (radius contact_radius, the profile's pressure) at the points:
   // the tables averaged over each patch (PointLoadCorrection::patch_correction) where the radius
   // is at most the correction length, the Hankel quadrature of the patch beyond.

@@ -72,6 +72,16 @@ struct SubstrateModel::Correction {
   // The correction on a plane grid; `key` names the plane (sets: their index; volume layers:
   // n_sets + layer) so that its plans are made once and reused frame after frame.
   virtual std::vector<Stress> plane(std::size_t key, const PlaneGrid& grid, const ContactLoads& loads) = 0;
+  // The correction on the volume box's layers (layer m: key first_key + m), layer after layer:
+  // each layer's plane() unless the model has a faster way for the box.
+  virtual std::vector<Stress> volume(std::size_t first_key, const std::vector<PlaneGrid>& layers, const ContactLoads& loads) {
+    std::vector<Stress> out;
+    for (std::size_t m = 0; m < layers.size(); ++m) {
+      const std::vector<Stress> c = plane(first_key + m, layers[m], loads);
+      out.insert(out.end(), c.begin(), c.end());
+    }
+    return out;
+  }
   // The correction an FFT plane adds to its kernel (FftPlane's `correction`) so that it needs no
   // correction plane of its own, reaching from every load to every node of `grid`; null where the
   // model adds a correction plane instead.
@@ -181,6 +191,42 @@ struct SubstrateModel::StackCorrection final : SubstrateModel::Correction {
     const std::vector<Stress> c = tables.patch_correction(loads, pts, patch->profile);
     for (std::size_t i = 0; i < out.size(); ++i) out[i] += c[i];
     return out;
+  }
+  // The box's layers that go node by node (node_by_node) in one pass over their columns
+  // (StackTables::correction_in_columns: the tables of every depth made together, each load's
+  // radius and angle once per column); the others by their correction grids.
+  std::vector<Stress> volume(std::size_t first_key, const std::vector<PlaneGrid>& layers, const ContactLoads& loads) override {
+    if (patch || layers.empty()) return Correction::volume(first_key, layers, loads);
+    const std::size_t per = static_cast<std::size_t>(layers[0].nx) * layers[0].ny;
+    std::vector<Stress> out(per * layers.size());
+    std::vector<std::size_t> columns_of;  // the layers summed in columns
+    std::vector<Vec3> nodes;
+    for (std::size_t m = 0; m < layers.size(); ++m) {
+      const PlaneGrid& g = layers[m];
+      if (!node_by_node(g)) {
+        const std::vector<Stress> c = plane(first_key + m, g, loads);
+        std::copy(c.begin(), c.end(), out.begin() + static_cast<std::ptrdiff_t>(m * per));
+        continue;
+      }
+      columns_of.push_back(m);
+      for (int j = 0; j < g.ny; ++j)
+        for (int i = 0; i < g.nx; ++i) nodes.emplace_back(g.x0 + i * g.hx, g.y0 + j * g.hy, g.depth);
+    }
+    if (columns_of.empty()) return out;
+    const std::vector<Stress> c = tables.correction_in_columns(loads, nodes, per);
+    for (std::size_t d = 0; d < columns_of.size(); ++d)
+      std::copy(c.begin() + static_cast<std::ptrdiff_t>(d * per), c.begin() + static_cast<std::ptrdiff_t>((d + 1) * per),
+                out.begin() + static_cast<std::ptrdiff_t>(columns_of[d] * per));
+    return out;
+  }
+  // A grid coarser than a quarter of the correction's length cannot carry it (its convolution
+  // would alias); a grid of at most 64 x 64 nodes costs less node by node than by its correction
+  // grid (whose loads outside the grid are summed at each of its coarse nodes anyway: the coated
+  // paper scene's two deepest box layers, 20 x 20 nodes, took 0.2 s by their grids against
+  // ~0.1 s node by node).
+  bool node_by_node(const PlaneGrid& g) const {
+    const double delta = stack_correction_length(tables.stack(), g.depth);
+    return std::max(g.hx, g.hy) > 0.25 * delta || static_cast<long>(g.nx) * g.ny <= 64L * 64L;
   }
   std::vector<Stress> plane(std::size_t key, const PlaneGrid& grid, const ContactLoads& loads) override {
     // A grid coarser than the correction's length cannot carry it (the convolution would alias):
@@ -362,11 +408,10 @@ FrameStress SubstrateModel::evaluate_loads(const ContactLoads& loads) {
       // patches: the tables averaged over each patch, not the Hankel integrals point by point).
       if (correction_ && (!options_.patch || kind_ == SubstrateKind::Stack)) {
         stress = direct(loads, midpoints(*volume_));
-        const std::size_t per = static_cast<std::size_t>(volume_->nx) * volume_->ny;
-        for (int m = 0; m < volume_->nz; ++m) {
-          const std::vector<Stress> c = correction_->plane(sets_.size() + m, volume_grid(m), loads);
-          for (std::size_t i = 0; i < per; ++i) stress[m * per + i] += c[i];
-        }
+        std::vector<PlaneGrid> layers;
+        for (int m = 0; m < volume_->nz; ++m) layers.push_back(volume_grid(m));
+        const std::vector<Stress> c = correction_->volume(sets_.size(), layers, loads);
+        for (std::size_t i = 0; i < stress.size(); ++i) stress[i] += c[i];
       } else {
         stress = points_stress(loads, midpoints(*volume_));
       }

@@ -339,6 +339,67 @@ TEST(StackDepthTable, DepthsOfOneOctaveShareAGridAndKeepTheirAccuracy) {
   EXPECT_NE(tables.at(0.13, 3.0).r_max(), tables.at(0.26, 3.0).r_max());
 }
 
+TEST(StackTables, CorrectionInColumnsIsTheCorrectionPointByPoint) {
+  // The volume box's path (every depth of a column in one normal_sums pass) against the same
+  // tables read load by load (correction(): normal_one's scalar look-up) and point by point
+  // (normal_sum): they agree to rounding (1e-12 of the largest value) at 4 x 3 columns and 5
+  // depths over three octaves of delta; a tangential load takes the point-by-point path;
+  // ill-formed columns are refused.
+  ds::LayerStack s;
+  s.layers = {{0.02, 200e9, 0.25, ds::LayerInterface::Bonded}, {0.04, 30e9, 0.3, ds::LayerInterface::Bonded}};
+  s.base = ds::StackBase::HalfSpace, s.base_youngs = 20e9, s.base_poisson = 0.3;
+  ds::ContactLoads loads;
+  double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+  for (int k = 0; k < 300; ++k) {  // 300 loads: more than one block of normal_sums (128)
+    ds::ContactLoad l;
+    l.position = ds::Vec2(0.8 * std::sin(1.3 * k), 0.7 * std::cos(0.7 * k));
+    l.force = ds::Vec3(0.0, 0.0, 1.0 + 0.5 * std::sin(0.37 * k));
+    loads.push_back(l);
+    x0 = std::min(x0, l.position.x()), x1 = std::max(x1, l.position.x()), y0 = std::min(y0, l.position.y()), y1 = std::max(y1, l.position.y());
+  }
+  const std::vector<double> depths = {0.01, 0.03, 0.075, 0.2, 0.45};
+  std::vector<ds::Vec3> points;
+  double reach = 0.0;  // as StackTables::tables_for takes it: to the loads' farthest corner
+  for (double z : depths)
+    for (int j = 0; j < 3; ++j)
+      for (int i = 0; i < 4; ++i) {
+        points.emplace_back(-0.9 + 0.55 * i, -0.6 + 0.5 * j, z);
+        const ds::Vec3& p = points.back();
+        reach = std::max(reach, std::hypot(std::max(std::abs(p.x() - x0), std::abs(p.x() - x1)),
+                                           std::max(std::abs(p.y() - y0), std::abs(p.y() - y1))));
+      }
+  const std::size_t columns = 12;
+  ds::StackTables tables(s, /*tangential =*/false);
+  const std::vector<ds::Stress> got = tables.correction_in_columns(loads, points, columns);
+  const std::vector<ds::Stress> by_point = tables.correction(loads, points);
+  ASSERT_EQ(got.size(), points.size());
+  double peak = 0.0, worst = 0.0, worst_by_point = 0.0;
+  for (std::size_t p = 0; p < points.size(); ++p) {
+    const ds::StackDepthTable& t = tables.at(points[p].z(), reach);  // the table the columns read
+    ds::Stress want;
+    for (const ds::ContactLoad& l : loads)
+      want += t.correction(l.force, points[p].x() - l.position.x(), points[p].y() - l.position.y(), points[p].z());
+    peak = std::max(peak, max_abs(want));
+    worst = std::max(worst, max_abs_difference(got[p], want));
+    worst_by_point = std::max(worst_by_point, max_abs_difference(got[p], by_point[p]));
+  }
+  EXPECT_GT(peak, 0.0);
+  EXPECT_LT(worst, 1e-12 * peak);
+  EXPECT_LT(worst_by_point, 1e-12 * peak);
+  EXPECT_THROW(tables.correction_in_columns(loads, points, 7), std::invalid_argument);  // 60 points are not columns of 7
+  std::vector<ds::Vec3> skewed = points;
+  skewed[30].x() += 1e-3;
+  EXPECT_THROW(tables.correction_in_columns(loads, skewed, columns), std::invalid_argument);
+  // A tangential part anywhere: the point-by-point sums (the tables' 13 sums), equal to correction().
+  ds::StackTables tangential_tables(s, /*tangential =*/true);
+  ds::ContactLoads few(loads.begin(), loads.begin() + 20);
+  few[7].force.x() = 0.3;
+  const std::vector<ds::Vec3> shallow(points.begin(), points.begin() + 24);  // two depths
+  const std::vector<ds::Stress> tangential = tangential_tables.correction_in_columns(few, shallow, columns);
+  const std::vector<ds::Stress> tangential_by_point = tangential_tables.correction(few, shallow);
+  for (std::size_t p = 0; p < shallow.size(); ++p) EXPECT_EQ(max_abs_difference(tangential[p], tangential_by_point[p]), 0.0);
+}
+
 #include "substrate/hankel_sums.h"
 
 TEST(Bessel, TheAsymptoticJ0J1AreLibmsFromTwentyFiveOn) {
