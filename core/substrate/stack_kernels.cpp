@@ -23,6 +23,11 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 // The correction's integrand falls below e^{-46} ~ 1e-20 (times a polynomial) past 46 / delta.
 constexpr double kDecayUnits = 46.0;
+// The tables stop at 30 / delta_nodes: every depth of an octave of delta (delta >= delta_nodes)
+// has decayed below e^{-30} ~ 1e-13 there (times a polynomial), far below the tables' r
+// interpolation error (1.3e-6 F / delta^2); 46 cost 1.5x more and changed no table by more than
+// 1e-7 F / delta^2 (four stacks, nine depths, 14 offsets to 7.9 m: measured).
+constexpr double kTableDecayUnits = 30.0;
 
 // Gauss-Legendre nodes and weights (times kappa / 2 pi) on [0, kmax] by panels of width
 // min(cap, max(first, growth kappa)).
@@ -122,12 +127,12 @@ StackTableGrid::StackTableGrid(const LayerStack& s, double delta_n, double reach
     const double r_top = delta_nodes * std::sinh((i_hi - 1) * dr);
     const bool last = b == 15 || r_top <= 4.0 * delta_nodes;
     const int i_lo = last ? 0 : std::max(0, static_cast<int>(std::floor(std::asinh(0.5 * r_top / delta_nodes) / dr)) + 1);
-    // Eight nodes per panel: a panel at the cap spans one period of J(kappa r_top); the table's
-    // error is its r interpolation's (test_layer_stack: 1.4e-6 F / delta^2 with 8 nodes and with
-    // 16, which cost twice as much). Up to kDecayUnits / delta_nodes: every depth of the octave of
-    // delta has decayed there.
-    const double cap = 2.0 * std::numbers::pi / r_top;
-    KappaRule rule = kappa_rule(kDecayUnits / delta_nodes, std::min(1.0 / s.depth(), cap), cap, 0.25, 8);
+    // Eight nodes per panel: a panel at the cap spans one and a half periods of J(kappa r_top);
+    // the table's error stays its r interpolation's (test_layer_stack: at most 1.3e-6 F / delta^2
+    // with panels of one period, of 1.5 (0.7x the cost) and with 16 nodes (2x); two periods:
+    // 5.3e-6). Up to kTableDecayUnits / delta_nodes.
+    const double cap = 3.0 * std::numbers::pi / r_top;
+    KappaRule rule = kappa_rule(kTableDecayUnits / delta_nodes, std::min(1.0 / s.depth(), cap), cap, 0.25, 8);
     bands.push_back(Band{i_lo, i_hi, std::move(rule.k), std::move(rule.w)});
     i_hi = i_lo;
   }

@@ -62,7 +62,7 @@ struct StackTableGrid {
   double delta_nodes, dr = 1.0 / 32.0, r_max = 0.0;
   int nr = 0;
   // The r nodes in octaves counted down from r_max, each with its own kappa rule: panels capped
-  // at one period of J(kappa r) at the octave's largest r (a rule fine enough for r_max at r = 0
+  // at 1.5 periods of J(kappa r) at the octave's largest r (a rule fine enough for r_max at r = 0
   // would cost up to 2^b times more on the octave b below it).
   struct Band {
     int i_lo = 0, i_hi = 0;    // r nodes i_lo .. i_hi - 1

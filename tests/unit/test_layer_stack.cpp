@@ -276,7 +276,7 @@ TEST(StackPointLoad, PlanesCarryTheLoad) {
 }
 
 TEST(StackDepthTable, ReadsBackTheQuadratureAtEveryOffset) {
-  // The tabulated correction against the Hankel quadrature: 1e-5 of |F| / delta^2 (measured 1.4e-6) at depths in
+  // The tabulated correction against the Hankel quadrature: 1e-5 of |F| / delta^2 (measured 1.3e-6) at depths in
   // the film, at its base (the layer above), in the interlayer and in the base half-space.
   ds::LayerStack s;
   s.layers = {{0.02, 100e9, 0.25, ds::LayerInterface::Bonded}, {0.05, 10e9, 0.35, ds::LayerInterface::Frictionless}};
