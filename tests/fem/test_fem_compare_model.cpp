@@ -195,8 +195,11 @@ load_components = "normal"
     EXPECT_LE(d_zz, 0.01) << "szz at z = " << z;
     EXPECT_LE(d_rr, 0.01) << "srr at z = " << z;
     worst = std::max({worst, d_zz, d_rr}), worst_estimate = std::max({worst_estimate, e_zz, e_rr});
-    // The model column is the run's own model at the same points (`stress --from`): the stored map.
-    for (int c = 0; c < 6; ++c) EXPECT_NEAR(model[6 * i + c], stored[6 * i + c], 1e-9 * q) << i << "," << c;
+    // The model column is the run's model at the FEM's points by its reference method
+    // (SubstrateModel::at_points: each patch's Hankel quadrature); the stored map took the run's
+    // method for probes (the stack's table averaged over each patch: within 1e-5 q of the
+    // quadrature, asserted in test_stack_fft_plane). Measured here: 4.7e-8 q apart.
+    for (int c = 0; c < 6; ++c) EXPECT_NEAR(model[6 * i + c], stored[6 * i + c], 1e-5 * q) << i << "," << c;
     halfspace_worst = std::max(halfspace_worst, std::abs(patch[6 * i + 2] - fem[6 * i + 2]) / q);
   }
   std::printf("layered model vs FEM on the axis: max %.4f of q; FE estimate max %.4f of q; half-space szz up to %.3f of q off\n",
