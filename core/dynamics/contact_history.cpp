@@ -35,6 +35,11 @@ void ContactHistory::accept_wall(const std::vector<int>& wall_candidates) {
   for (std::size_t m = 0; m < wall_candidates.size(); ++m) wall_bonded[wall_candidates[m]] = wall_proposed[m];
 }
 
+void ContactHistory::account_memory(MemoryAccount& a) const {
+  a.add("history.pair_bonded", pair_bonded), a.add("history.pair_proposed", pair_proposed);
+  a.add("history.wall_bonded", wall_bonded), a.add("history.wall_proposed", wall_proposed);
+}
+
 void save_state(const ContactHistory& h, ArchiveWriter& a) {
   a.section("contact_history");
   a.put_vector(h.pair_bonded), a.put_vector(h.wall_bonded);

@@ -5,6 +5,7 @@
 #pragma once
 
 #include "common/archive.h"
+#include "common/memory_account.h"
 #include "contact/bonding.h"
 #include "neighbors/neighbor_list.h"
 
@@ -23,6 +24,7 @@ struct ContactHistory {
   void rebuild(const NeighborList& old_nl, const NeighborList& new_nl, std::size_t n_particles, bool carry_pairs);
   void accept_pairs() { pair_bonded.swap(pair_proposed); }
   void accept_wall(const std::vector<int>& wall_candidates);
+  void account_memory(MemoryAccount& a) const;  // "history.<array>"
 };
 
 // The accepted state (the proposals are rewritten before they are read, only their sizes kept).

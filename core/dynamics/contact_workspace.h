@@ -20,6 +20,13 @@ struct ContactWorkspace {
   std::vector<Vec3> list_force, list_moment;
   std::vector<BondFlag> list_bonded;
   DeterministicReduction reduction;  // its per-thread hand-over lists
+
+  void account_memory(MemoryAccount& a) const {
+    a.add("workspace.pair_list", pair_list), a.add("workspace.list_chunks", list_chunks);
+    a.add("workspace.list_force", list_force), a.add("workspace.list_moment", list_moment);
+    a.add("workspace.list_bonded", list_bonded);
+    reduction.account_memory(a);
+  }
 };
 
 }  // namespace depostress

@@ -15,8 +15,10 @@
 // precede its own entries in list order) before its own entries.
 #pragma once
 
+#include "common/memory_account.h"
 #include "dynamics/chunked_list.h"
 
+#include <string>
 #include <vector>
 
 namespace depostress {
@@ -55,6 +57,10 @@ class DeterministicReduction {
   static void add_body(const BodyEntries& body, double* force, double* moment);
   static void add_rows(const int* list, const int* row, const int* col, const double* force_c, const double* moment_c,
                        const double* radius, int a_begin, int a_end, double* force, double* moment);
+
+  void account_memory(MemoryAccount& a) const {
+    for (std::size_t t = 0; t < spills_.size(); ++t) a.add("workspace.spills[" + std::to_string(t) + "]", spills_[t]);
+  }
 
  private:
   std::vector<std::vector<int>> spills_;  // per thread: positions of its entries whose partner another thread owns

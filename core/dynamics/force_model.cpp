@@ -355,6 +355,11 @@ void save_state(const ForceLoads& b, ArchiveWriter& a) {
   a.put_vector(b.wall_contact_radius), a.put(b.n_pair_contacts), a.put(b.n_wall_contacts);
 }
 
+void account_memory(const ForceLoads& b, MemoryAccount& a) {
+  a.add("loads.force", b.force), a.add("loads.moment", b.moment), a.add("loads.wall_force", b.wall_force);
+  a.add("loads.wall_moment", b.wall_moment), a.add("loads.wall_contact_radius", b.wall_contact_radius);
+}
+
 void load_state(ForceLoads& b, ArchiveReader& a) {
   a.section("force_loads");
   a.get_vector(b.force), a.get_vector(b.moment), a.get_vector(b.wall_force), a.get_vector(b.wall_moment);

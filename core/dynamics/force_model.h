@@ -60,6 +60,7 @@ struct ForceLoads {
 // accepted state, which the next step starts from.
 void save_state(const ForceLoads& b, ArchiveWriter& a);
 void load_state(ForceLoads& b, ArchiveReader& a);
+void account_memory(const ForceLoads& b, MemoryAccount& a);  // "loads.<array>"
 
 // Benchmarks: false keeps add_contact_loads_then's two passes on one thread too (the reference
 // the fused sweep is measured against; the numbers are the same either way).

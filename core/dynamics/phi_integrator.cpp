@@ -202,6 +202,11 @@ StepResult PhiIntegrator::step(ParticleSet& p, double t, double dt, double dt_ca
   return result;
 }
 
+void PhiIntegrator::account_memory(MemoryAccount& a) const {
+  a.add("integrator.f0", f0_), a.add("integrator.m0", m0_), a.add("integrator.xk", xk_), a.add("integrator.vk", vk_);
+  a.add("integrator.wk", wk_), a.add("integrator.block_num", block_num_), a.add("integrator.block_den", block_den_);
+}
+
 void PhiIntegrator::fail_non_finite(const ParticleSet& p, double t, double dt, const ForceLoads& buf) const {
   std::ostringstream m;
   m << "non-finite state or force at t = " << t << " s, dt = " << dt << " s:";

@@ -54,6 +54,9 @@ class PhiIntegrator {
   StepResult step(ParticleSet& p, double t, double dt, double dt_cap, double travel_cap,
                   const ForceEvaluator& evaluate, ForceLoads& buf);
 
+  // The iterates' and Psi(t)'s bytes, named "integrator.<array>".
+  void account_memory(MemoryAccount& a) const;
+
  private:
   [[noreturn]] void fail_non_finite(const ParticleSet& p, double t, double dt, const ForceLoads& buf) const;
 

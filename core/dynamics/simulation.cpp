@@ -240,6 +240,19 @@ void Simulation::run(SimulationObserver& observer) {
   }
 }
 
+MemoryAccount Simulation::memory_account() const {
+  MemoryAccount a;
+  particles_.account_memory(a);
+  integrator_.account_memory(a);
+  depostress::account_memory(loads_, a);
+  nl_.account_memory(a, "neighbors");
+  nl_scratch_.account_memory(a, "neighbors_previous");
+  history_.account_memory(a);
+  work_.account_memory(a);
+  a.add("simulation.block_energy", block_energy_), a.add("simulation.block_speed_sq", block_speed_sq_);
+  return a;
+}
+
 void Simulation::save_state(ArchiveWriter& a) const {
   a.section("simulation");
   a.put(t_), a.put(dt_), a.put(evaluations_), a.put(steps_), a.put(restarts_), a.put(builds_), a.put(next_frame_);

@@ -79,6 +79,8 @@ class Simulation {
   std::int64_t restarts() const { return restarts_; }
   // Neighbour-list builds so far, the initial one included.
   std::int64_t neighbor_builds() const { return builds_; }
+  // Every array the DEM holds, by name (common/memory_account.h).
+  MemoryAccount memory_account() const;
 
  private:
   // body_done: loads_ already holds the body forces at `s` (left there by the integrator).

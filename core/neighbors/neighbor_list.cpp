@@ -215,6 +215,17 @@ double NeighborList::travel_allowance(const Drift& d, double surface_z, double w
   return std::min(0.5 * (skin_ - d.spread), d.wall_clearance - std::abs(surface_z - surface_build_) - wall_travel);
 }
 
+void NeighborList::account_memory(MemoryAccount& a, const std::string& prefix) const {
+  a.add(prefix + ".row_start", row_start_), a.add(prefix + ".col", col_), a.add(prefix + ".row_of", row_of_);
+  a.add(prefix + ".touch2", touch2_), a.add(prefix + ".wall_gap", wall_gap_), a.add(prefix + ".wall", wall_);
+  a.add(prefix + ".x_build", x_build_), a.add(prefix + ".cell_start", cell_start_);
+  a.add(prefix + ".cell_items", cell_items_), a.add(prefix + ".cell_of", cell_of_);
+  a.add(prefix + ".cell_pos", cell_pos_), a.add(prefix + ".cell_rad", cell_rad_);
+  for (std::size_t t = 0; t < pair_lo_.size(); ++t)
+    a.add(prefix + ".pair_lo[" + std::to_string(t) + "]", pair_lo_[t]),
+        a.add(prefix + ".pair_hi[" + std::to_string(t) + "]", pair_hi_[t]);
+}
+
 void NeighborList::save_state(ArchiveWriter& a) const {
   a.section("neighbor_list");
   a.put_vector(row_start_), a.put_vector(col_), a.put_vector(row_of_), a.put_vector(touch2_);

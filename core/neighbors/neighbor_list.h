@@ -6,10 +6,12 @@
 #pragma once
 
 #include "common/archive.h"
+#include "common/memory_account.h"
 #include "common/types.h"
 
 #include <cstdint>
 #include <limits>
+#include <string>
 #include <vector>
 
 namespace depostress {
@@ -62,6 +64,8 @@ class NeighborList {
   // The lists and their build reference (not the scratch), bit for bit (checkpoints).
   void save_state(ArchiveWriter& a) const;
   void load_state(ArchiveReader& a);
+  // Every array's bytes, the build's scratch included, named "<prefix>.<array>".
+  void account_memory(MemoryAccount& a, const std::string& prefix) const;
 
  private:
   std::vector<int> row_start_, col_, row_of_;

@@ -123,6 +123,15 @@ void ParticleSet::sort_spatially(double cell) {
   permute(source, order);
 }
 
+void ParticleSet::account_memory(MemoryAccount& a) const {
+  a.add("particles.position", position), a.add("particles.velocity", velocity);
+  a.add("particles.angular_velocity", angular_velocity), a.add("particles.id", id), a.add("particles.radius", radius);
+  a.add("particles.mass", mass), a.add("particles.inv_mass", inv_mass), a.add("particles.inv_inertia", inv_inertia);
+  a.add("particles.temperature", temperature), a.add("particles.charge", charge);
+  a.add("particles.magnetic_gamma", magnetic_gamma), a.add("particles.identifier", identifier);
+  a.add("particles.stiffness", stiffness), a.add("particles.source", source);
+}
+
 void ParticleSet::save_state(ArchiveWriter& a) const {
   a.section("particles");
   a.put_vector(position), a.put_vector(velocity), a.put_vector(angular_velocity), a.put_vector(id);

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "common/archive.h"
+#include "common/memory_account.h"
 #include "common/types.h"
 
 #include <cstdint>
@@ -56,6 +57,8 @@ struct ParticleSet {
   // Every array, bit for bit (checkpoints).
   void save_state(ArchiveWriter& a) const;
   void load_state(ArchiveReader& a);
+  // Every array's bytes (common/memory_account.h), named "particles.<array>".
+  void account_memory(MemoryAccount& a) const;
 };
 
 }  // namespace depostress

@@ -12,10 +12,14 @@
 // evaluations (fixed-point iterations) per step, pair candidates and touching pairs per particle
 // (means over the window's steps), and the CPU time per candidate evaluated (candidates x
 // evaluations, each step at the list it started with: the cost the memory traffic shows in).
+// With BENCH_MEMORY set, the DEM's arrays after the window go to stderr, array by array in bytes
+// per particle (length and capacity, Simulation::memory_account), beside the heap's totals
+// (mallinfo2) and VmRSS / VmHWM: the accounting of RESULTS.md's "Memory per particle".
 #include "dynamics/force_model.h"
 #include "dynamics/simulation.h"
 #include "scene/scene_parser.h"
 
+#include <malloc.h>
 #include <omp.h>
 #include <valgrind/callgrind.h>
 
@@ -43,18 +47,36 @@ double monotonic_seconds() {
   return t.tv_sec + 1e-9 * t.tv_nsec;
 }
 
-long peak_rss_kb() {
+long status_kb(const char* field) {
   std::ifstream f("/proc/self/status");
   std::string key;
   long value = 0;
   while (f >> key) {
-    if (key == "VmHWM:") {
+    if (key == field) {
       f >> value;
       return value;
     }
     std::getline(f, key);
   }
   return 0;
+}
+
+long peak_rss_kb() { return status_kb("VmHWM:"); }
+
+// The accounting to stderr, bytes per particle: every array of 0.5 B or more per particle, then
+// the sums, the heap's own totals and the resident set.
+void print_memory(const ds::Simulation& sim, long n) {
+  const ds::MemoryAccount a = sim.memory_account();
+  const double per = 1.0 / static_cast<double>(n);
+  std::fprintf(stderr, "memory at t = %.4f s, %ld particles, %zu pair candidates (B per particle: length, capacity)\n",
+               sim.time(), n, sim.neighbors().n_pairs());
+  for (const ds::ArrayBytes& b : a.arrays)
+    if (b.reserved * per >= 0.5) std::fprintf(stderr, "  %-32s %8.1f %8.1f\n", b.name.c_str(), b.used * per, b.reserved * per);
+  std::fprintf(stderr, "  %-32s %8.1f %8.1f\n", "all arrays", a.used() * per, a.reserved() * per);
+  const struct mallinfo2 m = mallinfo2();
+  std::fprintf(stderr, "  heap: brk arena %.1f, in use %.1f, free in the arena %.1f, mmapped %.1f\n", m.arena * per,
+               m.uordblks * per, m.fordblks * per, m.hblkhd * per);
+  std::fprintf(stderr, "  VmRSS %.1f, VmHWM %.1f\n", status_kb("VmRSS:") * 1024.0 * per, peak_rss_kb() * 1024.0 * per);
 }
 
 }  // namespace
@@ -108,5 +130,6 @@ int main(int argc, char** argv) {
               static_cast<double>(sim.evaluations() - evals0) / steps, candidates / steps / static_cast<double>(n),
               pair_contacts / steps / static_cast<double>(n), wall_contacts / steps / static_cast<double>(n),
               1e9 * cpu / candidate_evals, load1);
+  if (std::getenv("BENCH_MEMORY")) print_memory(sim, n);
   return 0;
 }
