@@ -4,26 +4,32 @@
 
 namespace depostress {
 
-void ContactHistory::rebuild(const NeighborList& old_nl, const NeighborList& new_nl, std::size_t n_particles,
-                             bool carry_pairs) {
+void ContactHistory::note_bonded_pairs(const NeighborList& nl) {
+  noted_pairs.clear();
+  if (pair_bonded.size() != nl.n_pairs()) return;  // no lists yet
+  for (std::size_t i = 0; i < nl.n_particles(); ++i)
+    for (int k = nl.row_begin(i); k < nl.row_end(i); ++k)
+      if (pair_bonded[k]) noted_pairs.emplace_back(static_cast<int>(i), nl.col(k));
+}
+
+void ContactHistory::rebuild(const NeighborList& new_nl, std::size_t n_particles) {
   const std::size_t n_pairs = new_nl.n_pairs();
-  std::vector<BondFlag> bonded(n_pairs, 0);
-  if (carry_pairs && !pair_bonded.empty()) {
-    // Rows are sorted by partner: a binary search finds (i, j) in the new row.
-    for (std::size_t i = 0; i < old_nl.n_particles(); ++i)
-      for (int k = old_nl.row_begin(i); k < old_nl.row_end(i); ++k) {
-        if (!pair_bonded[k] || i >= new_nl.n_particles()) continue;
-        const int j = old_nl.col(k);
-        int lo = new_nl.row_begin(i), hi = new_nl.row_end(i);
-        while (lo < hi) {
-          const int mid = (lo + hi) / 2;
-          if (new_nl.col(mid) < j) lo = mid + 1;
-          else hi = mid;
-        }
-        if (lo < new_nl.row_end(i) && new_nl.col(lo) == j) bonded[lo] = 1;
-      }
+  // The flags are set in the proposal's array, then swapped in: both arrays keep their capacity
+  // from one rebuild to the next (a fresh array per rebuild left the old one free but resident).
+  pair_proposed.assign(n_pairs, 0);
+  // Rows are sorted by partner: a binary search finds (i, j) in the new row.
+  for (const auto& [i, j] : noted_pairs) {
+    if (static_cast<std::size_t>(i) >= new_nl.n_particles()) continue;
+    int lo = new_nl.row_begin(i), hi = new_nl.row_end(i);
+    while (lo < hi) {
+      const int mid = (lo + hi) / 2;
+      if (new_nl.col(mid) < j) lo = mid + 1;
+      else hi = mid;
+    }
+    if (lo < new_nl.row_end(i) && new_nl.col(lo) == j) pair_proposed[lo] = 1;
   }
-  pair_bonded = std::move(bonded);
+  noted_pairs.clear();
+  pair_bonded.swap(pair_proposed);
   // The contact passes keep the proposal of every candidate not touching at zero
   // (contact_loops::list_touching).
   pair_proposed.assign(n_pairs, 0);
@@ -38,6 +44,7 @@ void ContactHistory::accept_wall(const std::vector<int>& wall_candidates) {
 void ContactHistory::account_memory(MemoryAccount& a) const {
   a.add("history.pair_bonded", pair_bonded), a.add("history.pair_proposed", pair_proposed);
   a.add("history.wall_bonded", wall_bonded), a.add("history.wall_proposed", wall_proposed);
+  a.add("history.noted_pairs", noted_pairs);
 }
 
 void save_state(const ContactHistory& h, ArchiveWriter& a) {

@@ -9,6 +9,7 @@
 #include "contact/bonding.h"
 #include "neighbors/neighbor_list.h"
 
+#include <utility>
 #include <vector>
 
 namespace depostress {
@@ -19,12 +20,17 @@ struct ContactHistory {
   std::vector<BondFlag> wall_bonded;    // per particle
   std::vector<BondFlag> wall_proposed;  // per wall candidate, rewritten by every evaluation
 
-  // After a neighbour rebuild: each bonded pair (i, j) moves to its slot in new_nl (carry_pairs),
+  // A neighbour rebuild in two halves, so the lists are rebuilt in place (no second set of lists
+  // kept for the carry): before it, the bonded pairs (i, j) of the current lists `nl` are noted
+  // (a few per particle at most, 8 B each); after it, each moves to its slot in the new lists,
   // new particles start unbonded, the proposals are sized to the new lists.
-  void rebuild(const NeighborList& old_nl, const NeighborList& new_nl, std::size_t n_particles, bool carry_pairs);
+  void note_bonded_pairs(const NeighborList& nl);
+  void rebuild(const NeighborList& new_nl, std::size_t n_particles);
   void accept_pairs() { pair_bonded.swap(pair_proposed); }
   void accept_wall(const std::vector<int>& wall_candidates);
   void account_memory(MemoryAccount& a) const;  // "history.<array>"
+
+  std::vector<std::pair<int, int>> noted_pairs;  // scratch between the two halves of a rebuild
 };
 
 // The accepted state (the proposals are rewritten before they are read, only their sizes kept).

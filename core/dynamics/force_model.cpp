@@ -300,10 +300,14 @@ void ForceModel::accept_bonds(const NeighborList& nl, ContactHistory& history) c
   if (!std::holds_alternative<NoBonding>(wall_bonding_)) history.accept_wall(nl.wall_candidates());
 }
 
-void ForceModel::resize_after_rebuild(const NeighborList& old_nl, const NeighborList& new_nl,
-                                      std::size_t n_particles, ContactHistory& history, ContactWorkspace& work,
-                                      ForceLoads& out) const {
-  history.rebuild(old_nl, new_nl, n_particles, !std::holds_alternative<NoBonding>(bonding_));
+void ForceModel::prepare_rebuild(const NeighborList& nl, ContactHistory& history) const {
+  if (!std::holds_alternative<NoBonding>(bonding_)) history.note_bonded_pairs(nl);
+  else history.noted_pairs.clear();
+}
+
+void ForceModel::resize_after_rebuild(const NeighborList& new_nl, std::size_t n_particles, ContactHistory& history,
+                                      ContactWorkspace& work, ForceLoads& out) const {
+  history.rebuild(new_nl, n_particles);
   size_workspace(new_nl, work);
   out.force.resize(n_particles);
   out.moment.assign(n_particles, Vec3::Zero());

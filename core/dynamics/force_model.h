@@ -107,9 +107,11 @@ class ForceModel {
   // At an accepted state, after its evaluation: the proposed bond state becomes the state.
   void accept_bonds(const NeighborList& nl, ContactHistory& history) const;
 
-  // After a neighbour rebuild: bond flags carried over, the workspace and the loads sized.
-  void resize_after_rebuild(const NeighborList& old_nl, const NeighborList& new_nl, std::size_t n_particles,
-                            ContactHistory& history, ContactWorkspace& work, ForceLoads& out) const;
+  // Before a neighbour rebuild of `nl` in place: the bond flags to carry over are noted.
+  void prepare_rebuild(const NeighborList& nl, ContactHistory& history) const;
+  // After it: the noted bond flags carried over to the new lists, the workspace and the loads sized.
+  void resize_after_rebuild(const NeighborList& new_nl, std::size_t n_particles, ContactHistory& history,
+                            ContactWorkspace& work, ForceLoads& out) const;
   // The workspace sized for `nl` (also after a checkpoint is loaded: it is not stored).
   void size_workspace(const NeighborList& nl, ContactWorkspace& work) const;
 

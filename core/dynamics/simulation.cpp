@@ -86,11 +86,12 @@ void Simulation::evaluate_at(const StateRef& s, double t, double dt, bool update
   ++evaluations_;
 }
 
-// The previous lists stay in nl_scratch_ for one rebuild: bond flags are carried over from them.
+// In place: the bonded pairs are noted before and carried to the new lists after (one set of
+// lists and one builder's scratch, not two).
 void Simulation::rebuild_lists(double surface_z) {
-  std::swap(nl_scratch_, nl_);
+  model_.prepare_rebuild(nl_, history_);
   nl_.build(particles_.position, particles_.radius, scene_.neighbors.skin, model_.pair_cutoff(), surface_z);
-  model_.resize_after_rebuild(nl_scratch_, nl_, particles_.size(), history_, work_, loads_);
+  model_.resize_after_rebuild(nl_, particles_.size(), history_, work_, loads_);
   ++builds_;
   drift_ = {};
 }
@@ -246,7 +247,6 @@ MemoryAccount Simulation::memory_account() const {
   integrator_.account_memory(a);
   depostress::account_memory(loads_, a);
   nl_.account_memory(a, "neighbors");
-  nl_scratch_.account_memory(a, "neighbors_previous");
   history_.account_memory(a);
   work_.account_memory(a);
   a.add("simulation.block_energy", block_energy_), a.add("simulation.block_speed_sq", block_speed_sq_);
@@ -278,7 +278,6 @@ void Simulation::load_state(ArchiveReader& a) {
   if (a.get<std::uint64_t>() != nozzles_.size()) a.fail("another number of nozzle sources than the scene's");
   for (NozzleSource& nz : nozzles_) nz.load_state(a);
   stall_.load_state(a);
-  // nl_scratch_ holds no state: the next rebuild swaps the current lists into it first.
 }
 
 }  // namespace depostress

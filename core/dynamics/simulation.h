@@ -98,7 +98,7 @@ class Simulation {
   const Scene& scene_;
   ParticleSet particles_;
   ForceModel model_;
-  NeighborList nl_, nl_scratch_;
+  NeighborList nl_;
   PhiIntegrator integrator_;
   // An evaluation's data in three parts (dynamics/force_model.h): the bond state that persists
   // across steps, the loops' scratch, and the loads handed out.

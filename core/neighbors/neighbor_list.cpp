@@ -13,6 +13,7 @@ namespace depostress {
 void NeighborList::build(const std::vector<Vec3>& x, const std::vector<double>& radius, double skin,
                          double extra_cutoff, double surface_z) {
   const std::size_t n = x.size();
+  const std::size_t previous_pairs = col_.size();  // sizes the pair buffers below
   skin_ = skin;
   x_build_ = x;
   surface_build_ = surface_z;
@@ -77,6 +78,11 @@ void NeighborList::build(const std::vector<Vec3>& x, const std::vector<double>& 
   const int n_threads = n >= static_cast<std::size_t>(parallel_threshold()) ? std::max(1, omp_get_max_threads()) : 1;
   if (static_cast<int>(pair_lo_.size()) < n_threads) pair_lo_.resize(n_threads), pair_hi_.resize(n_threads);
   std::vector<std::size_t> found(static_cast<std::size_t>(n_threads), 0);
+  // Each thread's buffers start at its share of 5/4 of the previous build's pairs (at least 2 per
+  // particle: the RSA packing's ~1.7) and grow in the sweep if a slab holds more: the worst case
+  // of 8 per particle, held between builds, was 64 B per particle that a landed pile of ~2.4
+  // candidates per particle never used.
+  const std::size_t share = (std::max(previous_pairs, 2 * n) * 5 / 4) / static_cast<std::size_t>(n_threads) + 1024;
   const std::size_t layer = static_cast<std::size_t>(nx) * ny;
   auto sweep = [&](int t) {
     // Thread q's slab starts at the first z-layer whose particles start at or beyond q n / n_threads.
@@ -90,7 +96,7 @@ void NeighborList::build(const std::vector<Vec3>& x, const std::vector<double>& 
     const int z_begin = first_layer(t), z_end = first_layer(t + 1);
     std::vector<int>& lo_buf = pair_lo_[t];
     std::vector<int>& hi_buf = pair_hi_[t];
-    if (lo_buf.size() < 8 * n / n_threads) lo_buf.resize(8 * n / n_threads), hi_buf.resize(8 * n / n_threads);
+    if (lo_buf.size() < share) lo_buf.resize(share), hi_buf.resize(share);
     std::size_t hits = 0;
     for (int z = z_begin; z < z_end; ++z)
       for (int y = 0; y < ny; ++y)

@@ -54,12 +54,12 @@ void BM_ForceEvaluation(benchmark::State& state, const std::string& variant) {
   const ds::ForceModel model(scene);
   ds::ParticleSet p = snap.sim->particles();
   model.initialize_particles(p, 0);
-  ds::NeighborList nl, empty;
+  ds::NeighborList nl;
   nl.build(p.position, p.radius, scene.neighbors.skin, model.pair_cutoff(), 0.0);
   ds::ContactHistory history;
   ds::ContactWorkspace work;
   ds::ForceLoads buf;
-  model.resize_after_rebuild(empty, nl, p.size(), history, work, buf);
+  model.resize_after_rebuild(nl, p.size(), history, work, buf);
   const ds::StateRef s{p.position, p.velocity, p.angular_velocity};
   for (auto _ : state) {
     model.evaluate(p, s, nl, ds::WallState{}, 2.5e-4, history, work, buf);

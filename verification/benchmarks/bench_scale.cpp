@@ -15,6 +15,8 @@
 // With BENCH_MEMORY set, the DEM's arrays after the window go to stderr, array by array in bytes
 // per particle (length and capacity, Simulation::memory_account), beside the heap's totals
 // (mallinfo2) and VmRSS / VmHWM: the accounting of RESULTS.md's "Memory per particle".
+// stderr also gets a hash of the final state's bits (positions, velocities, angular velocities,
+// forces, moments): two builds whose hashes agree ran bit-identical DEMs.
 #include "dynamics/force_model.h"
 #include "dynamics/simulation.h"
 #include "scene/scene_parser.h"
@@ -26,6 +28,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdint>
 #include <cstdlib>
 #include <ctime>
 #include <fstream>
@@ -62,6 +65,18 @@ long status_kb(const char* field) {
 }
 
 long peak_rss_kb() { return status_kb("VmHWM:"); }
+
+// FNV-1a over the bytes of the arrays.
+std::uint64_t state_hash(const ds::Simulation& sim) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  auto mix = [&](const std::vector<ds::Vec3>& a) {
+    const auto* b = reinterpret_cast<const unsigned char*>(a.data());
+    for (std::size_t i = 0; i < a.size() * sizeof(ds::Vec3); ++i) h = (h ^ b[i]) * 0x100000001b3ULL;
+  };
+  const ds::ParticleSet& p = sim.particles();
+  mix(p.position), mix(p.velocity), mix(p.angular_velocity), mix(sim.forces().force), mix(sim.forces().moment);
+  return h;
+}
 
 // The accounting to stderr, bytes per particle: every array of 0.5 B or more per particle, then
 // the sums, the heap's own totals and the resident set.
@@ -130,6 +145,8 @@ int main(int argc, char** argv) {
               static_cast<double>(sim.evaluations() - evals0) / steps, candidates / steps / static_cast<double>(n),
               pair_contacts / steps / static_cast<double>(n), wall_contacts / steps / static_cast<double>(n),
               1e9 * cpu / candidate_evals, load1);
+  std::fprintf(stderr, "state hash %016llx after %lld steps\n", static_cast<unsigned long long>(state_hash(sim)),
+               static_cast<long long>(sim.steps()));
   if (std::getenv("BENCH_MEMORY")) print_memory(sim, n);
   return 0;
 }
