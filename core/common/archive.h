@@ -56,8 +56,8 @@ class ArchiveWriter {
     static_assert(archive_detail::kBytewise<T>);
     append(&value, sizeof(T));
   }
-  template <class T>
-  void put_vector(const std::vector<T>& v) {
+  template <class T, class A>
+  void put_vector(const std::vector<T, A>& v) {
     static_assert(archive_detail::kBytewise<T>);
     put<std::uint64_t>(v.size());
     append(v.data(), v.size() * sizeof(T));
@@ -108,8 +108,8 @@ class ArchiveReader {
   }
   template <class T>
   void get(T& value) { value = get<T>(); }
-  template <class T>
-  void get_vector(std::vector<T>& v) {
+  template <class T, class A>
+  void get_vector(std::vector<T, A>& v) {
     static_assert(archive_detail::kBytewise<T>);
     const auto n = get<std::uint64_t>();
     if (n > (bytes_.size() - pos_) / (sizeof(T) ? sizeof(T) : 1)) fail("is truncated (an array runs past its end)");

@@ -40,7 +40,9 @@ inline LaneVec3 operator*(double s, const LaneVec3& a) { return {s * a.vx, s * a
 inline LaneVec3 operator*(const LaneVec3& a, double s) { return s * a; }
 
 // A Vec3 array as 3 n doubles (Eigen's Vector3d is exactly three doubles), for the SIMD loops.
-inline const double* raw(const std::vector<Vec3>& a) { return a.empty() ? nullptr : a.front().data(); }
-inline double* raw(std::vector<Vec3>& a) { return a.empty() ? nullptr : a.front().data(); }
+template <class A>
+const double* raw(const std::vector<Vec3, A>& a) { return a.empty() ? nullptr : a.front().data(); }
+template <class A>
+double* raw(std::vector<Vec3, A>& a) { return a.empty() ? nullptr : a.front().data(); }
 
 }  // namespace depostress

@@ -18,8 +18,8 @@ struct ArrayBytes {
 struct MemoryAccount {
   std::vector<ArrayBytes> arrays;
 
-  template <class T>
-  void add(const std::string& name, const std::vector<T>& v) {
+  template <class T, class A>
+  void add(const std::string& name, const std::vector<T, A>& v) {
     arrays.push_back({name, v.size() * sizeof(T), v.capacity() * sizeof(T)});
   }
   std::size_t used() const {

@@ -1,5 +1,7 @@
 #include "dynamics/contact_history.h"
 
+#include "common/paged_vector.h"
+
 #include <cstdint>
 
 namespace depostress {
@@ -16,6 +18,7 @@ void ContactHistory::rebuild(const NeighborList& new_nl, std::size_t n_particles
   const std::size_t n_pairs = new_nl.n_pairs();
   // The flags are set in the proposal's array, then swapped in: both arrays keep their capacity
   // from one rebuild to the next (a fresh array per rebuild left the old one free but resident).
+  reserve_room(pair_proposed, n_pairs);
   pair_proposed.assign(n_pairs, 0);
   // Rows are sorted by partner: a binary search finds (i, j) in the new row.
   for (const auto& [i, j] : noted_pairs) {
@@ -32,6 +35,7 @@ void ContactHistory::rebuild(const NeighborList& new_nl, std::size_t n_particles
   pair_bonded.swap(pair_proposed);
   // The contact passes keep the proposal of every candidate not touching at zero
   // (contact_loops::list_touching).
+  reserve_room(pair_proposed, n_pairs);
   pair_proposed.assign(n_pairs, 0);
   wall_bonded.resize(n_particles, 0);
   wall_proposed.assign(new_nl.wall_candidates().size(), 0);

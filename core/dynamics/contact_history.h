@@ -6,6 +6,7 @@
 
 #include "common/archive.h"
 #include "common/memory_account.h"
+#include "common/paged_vector.h"
 #include "contact/bonding.h"
 #include "neighbors/neighbor_list.h"
 
@@ -15,8 +16,8 @@
 namespace depostress {
 
 struct ContactHistory {
-  std::vector<BondFlag> pair_bonded;    // per pair candidate k of the current lists
-  std::vector<BondFlag> pair_proposed;  // per candidate, rewritten by every evaluation
+  PagedVector<BondFlag> pair_bonded;    // per pair candidate k of the current lists
+  PagedVector<BondFlag> pair_proposed;  // per candidate, rewritten by every evaluation
   std::vector<BondFlag> wall_bonded;    // per particle
   std::vector<BondFlag> wall_proposed;  // per wall candidate, rewritten by every evaluation
 

@@ -269,24 +269,30 @@ int ForceModel::add_contact_loads_then(const ParticleSet& p, const StateRef& s, 
       [&](const auto&... law) {
         const auto pair_laws = laws(law...);
         int touching = 0;
+        // Each block's touching candidates are listed right after the previous block's, so the
+        // list and its per-entry loads fill [0, touching) of their arrays: the rest of the arrays
+        // (sized for every candidate, which the threaded pieces need) is never written, and
+        // never made resident (ContactWorkspace). The entries and their order are the same.
+        int first = 0;
         for (long b = 0; b < nb; ++b) {
           const int begin = static_cast<int>(b * kBlock), end = static_cast<int>(std::min<long>(n, (b + 1) * kBlock));
           const int k_begin = nl.row_begin(begin), k_end = nl.row_begin(end);
           const int listed = contact_loops::list_touching(view.x, nl.rows(), nl.cols(), nl.touch_distance_sq(), k_begin,
-                                                          k_end, false, prefetch, work.pair_list.data() + k_begin,
+                                                          k_end, false, prefetch, work.pair_list.data() + first,
                                                           pair_proposed);
-          work.list_chunks[b] = {k_begin, listed};
+          work.list_chunks[b] = {first, listed};
           touching += contact_loops::pair_contacts(
-              pair_laws, view, nl.rows(), nl.cols(), work.pair_list.data(), k_begin, k_begin + listed, dt,
+              pair_laws, view, nl.rows(), nl.cols(), work.pair_list.data(), first, first + listed, dt,
               raw(work.list_force), pair_tangential ? raw(work.list_moment) : nullptr, history.pair_bonded.data(),
               work.list_bonded.data());
           if (pair_bonding)
-            contact_loops::scatter_bonds(work.pair_list.data(), k_begin, k_begin + listed, work.list_bonded.data(),
+            contact_loops::scatter_bonds(work.pair_list.data(), first, first + listed, work.list_bonded.data(),
                                          pair_proposed);
           DeterministicReduction::add_rows(work.pair_list.data(), nl.rows(), nl.cols(), raw(work.list_force),
                                            rotation_ && pair_tangential ? raw(work.list_moment) : nullptr,
-                                           p.radius.data(), k_begin, k_begin + listed, force,
+                                           p.radius.data(), first, first + listed, force,
                                            rotation_ ? moment : nullptr);
+          first += listed;
           handed += after(static_cast<int>(b), begin, end);
         }
         return touching;
@@ -318,10 +324,10 @@ void ForceModel::resize_after_rebuild(const NeighborList& new_nl, std::size_t n_
 
 void ForceModel::size_workspace(const NeighborList& nl, ContactWorkspace& work) const {
   const std::size_t n_pairs = nl.n_pairs();
-  work.pair_list.resize(n_pairs);
-  work.list_force.resize(n_pairs);
-  if (rotation_) work.list_moment.resize(n_pairs);
-  work.list_bonded.resize(n_pairs);
+  size_scratch(work.pair_list, n_pairs);
+  size_scratch(work.list_force, n_pairs);
+  if (rotation_) size_scratch(work.list_moment, n_pairs);
+  size_scratch(work.list_bonded, n_pairs);
 }
 
 ContactLoads ForceModel::contact_loads(const ParticleSet& p, const NeighborList& nl, const ForceLoads& buf) const {

@@ -1,6 +1,7 @@
 #include "neighbors/neighbor_list.h"
 
 #include "common/parallel.h"
+#include "common/paged_vector.h"
 
 #include <algorithm>
 #include <cmath>
@@ -94,8 +95,8 @@ void NeighborList::build(const std::vector<Vec3>& x, const std::vector<double>& 
       return z;
     };
     const int z_begin = first_layer(t), z_end = first_layer(t + 1);
-    std::vector<int>& lo_buf = pair_lo_[t];
-    std::vector<int>& hi_buf = pair_hi_[t];
+    auto& lo_buf = pair_lo_[t];
+    auto& hi_buf = pair_hi_[t];
     if (lo_buf.size() < share) lo_buf.resize(share), hi_buf.resize(share);
     std::size_t hits = 0;
     for (int z = z_begin; z < z_end; ++z)
@@ -159,14 +160,14 @@ void NeighborList::build(const std::vector<Vec3>& x, const std::vector<double>& 
     for (std::size_t e = 0; e < found[t]; ++e) ++row_start_[pair_lo_[t][e] + 1];
   }
   for (std::size_t i = 0; i < n; ++i) row_start_[i + 1] += row_start_[i];
-  col_.resize(n_found);
+  size_scratch(col_, n_found);
   {
     std::vector<int> fill(row_start_.begin(), row_start_.end() - 1);
     for (int t = 0; t < n_threads; ++t)
       for (std::size_t e = 0; e < found[t]; ++e) col_[fill[pair_lo_[t][e]]++] = pair_hi_[t][e];
   }
-  row_of_.resize(col_.size());
-  touch2_.resize(col_.size());
+  size_scratch(row_of_, col_.size());
+  size_scratch(touch2_, col_.size());
   const long n_rows = static_cast<long>(n);
 #pragma omp parallel for schedule(static) if (n_threads > 1)
   for (long i = 0; i < n_rows; ++i) {

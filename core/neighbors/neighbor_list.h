@@ -7,6 +7,7 @@
 
 #include "common/archive.h"
 #include "common/memory_account.h"
+#include "common/paged_vector.h"
 #include "common/types.h"
 
 #include <cstdint>
@@ -68,8 +69,9 @@ class NeighborList {
   void account_memory(MemoryAccount& a, const std::string& prefix) const;
 
  private:
-  std::vector<int> row_start_, col_, row_of_;
-  std::vector<double> touch2_;
+  std::vector<int> row_start_;
+  PagedVector<int> col_, row_of_;  // per candidate (common/paged_vector.h)
+  PagedVector<double> touch2_;
   std::vector<double> wall_gap_;  // per particle at the build: gap to the substrate (infinite for wall candidates)
   std::vector<int> wall_;
   std::vector<Vec3> x_build_;
@@ -79,7 +81,7 @@ class NeighborList {
   std::vector<int> cell_start_, cell_items_, cell_of_;
   std::vector<Vec3> cell_pos_;
   std::vector<double> cell_rad_;
-  std::vector<std::vector<int>> pair_lo_, pair_hi_;  // per sweeping thread
+  std::vector<PagedVector<int>> pair_lo_, pair_hi_;  // per sweeping thread
 };
 
 }  // namespace depostress

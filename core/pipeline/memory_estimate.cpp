@@ -1,5 +1,6 @@
 #include "pipeline/memory_estimate.h"
 
+#include "common/parallel.h"
 #include "common/types.h"
 
 #include <algorithm>
@@ -68,15 +69,18 @@ MemoryEstimate estimate_memory(const Scene& scene, bool stress, bool worker) {
   e.baseline = resident_memory();
   std::uintmax_t n = 0;
   for (const SourceParams& s : scene.sources) n += static_cast<std::uintmax_t>(std::max(s.count, 0));
-  // Per particle: ParticleSet (3 vectors, 10 scalars, id, source: 164 B), the phi integrator's
-  // five vector iterates (120 B), ForceLoads (4 vectors and a radius: 104 B), and per list (two:
-  // the current and the previous) the build positions, cell arrays, wall gap and row start (80 B).
-  e.particles = n * (164 + 120 + 104 + 2 * 80);
-  // Pair candidates (centres closer than r_i + r_j + skin), each: two lists' column and touch
-  // distance (2 x 12 B) and the builders' per-thread pair buffers (8 B); contacts (3 per particle
-  // in a settled pile, none in the RSA packing), each: bond flags (2 B), the evaluation's pair
-  // list and per-pair force and moment (53 B). Candidates per particle: half the
-  // neighbours within 2 r + skin: at the RSA packing the scene starts from, or, when the run lasts
+  // Per particle (Simulation::memory_account lists the arrays; verification/benchmarks/RESULTS.md
+  // "Memory per particle"): ParticleSet (3 vectors, 9 scalars, id, source: 156 B; 164 counted),
+  // the phi integrator's Psi(t), M(t) and three iterates (120 B), the loads (force, moment: 48 B;
+  // a wall candidate's loads and bond flags: 8 counted), and the one neighbour list's build
+  // positions, wall gap, row start and the builder's cell arrays (84 B).
+  e.particles = n * (164 + 120 + 56 + 84);
+  // Pair candidates (centres closer than r_i + r_j + skin), each: the list's row, column and touch
+  // distance (16 B), bond flags and proposals (8 B), the builder's pair buffers (5/4 x 8 B: 10).
+  // The evaluation's entries (index, force, moment, flag: 56 B each): on one thread one per
+  // touching pair (the rest of that scratch is never written, so not resident; 3 per particle in
+  // a settled pile, none counted in the RSA packing), on threads one per candidate (each piece
+  // writes its own part of the arrays). Candidates per particle: half the neighbours within 2 r + skin: at the RSA packing the scene starts from, or, when the run lasts
   // long enough for the stream to land (its top falling from rest or its initial velocity under
   // gravity; nozzles always), in the settled pile of volume fraction ~0.6: 0.3 (2 + skin / r)^3.
   double pairs = 0.0, contacts = 0.0;
@@ -99,7 +103,9 @@ MemoryEstimate estimate_memory(const Scene& scene, bool stress, bool worker) {
     pairs += s.count * per;
     contacts += settles ? 3.0 * s.count : 0.0;
   }
-  e.neighbors = static_cast<std::uintmax_t>(pairs * (24 + 8) + contacts * (2 + 53));
+  // The contact passes run on threads from parallel_threshold() particles on (ForceModel).
+  const bool dem_threads = omp_get_max_threads() >= 2 && n >= static_cast<std::uintmax_t>(parallel_threshold());
+  e.neighbors = static_cast<std::uintmax_t>(pairs * (16 + 8 + 10) + (dem_threads ? pairs : contacts) * 56);
   const OutputParams& o = scene.output;
   std::uintmax_t points = 0;  // every set's points
   if (stress) {

@@ -1,11 +1,14 @@
 // The bond flags across a neighbour rebuild in place (ContactHistory::note_bonded_pairs, then
 // rebuild): each bonded pair (i, j) keeps its flag at its new candidate slot, pairs no longer
-// listed lose it, the proposals are sized to the new lists.
+// listed lose it, the proposals are sized to the new lists; and the arrays these are held in
+// (common/paged_vector.h).
+#include "common/paged_vector.h"
 #include "dynamics/contact_history.h"
 #include "neighbors/neighbor_list.h"
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <vector>
 
 namespace ds = depostress;
@@ -53,4 +56,36 @@ TEST(ContactHistory, BondsFollowTheirPairsThroughARebuildInPlace) {
   for (const ds::BondFlag f : h.pair_proposed) EXPECT_EQ(f, 0);
   EXPECT_TRUE(h.noted_pairs.empty());  // scratch, emptied once carried
   EXPECT_EQ(h.wall_bonded.size(), 5u);
+}
+
+TEST(PagedVector, GrowsWithAQuarterMoreRoomAndStaysPutWithinIt) {
+  ds::PagedVector<int> v;
+  ds::size_scratch(v, 1000);
+  EXPECT_EQ(v.size(), 1000u);
+  EXPECT_EQ(v.capacity(), 1250u);
+  v[999] = 7;
+  const int* before = v.data();
+  ds::size_scratch(v, 1200);  // within the room: no new block, the elements stay
+  EXPECT_EQ(v.data(), before);
+  EXPECT_EQ(v.size(), 1200u);
+  EXPECT_EQ(v[999], 7);
+  ds::size_scratch(v, 400);  // shrinking keeps the block
+  EXPECT_EQ(v.data(), before);
+  EXPECT_EQ(v.size(), 400u);
+  ds::size_scratch(v, 2000);  // beyond it: a block of 2500 (the old elements are not copied)
+  EXPECT_EQ(v.size(), 2000u);
+  EXPECT_EQ(v.capacity(), 2500u);
+}
+
+TEST(PagedVector, LargeBlocksAreMappedOnHugePageBoundariesAndHoldTheirValues) {
+  // 3 MiB of doubles: mapped on its own, 2 MiB-aligned; grown past its room it moves to a new
+  // mapping with its elements (resize copies, size_scratch does not).
+  ds::PagedVector<double> v(3 << 17);
+  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(v.data()) % (std::uintptr_t{2} << 20), 0u);
+  for (std::size_t i = 0; i < v.size(); ++i) v[i] = 0.5 * static_cast<double>(i);
+  v.resize(v.size() * 2);
+  EXPECT_EQ(reinterpret_cast<std::uintptr_t>(v.data()) % (std::uintptr_t{2} << 20), 0u);
+  for (std::size_t i = 0; i < (3u << 17); i += 4099) ASSERT_EQ(v[i], 0.5 * static_cast<double>(i)) << i;
+  ds::PagedVector<double> small(100, 1.5);  // below 2 MiB: from the heap, values as asked
+  for (const double x : small) ASSERT_EQ(x, 1.5);
 }

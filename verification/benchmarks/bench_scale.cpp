@@ -78,6 +78,15 @@ std::uint64_t state_hash(const ds::Simulation& sim) {
   return h;
 }
 
+// The heap's totals and the resident set now and at its peak so far, bytes per particle.
+void print_heap(const char* when, long n) {
+  const double per = 1.0 / static_cast<double>(n);
+  const struct mallinfo2 m = mallinfo2();
+  std::fprintf(stderr, "%s: heap: brk arena %.1f, in use %.1f, free in the arena %.1f, mmapped %.1f; VmRSS %.1f, VmHWM %.1f\n",
+               when, m.arena * per, m.uordblks * per, m.fordblks * per, m.hblkhd * per,
+               status_kb("VmRSS:") * 1024.0 * per, peak_rss_kb() * 1024.0 * per);
+}
+
 // The accounting to stderr, bytes per particle: every array of 0.5 B or more per particle, then
 // the sums, the heap's own totals and the resident set.
 void print_memory(const ds::Simulation& sim, long n) {
@@ -88,10 +97,7 @@ void print_memory(const ds::Simulation& sim, long n) {
   for (const ds::ArrayBytes& b : a.arrays)
     if (b.reserved * per >= 0.5) std::fprintf(stderr, "  %-32s %8.1f %8.1f\n", b.name.c_str(), b.used * per, b.reserved * per);
   std::fprintf(stderr, "  %-32s %8.1f %8.1f\n", "all arrays", a.used() * per, a.reserved() * per);
-  const struct mallinfo2 m = mallinfo2();
-  std::fprintf(stderr, "  heap: brk arena %.1f, in use %.1f, free in the arena %.1f, mmapped %.1f\n", m.arena * per,
-               m.uordblks * per, m.fordblks * per, m.hblkhd * per);
-  std::fprintf(stderr, "  VmRSS %.1f, VmHWM %.1f\n", status_kb("VmRSS:") * 1024.0 * per, peak_rss_kb() * 1024.0 * per);
+  print_heap("  at the end", n);
 }
 
 }  // namespace
@@ -111,8 +117,11 @@ int main(int argc, char** argv) {
                                          {"sources[0].count=" + std::to_string(n),
                                           "sources[0].cylinder_radius=" + std::to_string(radius),
                                           "sources[0].max_attempts=" + std::to_string(500 * n)});
+  const bool memory = std::getenv("BENCH_MEMORY") != nullptr;
   ds::Simulation sim(scene, 1);
+  if (memory) print_heap("after the placement", n);
   while (sim.time() < t_begin) sim.advance(t_begin);
+  if (memory) print_heap("at t_begin", n);
   const std::int64_t steps0 = sim.steps(), builds0 = sim.neighbor_builds();
   const bool marks = std::getenv("BENCH_WINDOW_MARKS") != nullptr;
   const double mono0 = monotonic_seconds();
@@ -147,6 +156,6 @@ int main(int argc, char** argv) {
               1e9 * cpu / candidate_evals, load1);
   std::fprintf(stderr, "state hash %016llx after %lld steps\n", static_cast<unsigned long long>(state_hash(sim)),
                static_cast<long long>(sim.steps()));
-  if (std::getenv("BENCH_MEMORY")) print_memory(sim, n);
+  if (memory) print_memory(sim, n);
   return 0;
 }
