@@ -80,9 +80,10 @@ MemoryEstimate estimate_memory(const Scene& scene, bool stress, bool worker) {
   // The evaluation's entries (index, force, moment, flag: 56 B each): on one thread one per
   // touching pair (the rest of that scratch is never written, so not resident; 3 per particle in
   // a settled pile, none counted in the RSA packing), on threads one per candidate (each piece
-  // writes its own part of the arrays). Candidates per particle: half the neighbours within 2 r + skin: at the RSA packing the scene starts from, or, when the run lasts
-  // long enough for the stream to land (its top falling from rest or its initial velocity under
-  // gravity; nozzles always), in the settled pile of volume fraction ~0.6: 0.3 (2 + skin / r)^3.
+  // writes its own part of the arrays). Candidates per particle: half the neighbours within
+  // 2 r + skin: at the RSA packing the scene starts from, or, when the run lasts long enough for
+  // the stream to land (its top falling from rest or its initial velocity under gravity; nozzles
+  // always), in the settled pile of volume fraction ~0.6: 0.3 (2 + skin / r)^3.
   double pairs = 0.0, contacts = 0.0;
   const double skin = scene.neighbors.skin, g = -scene.simulation.gravity.z();
   for (const SourceParams& s : scene.sources) {

@@ -463,3 +463,27 @@ TEST(DemRecord, KineticEnergyIsTheAcceptedStates) {
     EXPECT_GT(sim.particles().kinetic_energy(), 1.0);  // the stream is moving
   }
 }
+
+// The DEM's arrays (Simulation::memory_account) while a stream lands: one neighbour list (no
+// second set kept for the bond carry) and no more bytes than the budget of
+// verification/benchmarks/RESULTS.md "Memory per particle": 156 B of particle state, 120 of the
+// phi-scheme, 48 of loads, ~80 of the list and its builder per particle, ~90 per pair candidate
+// (list 16, bond flags 8, the builder's pair buffers 10, the evaluation's scratch 56).
+TEST(DemMemory, ArraysHoldOneNeighbourListWithinTheirBudget) {
+  const ds::Scene scene = ds::parse_scene(
+      "[[sources]]\ncount = 3000\ncylinder_radius = 1.0\nz_min = 0.1\nz_max = 2.5\n[contact.bonding]\nenabled = true\n",
+      "memory.toml");
+  ds::Simulation sim(scene, 2);
+  run_until(sim, 0.5);
+  const ds::MemoryAccount a = sim.memory_account();
+  int lists = 0;
+  for (const ds::ArrayBytes& b : a.arrays) lists += b.name.find(".x_build") != std::string::npos ? 1 : 0;
+  EXPECT_EQ(lists, 1);
+  const double n = static_cast<double>(sim.particles().size()), pairs = static_cast<double>(sim.neighbors().n_pairs());
+  ASSERT_GT(pairs, 1.5 * n);  // the pile has formed: candidates weigh
+  const double used = static_cast<double>(a.used()), reserved = static_cast<double>(a.reserved());
+  std::printf("arrays: %.0f B used, %.0f B reserved; per particle %.1f / %.1f at %.2f candidates per particle\n", used,
+              reserved, used / n, reserved / n, pairs / n);
+  EXPECT_LT(used, 470.0 * n + 95.0 * pairs + 65536.0);
+  EXPECT_LT(reserved, 1.3 * used);  // regrowth room of a quarter, not doubling
+}
