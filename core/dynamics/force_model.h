@@ -60,6 +60,7 @@ struct ForceLoads {
 // accepted state, which the next step starts from.
 void save_state(const ForceLoads& b, ArchiveWriter& a);
 void load_state(ForceLoads& b, ArchiveReader& a);
+void account_memory(const ForceLoads& b, MemoryAccount& a);  // "loads.<array>"
 
 // Benchmarks: false keeps add_contact_loads_then's two passes on one thread too (the reference
 // the fused sweep is measured against; the numbers are the same either way).
@@ -106,9 +107,11 @@ class ForceModel {
   // At an accepted state, after its evaluation: the proposed bond state becomes the state.
   void accept_bonds(const NeighborList& nl, ContactHistory& history) const;
 
-  // After a neighbour rebuild: bond flags carried over, the workspace and the loads sized.
-  void resize_after_rebuild(const NeighborList& old_nl, const NeighborList& new_nl, std::size_t n_particles,
-                            ContactHistory& history, ContactWorkspace& work, ForceLoads& out) const;
+  // Before a neighbour rebuild of `nl` in place: the bond flags to carry over are noted.
+  void prepare_rebuild(const NeighborList& nl, ContactHistory& history) const;
+  // After it: the noted bond flags carried over to the new lists, the workspace and the loads sized.
+  void resize_after_rebuild(const NeighborList& new_nl, std::size_t n_particles, ContactHistory& history,
+                            ContactWorkspace& work, ForceLoads& out) const;
   // The workspace sized for `nl` (also after a checkpoint is loaded: it is not stored).
   void size_workspace(const NeighborList& nl, ContactWorkspace& work) const;
 

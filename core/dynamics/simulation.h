@@ -79,6 +79,8 @@ class Simulation {
   std::int64_t restarts() const { return restarts_; }
   // Neighbour-list builds so far, the initial one included.
   std::int64_t neighbor_builds() const { return builds_; }
+  // Every array the DEM holds, by name (common/memory_account.h).
+  MemoryAccount memory_account() const;
 
  private:
   // body_done: loads_ already holds the body forces at `s` (left there by the integrator).
@@ -96,7 +98,7 @@ class Simulation {
   const Scene& scene_;
   ParticleSet particles_;
   ForceModel model_;
-  NeighborList nl_, nl_scratch_;
+  NeighborList nl_;
   PhiIntegrator integrator_;
   // An evaluation's data in three parts (dynamics/force_model.h): the bond state that persists
   // across steps, the loops' scratch, and the loads handed out.

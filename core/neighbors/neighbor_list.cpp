@@ -1,6 +1,7 @@
 #include "neighbors/neighbor_list.h"
 
 #include "common/parallel.h"
+#include "common/paged_vector.h"
 
 #include <algorithm>
 #include <cmath>
@@ -13,6 +14,7 @@ namespace depostress {
 void NeighborList::build(const std::vector<Vec3>& x, const std::vector<double>& radius, double skin,
                          double extra_cutoff, double surface_z) {
   const std::size_t n = x.size();
+  const std::size_t previous_pairs = col_.size();  // sizes the pair buffers below
   skin_ = skin;
   x_build_ = x;
   surface_build_ = surface_z;
@@ -77,6 +79,11 @@ void NeighborList::build(const std::vector<Vec3>& x, const std::vector<double>& 
   const int n_threads = n >= static_cast<std::size_t>(parallel_threshold()) ? std::max(1, omp_get_max_threads()) : 1;
   if (static_cast<int>(pair_lo_.size()) < n_threads) pair_lo_.resize(n_threads), pair_hi_.resize(n_threads);
   std::vector<std::size_t> found(static_cast<std::size_t>(n_threads), 0);
+  // Each thread's buffers start at its share of 5/4 of the previous build's pairs (at least 2 per
+  // particle: the RSA packing's ~1.7) and grow in the sweep if a slab holds more: the worst case
+  // of 8 per particle, held between builds, was 64 B per particle that a landed pile of ~2.4
+  // candidates per particle never used.
+  const std::size_t share = (std::max(previous_pairs, 2 * n) * 5 / 4) / static_cast<std::size_t>(n_threads) + 1024;
   const std::size_t layer = static_cast<std::size_t>(nx) * ny;
   auto sweep = [&](int t) {
     // Thread q's slab starts at the first z-layer whose particles start at or beyond q n / n_threads.
@@ -88,9 +95,9 @@ void NeighborList::build(const std::vector<Vec3>& x, const std::vector<double>& 
       return z;
     };
     const int z_begin = first_layer(t), z_end = first_layer(t + 1);
-    std::vector<int>& lo_buf = pair_lo_[t];
-    std::vector<int>& hi_buf = pair_hi_[t];
-    if (lo_buf.size() < 8 * n / n_threads) lo_buf.resize(8 * n / n_threads), hi_buf.resize(8 * n / n_threads);
+    auto& lo_buf = pair_lo_[t];
+    auto& hi_buf = pair_hi_[t];
+    if (lo_buf.size() < share) lo_buf.resize(share), hi_buf.resize(share);
     std::size_t hits = 0;
     for (int z = z_begin; z < z_end; ++z)
       for (int y = 0; y < ny; ++y)
@@ -153,14 +160,14 @@ void NeighborList::build(const std::vector<Vec3>& x, const std::vector<double>& 
     for (std::size_t e = 0; e < found[t]; ++e) ++row_start_[pair_lo_[t][e] + 1];
   }
   for (std::size_t i = 0; i < n; ++i) row_start_[i + 1] += row_start_[i];
-  col_.resize(n_found);
+  size_scratch(col_, n_found);
   {
     std::vector<int> fill(row_start_.begin(), row_start_.end() - 1);
     for (int t = 0; t < n_threads; ++t)
       for (std::size_t e = 0; e < found[t]; ++e) col_[fill[pair_lo_[t][e]]++] = pair_hi_[t][e];
   }
-  row_of_.resize(col_.size());
-  touch2_.resize(col_.size());
+  size_scratch(row_of_, col_.size());
+  size_scratch(touch2_, col_.size());
   const long n_rows = static_cast<long>(n);
 #pragma omp parallel for schedule(static) if (n_threads > 1)
   for (long i = 0; i < n_rows; ++i) {
@@ -213,6 +220,17 @@ bool NeighborList::needs_rebuild(std::size_t n_particles, const Drift& d, double
 
 double NeighborList::travel_allowance(const Drift& d, double surface_z, double wall_travel) const {
   return std::min(0.5 * (skin_ - d.spread), d.wall_clearance - std::abs(surface_z - surface_build_) - wall_travel);
+}
+
+void NeighborList::account_memory(MemoryAccount& a, const std::string& prefix) const {
+  a.add(prefix + ".row_start", row_start_), a.add(prefix + ".col", col_), a.add(prefix + ".row_of", row_of_);
+  a.add(prefix + ".touch2", touch2_), a.add(prefix + ".wall_gap", wall_gap_), a.add(prefix + ".wall", wall_);
+  a.add(prefix + ".x_build", x_build_), a.add(prefix + ".cell_start", cell_start_);
+  a.add(prefix + ".cell_items", cell_items_), a.add(prefix + ".cell_of", cell_of_);
+  a.add(prefix + ".cell_pos", cell_pos_), a.add(prefix + ".cell_rad", cell_rad_);
+  for (std::size_t t = 0; t < pair_lo_.size(); ++t)
+    a.add(prefix + ".pair_lo[" + std::to_string(t) + "]", pair_lo_[t]),
+        a.add(prefix + ".pair_hi[" + std::to_string(t) + "]", pair_hi_[t]);
 }
 
 void NeighborList::save_state(ArchiveWriter& a) const {

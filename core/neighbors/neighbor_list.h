@@ -6,10 +6,13 @@
 #pragma once
 
 #include "common/archive.h"
+#include "common/memory_account.h"
+#include "common/paged_vector.h"
 #include "common/types.h"
 
 #include <cstdint>
 #include <limits>
+#include <string>
 #include <vector>
 
 namespace depostress {
@@ -62,10 +65,13 @@ class NeighborList {
   // The lists and their build reference (not the scratch), bit for bit (checkpoints).
   void save_state(ArchiveWriter& a) const;
   void load_state(ArchiveReader& a);
+  // Every array's bytes, the build's scratch included, named "<prefix>.<array>".
+  void account_memory(MemoryAccount& a, const std::string& prefix) const;
 
  private:
-  std::vector<int> row_start_, col_, row_of_;
-  std::vector<double> touch2_;
+  std::vector<int> row_start_;
+  PagedVector<int> col_, row_of_;  // per candidate (common/paged_vector.h)
+  PagedVector<double> touch2_;
   std::vector<double> wall_gap_;  // per particle at the build: gap to the substrate (infinite for wall candidates)
   std::vector<int> wall_;
   std::vector<Vec3> x_build_;
@@ -75,7 +81,7 @@ class NeighborList {
   std::vector<int> cell_start_, cell_items_, cell_of_;
   std::vector<Vec3> cell_pos_;
   std::vector<double> cell_rad_;
-  std::vector<std::vector<int>> pair_lo_, pair_hi_;  // per sweeping thread
+  std::vector<PagedVector<int>> pair_lo_, pair_hi_;  // per sweeping thread
 };
 
 }  // namespace depostress

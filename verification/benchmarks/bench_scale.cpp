@@ -12,16 +12,23 @@
 // evaluations (fixed-point iterations) per step, pair candidates and touching pairs per particle
 // (means over the window's steps), and the CPU time per candidate evaluated (candidates x
 // evaluations, each step at the list it started with: the cost the memory traffic shows in).
+// With BENCH_MEMORY set, the DEM's arrays after the window go to stderr, array by array in bytes
+// per particle (length and capacity, Simulation::memory_account), beside the heap's totals
+// (mallinfo2) and VmRSS / VmHWM: the accounting of RESULTS.md's "Memory per particle".
+// stderr also gets a hash of the final state's bits (positions, velocities, angular velocities,
+// forces, moments): two builds whose hashes agree ran bit-identical DEMs.
 #include "dynamics/force_model.h"
 #include "dynamics/simulation.h"
 #include "scene/scene_parser.h"
 
+#include <malloc.h>
 #include <omp.h>
 #include <valgrind/callgrind.h>
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdint>
 #include <cstdlib>
 #include <ctime>
 #include <fstream>
@@ -43,18 +50,54 @@ double monotonic_seconds() {
   return t.tv_sec + 1e-9 * t.tv_nsec;
 }
 
-long peak_rss_kb() {
+long status_kb(const char* field) {
   std::ifstream f("/proc/self/status");
   std::string key;
   long value = 0;
   while (f >> key) {
-    if (key == "VmHWM:") {
+    if (key == field) {
       f >> value;
       return value;
     }
     std::getline(f, key);
   }
   return 0;
+}
+
+long peak_rss_kb() { return status_kb("VmHWM:"); }
+
+// FNV-1a over the bytes of the arrays.
+std::uint64_t state_hash(const ds::Simulation& sim) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  auto mix = [&](const std::vector<ds::Vec3>& a) {
+    const auto* b = reinterpret_cast<const unsigned char*>(a.data());
+    for (std::size_t i = 0; i < a.size() * sizeof(ds::Vec3); ++i) h = (h ^ b[i]) * 0x100000001b3ULL;
+  };
+  const ds::ParticleSet& p = sim.particles();
+  mix(p.position), mix(p.velocity), mix(p.angular_velocity), mix(sim.forces().force), mix(sim.forces().moment);
+  return h;
+}
+
+// The heap's totals and the resident set now and at its peak so far, bytes per particle.
+void print_heap(const char* when, long n) {
+  const double per = 1.0 / static_cast<double>(n);
+  const struct mallinfo2 m = mallinfo2();
+  std::fprintf(stderr, "%s: heap: brk arena %.1f, in use %.1f, free in the arena %.1f, mmapped %.1f; VmRSS %.1f, VmHWM %.1f\n",
+               when, m.arena * per, m.uordblks * per, m.fordblks * per, m.hblkhd * per,
+               status_kb("VmRSS:") * 1024.0 * per, peak_rss_kb() * 1024.0 * per);
+}
+
+// The accounting to stderr, bytes per particle: every array of 0.5 B or more per particle, then
+// the sums, the heap's own totals and the resident set.
+void print_memory(const ds::Simulation& sim, long n) {
+  const ds::MemoryAccount a = sim.memory_account();
+  const double per = 1.0 / static_cast<double>(n);
+  std::fprintf(stderr, "memory at t = %.4f s, %ld particles, %zu pair candidates (B per particle: length, capacity)\n",
+               sim.time(), n, sim.neighbors().n_pairs());
+  for (const ds::ArrayBytes& b : a.arrays)
+    if (b.reserved * per >= 0.5) std::fprintf(stderr, "  %-32s %8.1f %8.1f\n", b.name.c_str(), b.used * per, b.reserved * per);
+  std::fprintf(stderr, "  %-32s %8.1f %8.1f\n", "all arrays", a.used() * per, a.reserved() * per);
+  print_heap("  at the end", n);
 }
 
 }  // namespace
@@ -74,8 +117,11 @@ int main(int argc, char** argv) {
                                          {"sources[0].count=" + std::to_string(n),
                                           "sources[0].cylinder_radius=" + std::to_string(radius),
                                           "sources[0].max_attempts=" + std::to_string(500 * n)});
+  const bool memory = std::getenv("BENCH_MEMORY") != nullptr;
   ds::Simulation sim(scene, 1);
+  if (memory) print_heap("after the placement", n);
   while (sim.time() < t_begin) sim.advance(t_begin);
+  if (memory) print_heap("at t_begin", n);
   const std::int64_t steps0 = sim.steps(), builds0 = sim.neighbor_builds();
   const bool marks = std::getenv("BENCH_WINDOW_MARKS") != nullptr;
   const double mono0 = monotonic_seconds();
@@ -108,5 +154,8 @@ int main(int argc, char** argv) {
               static_cast<double>(sim.evaluations() - evals0) / steps, candidates / steps / static_cast<double>(n),
               pair_contacts / steps / static_cast<double>(n), wall_contacts / steps / static_cast<double>(n),
               1e9 * cpu / candidate_evals, load1);
+  std::fprintf(stderr, "state hash %016llx after %lld steps\n", static_cast<unsigned long long>(state_hash(sim)),
+               static_cast<long long>(sim.steps()));
+  if (memory) print_memory(sim, n);
   return 0;
 }
