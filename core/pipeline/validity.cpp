@@ -70,10 +70,7 @@ double halfspace_error(const ContactLoads& loads, double depth, double thickness
     FftPlane plane(g, nu, 6.0, patch ? &*patch : nullptr);
     hs = plane.evaluate(loads);
   } else {  // the surface: the patch kernel's closed forms (the validator allows no other kernel there)
-    std::vector<Vec3> nodes;
-    for (int j = 0; j < g.ny; ++j)
-      for (int i = 0; i < g.nx; ++i) nodes.emplace_back(g.x0 + i * g.hx, g.y0 + j * g.hy, 0.0);
-    hs = superpose_patch_loads(loads, nodes, nu, patch ? *patch : PatchKernelOptions{});
+    hs = superpose_patch_loads(loads, g.nodes(), nu, patch ? *patch : PatchKernelOptions{});  // g.depth is 0 here
   }
   LayerPlaneOptions o;
   o.correction_only = true;

@@ -34,6 +34,14 @@ struct PlaneGrid {
   double hx = 1, hy = 1;   // [m] spacing
   int nx = 1, ny = 1;
   double depth = 1;        // [m] > 0
+  // The nodes (x, y, depth), row after row (i fastest).
+  std::vector<Vec3> nodes() const {
+    std::vector<Vec3> out;
+    out.reserve(static_cast<std::size_t>(nx) * ny);
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) out.emplace_back(x0 + i * hx, y0 + j * hy, depth);
+    return out;
+  }
 };
 
 class FftPlane {

@@ -59,6 +59,15 @@ LayerRadial correction_radial(const LayerStack& stack, double kappa, double z) {
 
 bool no_correction(const LayerStack& s) { return s.layers.empty(); }
 
+// Normal loads as flat arrays (positions, forces) for the tables' SIMD sums over loads.
+struct NormalLoads {
+  explicit NormalLoads(const ContactLoads& loads) : n(static_cast<long>(loads.size())), x(loads.size()), y(loads.size()), fz(loads.size()) {
+    for (std::size_t k = 0; k < loads.size(); ++k) x[k] = loads[k].position.x(), y[k] = loads[k].position.y(), fz[k] = loads[k].force.z();
+  }
+  long n;
+  std::vector<double> x, y, fz;
+};
+
 }  // namespace
 
 double stack_correction_length(const LayerStack& stack, double z) {
@@ -471,13 +480,10 @@ std::vector<Stress> StackTables::evaluate(const ContactLoads& loads, const std::
   const double nu = stack_.surface_poisson();
   if (!has_tangential_loads(loads)) {  // the half-space's SIMD sums, then the tables' (normal_sum)
     std::vector<Stress> out = half_space ? superpose_point_loads(loads, points, nu) : std::vector<Stress>(points.size());
-    const std::size_t m = loads.size();
-    std::vector<double> lx(m), ly(m), fz(m);
-    for (std::size_t k = 0; k < m; ++k) lx[k] = loads[k].position.x(), ly[k] = loads[k].position.y(), fz[k] = loads[k].force.z();
+    const NormalLoads l(loads);
     const long n = static_cast<long>(points.size());
-#pragma omp parallel for schedule(static) if (n * static_cast<long>(m) >= 50 * parallel_threshold())
-    for (long i = 0; i < n; ++i)
-      out[i] += table[i]->normal_sum(points[i].x(), points[i].y(), static_cast<long>(m), lx.data(), ly.data(), fz.data());
+#pragma omp parallel for schedule(static) if (n * l.n >= 50 * parallel_threshold())
+    for (long i = 0; i < n; ++i) out[i] += table[i]->normal_sum(points[i].x(), points[i].y(), l.n, l.x.data(), l.y.data(), l.fz.data());
     return out;
   }
   std::vector<Stress> out(points.size());
@@ -516,20 +522,18 @@ std::vector<Stress> StackTables::correction_in_columns(const ContactLoads& loads
   }
   if (loads.empty() || has_tangential_loads(loads)) return evaluate(loads, points, /*half_space =*/false);
   const std::vector<const StackDepthTable*> table = tables_for(loads, points);  // every depth in one prepare
-  const std::size_t m = loads.size();
-  std::vector<double> lx(m), ly(m), fz(m);
-  for (std::size_t k = 0; k < m; ++k) lx[k] = loads[k].position.x(), ly[k] = loads[k].position.y(), fz[k] = loads[k].force.z();
+  const NormalLoads l(loads);
   std::vector<Stress> out(points.size());
   const long nc = static_cast<long>(n_columns);
-#pragma omp parallel if (static_cast<long>(points.size() * m) >= 50 * parallel_threshold())
+#pragma omp parallel if (static_cast<long>(points.size()) * l.n >= 50 * parallel_threshold())
   {
     std::vector<const StackDepthTable*> t(nd);
     std::vector<Stress> s(nd);
 #pragma omp for schedule(static)
     for (long c = 0; c < nc; ++c) {
       for (std::size_t d = 0; d < nd; ++d) t[d] = table[d * n_columns + static_cast<std::size_t>(c)];
-      StackDepthTable::normal_sums(t.data(), static_cast<int>(nd), points[c].x(), points[c].y(), static_cast<long>(m), lx.data(),
-                                   ly.data(), fz.data(), s.data());
+      StackDepthTable::normal_sums(t.data(), static_cast<int>(nd), points[c].x(), points[c].y(), l.n, l.x.data(), l.y.data(),
+                                   l.fz.data(), s.data());
       for (std::size_t d = 0; d < nd; ++d) out[d * n_columns + static_cast<std::size_t>(c)] = s[d];
     }
   }

@@ -209,8 +209,8 @@ struct SubstrateModel::StackCorrection final : SubstrateModel::Correction {
         continue;
       }
       columns_of.push_back(m);
-      for (int j = 0; j < g.ny; ++j)
-        for (int i = 0; i < g.nx; ++i) nodes.emplace_back(g.x0 + i * g.hx, g.y0 + j * g.hy, g.depth);
+      const std::vector<Vec3> layer = g.nodes();
+      nodes.insert(nodes.end(), layer.begin(), layer.end());
     }
     if (columns_of.empty()) return out;
     const std::vector<Stress> c = tables.correction_in_columns(loads, nodes, per);
@@ -224,21 +224,17 @@ struct SubstrateModel::StackCorrection final : SubstrateModel::Correction {
   // grid (whose loads outside the grid are summed at each of its coarse nodes anyway: the coated
   // paper scene's two deepest box layers, 20 x 20 nodes, took 0.2 s by their grids against
   // ~0.1 s node by node).
-  bool node_by_node(const PlaneGrid& g) const {
-    const double delta = stack_correction_length(tables.stack(), g.depth);
-    return std::max(g.hx, g.hy) > 0.25 * delta || static_cast<long>(g.nx) * g.ny <= 64L * 64L;
+  bool node_by_node(const PlaneGrid& g) const { return too_coarse(g) || static_cast<long>(g.nx) * g.ny <= 64L * 64L; }
+  bool too_coarse(const PlaneGrid& g) const {
+    return std::max(g.hx, g.hy) > 0.25 * stack_correction_length(tables.stack(), g.depth);
   }
   std::vector<Stress> plane(std::size_t key, const PlaneGrid& grid, const ContactLoads& loads) override {
     // A grid coarser than the correction's length cannot carry it (the convolution would alias):
     // the table at every node instead (exact to the table's error, n_nodes x n_loads look-ups).
     // Patch loads: the table averaged over each patch at every node (PointLoadCorrection::
     // patch_correction: 32 look-ups per load and node).
-    const double delta = stack_correction_length(tables.stack(), grid.depth);
-    if (patch || std::max(grid.hx, grid.hy) > 0.25 * delta) {
-      std::vector<Vec3> nodes;
-      nodes.reserve(static_cast<std::size_t>(grid.nx) * grid.ny);
-      for (int j = 0; j < grid.ny; ++j)
-        for (int i = 0; i < grid.nx; ++i) nodes.emplace_back(grid.x0 + i * grid.hx, grid.y0 + j * grid.hy, grid.depth);
+    if (patch || too_coarse(grid)) {
+      const std::vector<Vec3> nodes = grid.nodes();
       return patch ? tables.patch_correction(loads, nodes, patch->profile) : tables.correction(loads, nodes);
     }
     // The grid samples the correction at every offset between its nodes and its load region (the
