@@ -67,7 +67,7 @@ double halfspace_error(const ContactLoads& loads, double depth, double thickness
   const PlaneGrid g = grid_over_loads(loads, depth, thickness);
   std::vector<Stress> hs;
   if (depth > 0.0) {
-    FftPlane plane(g, nu, 6.0, patch ? &*patch : nullptr);
+    FftPlane plane(g, nu, 6.0, patch ? &*patch : nullptr, nullptr, 4, !has_tangential_loads(loads));
     hs = plane.evaluate(loads);
   } else {  // the surface: the patch kernel's closed forms (the validator allows no other kernel there)
     hs = superpose_patch_loads(loads, g.nodes(), nu, patch ? *patch : PatchKernelOptions{});  // g.depth is 0 here

@@ -21,8 +21,11 @@ constexpr int kForces = 3;      // fx, fy, fz
 constexpr int kPairs = kComponents * kForces;
 constexpr int kPad = 8;  // SIMD lanes (AVX-512 doubles): the near field's rows are padded to it
 
-// A force component the kernel carries: all three, or the normal one under a normal-load correction.
-bool carried(int f, const PointLoadCorrection* correction) { return f == 2 || !correction || correction->tangential(); }
+// A force component the kernel carries: all three, or the normal one on a plane planned for
+// normal loads (normal_only, or a normal-load correction).
+bool carried(int f, bool normal_only, const PointLoadCorrection* correction) {
+  return f == 2 || (!normal_only && (!correction || correction->tangential()));
+}
 
 // The stress of a unit force along f: the half-space's plus the substrate's correction.
 Stress unit_response(int f, double x, double y, double z, double nu, const PointLoadCorrection* correction) {
@@ -33,15 +36,28 @@ Stress unit_response(int f, double x, double y, double z, double nu, const Point
   return s;
 }
 
-std::array<double, kPairs> kernel_samples(double x, double y, double z, double nu, const PointLoadCorrection* correction) {
+std::array<double, kPairs> kernel_samples(double x, double y, double z, double nu, bool normal_only,
+                                          const PointLoadCorrection* correction) {
   std::array<double, kPairs> out{};
   for (int f = 0; f < kForces; ++f) {
-    if (!carried(f, correction)) continue;
+    if (!carried(f, normal_only, correction)) continue;
     const Stress s = unit_response(f, x, y, z, nu, correction);
     const double c[kComponents] = {s.xx, s.yy, s.zz, s.xy, s.yz, s.zx};
     for (int k = 0; k < kComponents; ++k) out[k * kForces + f] = c[k];
   }
   return out;
+}
+
+// Component k (xx, yy, zz, xy, yz, zx) of a unit normal load's Boussinesq stress at offsets
+// (di hx, y, z), di = di_lo .. di_hi, into out[0 ..].
+DEPOSTRESS_SIMD_CLONES
+void normal_kernel_row(int k, int di_lo, int di_hi, double hx, double y, double z, double nu, double* __restrict out) {
+#pragma omp simd
+  for (int di = di_lo; di <= di_hi; ++di) {
+    double c[kComponents] = {0, 0, 0, 0, 0, 0};
+    add_normal_point_load(1.0, di * hx, y, z, nu, c[0], c[1], c[2], c[3], c[4], c[5]);
+    out[di - di_lo] = c[k];
+  }
 }
 
 }  // namespace
@@ -75,8 +91,9 @@ struct FftPlane::Impl {
 };
 
 FftPlane::FftPlane(const PlaneGrid& g, double nu, double correction_radius, const PatchKernelOptions* patch,
-                   const PointLoadCorrection* correction, int load_margin)
-    : impl_(std::make_unique<Impl>()), grid_(g), patch_(patch != nullptr), correction_(correction) {
+                   const PointLoadCorrection* correction, int load_margin, bool normal_only)
+    : impl_(std::make_unique<Impl>()), grid_(g), patch_(patch != nullptr),
+      normal_only_(normal_only || (correction && !correction->tangential())), correction_(correction) {
   if (load_margin < 2) throw std::invalid_argument("FftPlane: the load margin must be >= 2 nodes");
   impl_->margin = load_margin;
   if (patch) patch_options_ = *patch;
@@ -90,33 +107,53 @@ FftPlane::FftPlane(const PlaneGrid& g, double nu, double correction_radius, cons
   const std::size_t n_real = m.fft->n_real();
   const std::size_t n_spec = m.fft->n_spec();
 
-  // Kernel transforms: samples at every node offset of the linear convolution, one unit force at
-  // a time (six components kept, not all eighteen: the transient is 6 doubles per node).
-  std::vector<double> component[kComponents];
-  for (auto& c : component) c.assign(n_real, 0.0);
+  // Kernel transforms: samples at every node offset of the linear convolution (-w .. w per
+  // direction, w = n + margin - 1), stored at index offset mod period.
+  const int wx = g.nx + m.margin - 1, wy = g.ny + m.margin - 1;
   const std::complex<double>* spec = m.fft->spec();
-  for (int f = 0; f < kForces; ++f) {
-    if (!carried(f, correction)) continue;  // its transforms stay empty; evaluate() refuses the force
-    for (int dj = -(g.ny + m.margin - 1); dj <= g.ny + m.margin - 1; ++dj)
-      for (int di = -(g.nx + m.margin - 1); di <= g.nx + m.margin - 1; ++di) {
-        const std::size_t q = static_cast<std::size_t>((dj + m.py) % m.py) * m.px + (di + m.px) % m.px;
-        const Stress st = unit_response(f, di * g.hx, dj * g.hy, g.depth, nu, correction);
-        const double c[kComponents] = {st.xx, st.yy, st.zz, st.xy, st.yz, st.zx};
-        for (int k = 0; k < kComponents; ++k) component[k][q] = c[k];
-      }
+  const auto transform = [&](int pair) {  // the sampled m.fft->real() into kernel_hat[pair]
+    m.fft->forward();
+    double re = 0.0, im = 0.0;
+    for (std::size_t q = 0; q < n_spec; ++q) re = std::max(re, std::abs(spec[q].real())), im = std::max(im, std::abs(spec[q].imag()));
+    m.kernel_imaginary[pair] = im > re;
+    // The other part is round-off only (tests/unit/test_fft_plane.cpp: FFT = direct to 1e-8).
+    m.kernel_hat[pair].resize(n_spec);
+    for (std::size_t q = 0; q < n_spec; ++q) m.kernel_hat[pair][q] = im > re ? spec[q].imag() : spec[q].real();
+  };
+  if (normal_only_ && !correction) {
+    // Boussinesq alone, one component at a time straight into the transform's input, a row of
+    // offsets per SIMD pass: no transient grids (their fresh pages were most of the build).
     for (int k = 0; k < kComponents; ++k) {
-      const int pair = k * kForces + f;
-      std::copy(component[k].begin(), component[k].end(), m.fft->real());
-      m.fft->forward();
-      double re = 0.0, im = 0.0;
-      for (std::size_t q = 0; q < n_spec; ++q) re = std::max(re, std::abs(spec[q].real())), im = std::max(im, std::abs(spec[q].imag()));
-      m.kernel_imaginary[pair] = im > re;
-      // The other part is round-off only (tests/unit/test_fft_plane.cpp: FFT = direct to 1e-8).
-      m.kernel_hat[pair].resize(n_spec);
-      for (std::size_t q = 0; q < n_spec; ++q) m.kernel_hat[pair][q] = im > re ? spec[q].imag() : spec[q].real();
+      double* re = m.fft->real();
+      std::fill(re, re + n_real, 0.0);
+      for (int dj = -wy; dj <= wy; ++dj) {
+        double* row = re + static_cast<std::size_t>((dj + m.py) % m.py) * m.px;
+        normal_kernel_row(k, 0, wx, g.hx, dj * g.hy, g.depth, nu, row);                 // di = 0 .. w
+        normal_kernel_row(k, -wx, -1, g.hx, dj * g.hy, g.depth, nu, row + m.px - wx);  // di = -w .. -1
+      }
+      transform(k * kForces + 2);
+    }
+  } else {
+    // One unit force at a time, all six components per sample (six transient grids).
+    std::vector<double> component[kComponents];
+    for (auto& c : component) c.assign(n_real, 0.0);
+    for (int f = 0; f < kForces; ++f) {
+      if (!carried(f, normal_only_, correction)) continue;  // its transforms stay empty; evaluate() refuses the force
+      for (int dj = -wy; dj <= wy; ++dj)
+        for (int di = -wx; di <= wx; ++di) {
+          const std::size_t q = static_cast<std::size_t>((dj + m.py) % m.py) * m.px + (di + m.px) % m.px;
+          const Stress st = unit_response(f, di * g.hx, dj * g.hy, g.depth, nu, correction);
+          const double c[kComponents] = {st.xx, st.yy, st.zz, st.xy, st.yz, st.zx};
+          for (int k = 0; k < kComponents; ++k) component[k][q] = c[k];
+        }
+      for (int k = 0; k < kComponents; ++k) {
+        std::copy(component[k].begin(), component[k].end(), m.fft->real());
+        transform(k * kForces + f);
+      }
     }
   }
-  for (int f = 0; f < kForces; ++f) m.load_grid[f].assign(n_real, 0.0), m.load_hat[f].resize(n_spec);
+  for (int f = 0; f < kForces; ++f)
+    if (carried(f, normal_only_, correction)) m.load_grid[f].assign(n_real, 0.0), m.load_hat[f].resize(n_spec);
 
   const double h = std::max(g.hx, g.hy);
   m.r_correct = correction_radius * h;
@@ -124,7 +161,7 @@ FftPlane::FftPlane(const PlaneGrid& g, double nu, double correction_radius, cons
   m.table.resize(static_cast<std::size_t>(2 * m.r_table + 1) * (2 * m.r_table + 1) * kPairs);
   for (int dj = -m.r_table; dj <= m.r_table; ++dj)
     for (int di = -m.r_table; di <= m.r_table; ++di) {
-      const auto s = kernel_samples(di * g.hx, dj * g.hy, g.depth, nu, correction);
+      const auto s = kernel_samples(di * g.hx, dj * g.hy, g.depth, nu, normal_only, correction);
       std::copy(s.begin(), s.end(), const_cast<double*>(m.sample(di, dj)));
     }
   m.table_z.resize(m.table.size() / kForces + kPad, 0.0);  // padded: see the near field
@@ -149,7 +186,9 @@ FftPlane::~FftPlane() = default;
 std::size_t FftPlane::memory_bytes() const {
   const Impl& m = *impl_;
   const std::size_t n_spec = static_cast<std::size_t>(m.pxc) * m.py, n_real = static_cast<std::size_t>(m.px) * m.py;
-  return kPairs * n_spec * 8 + kForces * n_spec * 16 + (kForces + 1) * n_real * 8 + n_spec * 16 + (m.table.size() + m.table_z.size()) * 8;
+  const std::size_t forces = normal_only_ ? 1 : kForces;  // the kernels and load grids made
+  return forces * kComponents * n_spec * 8 + forces * n_spec * 16 + (forces + 1) * n_real * 8 + n_spec * 16 +
+         (m.table.size() + m.table_z.size()) * 8;
 }
 
 Stress FftPlane::exact(const ContactLoad& l, double dx, double dy) const {
@@ -173,7 +212,7 @@ std::vector<Stress> FftPlane::evaluate(const ContactLoads& loads) {
   const std::size_t n_real = static_cast<std::size_t>(m.px) * m.py;
   const std::size_t n_spec = static_cast<std::size_t>(m.pxc) * m.py;
   std::vector<Stress> out(static_cast<std::size_t>(g.nx) * g.ny);
-  if (correction_ && !correction_->tangential())
+  if (normal_only_)
     for (const ContactLoad& l : loads)
       if (l.force.x() != 0.0 || l.force.y() != 0.0)
         throw std::invalid_argument("FftPlane: a tangential load on a plane planned for normal loads");
@@ -201,7 +240,8 @@ std::vector<Stress> FftPlane::evaluate(const ContactLoads& loads) {
       for (int a = 0; a < 4; ++a) {
         const std::size_t q = static_cast<std::size_t>(jb - 1 + b + m.margin) * m.px + (ib - 1 + a + m.margin);
         const double w = s.wx[a] * s.wy[b];
-        for (int f = 0; f < kForces; ++f) m.load_grid[f][q] += w * l.force[f];
+        for (int f = 0; f < kForces; ++f)
+          if (!m.load_grid[f].empty()) m.load_grid[f][q] += w * l.force[f];
       }
     gridded.push_back(s);
   }

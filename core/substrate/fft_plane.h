@@ -57,8 +57,11 @@ class FftPlane {
   // `load_margin`: the load grid reaches this many nodes beyond each edge of the plane (loads up
   // to margin - 2 spacings outside are gridded; farther ones are summed at every node directly);
   // its FFTs have 2 (n + margin) - 1 points or more per direction.
+  // `normal_only`: the plane is planned for normal loads (load_components = "normal"): the kernel
+  // transforms of the tangential forces, two thirds of the construction, are not made, and
+  // evaluate() refuses a tangential load.
   FftPlane(const PlaneGrid& grid, double nu, double correction_radius = 6.0, const PatchKernelOptions* patch = nullptr,
-           const PointLoadCorrection* correction = nullptr, int load_margin = 4);
+           const PointLoadCorrection* correction = nullptr, int load_margin = 4, bool normal_only = false);
   // The load margin [nodes] that grids every load of `loads` on `grid` (at least 4).
   static int margin_for(const PlaneGrid& grid, const ContactLoads& loads);
   ~FftPlane();
@@ -68,6 +71,7 @@ class FftPlane {
   std::vector<Stress> evaluate(const ContactLoads& loads);
   const PlaneGrid& grid() const { return grid_; }
   const PointLoadCorrection* correction() const { return correction_; }
+  bool normal_only() const { return normal_only_; }
   int load_margin() const;
   std::size_t memory_bytes() const;
 
@@ -76,6 +80,7 @@ class FftPlane {
   std::unique_ptr<Impl> impl_;
   PlaneGrid grid_;
   bool patch_ = false;
+  bool normal_only_ = false;  // tangential loads refused (their kernels not made)
   PatchKernelOptions patch_options_;
   const PointLoadCorrection* correction_ = nullptr;
   Stress exact(const ContactLoad& l, double dx, double dy) const;

@@ -483,7 +483,7 @@ FftPlane& SubstrateModel::fft_plane(std::unique_ptr<FftPlane>& slot, const Plane
   const PointLoadCorrection* kernel = correction_ ? correction_->plane_kernel(g, margin, loads) : nullptr;
   if (!slot || slot->correction() != kernel || slot->load_margin() != margin)
     slot = std::make_unique<FftPlane>(g, nu_, options_.fft_correction_radius, options_.patch ? &*options_.patch : nullptr, kernel,
-                                      margin);
+                                      margin, options_.normal_only);
   return *slot;
 }
 

@@ -85,6 +85,25 @@ TEST(FftPlane, ReusesItsPlansAcrossFrames) {
   EXPECT_LT(relative_difference(again, first), 1e-14);
 }
 
+
+TEST(FftPlane, ANormalOnlyPlaneIsTheFullPlaneOnNormalLoadsAtAThirdOfItsKernels) {
+  // Its Boussinesq kernels are sampled row by row (add_normal_point_load), the full plane's by
+  // point_load node by node: the same field to round-off, on and off the grid, near and far.
+  for (double depth : {0.05, 0.5}) {
+    const ds::PlaneGrid g{-1.0, -0.9, 0.05, 0.05, 41, 37, depth};
+    ds::ContactLoads loads = random_loads(300, g, false, 5, -0.2);  // some beyond the edges
+    for (auto& l : loads) l.force.x() = 0.0, l.force.y() = 0.0;
+    ds::FftPlane full(g, 0.3, 6.0, nullptr, nullptr, 8), normal(g, 0.3, 6.0, nullptr, nullptr, 8, true);
+    EXPECT_TRUE(normal.normal_only());
+    EXPECT_FALSE(full.normal_only());
+    EXPECT_LT(relative_difference(normal.evaluate(loads), full.evaluate(loads)), 1e-12) << "depth " << depth;
+    // 6 kernel spectra and one load grid instead of 18 and three.
+    EXPECT_LT(normal.memory_bytes(), 0.45 * full.memory_bytes());
+    loads[7].force.x() = 0.1;
+    EXPECT_THROW(normal.evaluate(loads), std::invalid_argument);
+    EXPECT_NO_THROW(full.evaluate(loads));
+  }
+}
 #include "pipeline/frame_stress.h"
 
 TEST(StressEvaluator, FftAndDirectPathsAgreeOnPlanesAndTheVolumeMetric) {
