@@ -120,7 +120,7 @@ bool exists(hid_t parent, const std::string& path) {
   return true;
 }
 
-void write_doubles(hid_t parent, const std::string& name, const std::vector<double>& data, std::size_t rows,
+void write_doubles(hid_t parent, const std::string& name, std::span<const double> data, std::size_t rows,
                    std::size_t cols, const std::string& units) {
   if (rows * cols != data.size()) throw std::logic_error("write_doubles: shape mismatch for " + name);
   Handle space = simple_space(rows, cols);

@@ -6,6 +6,7 @@
 #include <hdf5.h>
 
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -43,9 +44,13 @@ Handle create_group(hid_t parent, const std::string& name);
 Handle open_group(hid_t parent, const std::string& name);
 bool exists(hid_t parent, const std::string& path);
 
-// rows x cols doubles (cols = 1 for a vector).
-void write_doubles(hid_t parent, const std::string& name, const std::vector<double>& data, std::size_t rows,
+// rows x cols doubles (cols = 1 for a vector), written from the caller's memory.
+void write_doubles(hid_t parent, const std::string& name, std::span<const double> data, std::size_t rows,
                    std::size_t cols, const std::string& units);
+inline void write_doubles(hid_t parent, const std::string& name, const std::vector<double>& data, std::size_t rows,
+                          std::size_t cols, const std::string& units) {
+  write_doubles(parent, name, std::span<const double>(data), rows, cols, units);
+}
 // A dataset that grows along its rows (chunked, unlimited): the first call creates it (1-D for
 // cols = 1, as write_doubles), every call writes data.size() / cols rows from row `first_row` on
 // and sets the length to their end (no rows: cuts it to `first_row`). For series written while a run goes, so a run that is killed

@@ -7,6 +7,7 @@
 #include "substrate/statistics.h"
 
 #include <cerrno>
+#include <cstddef>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -182,9 +183,9 @@ void RunWriter::write_frame_data(const std::string& path, const ParticleSet& p, 
       if (H5Lcreate_hard(file_.id(), set_points_path(sets_[k].name).c_str(), g.id(), SetLayout::kPoints, H5P_DEFAULT,
                          H5P_DEFAULT) < 0)
         throw std::runtime_error("HDF5: linking the points of set " + sets_[k].name + " failed");
-      std::vector<double> t;
-      t.reserve(6 * s.tensor.size());
-      for (const Stress& x : s.tensor) t.insert(t.end(), {x.xx, x.yy, x.zz, x.xy, x.yz, x.zx});
+      // Stress is six packed doubles in the layout's order (xx, yy, zz, xy, yz, zx): written in place.
+      static_assert(sizeof(Stress) == 6 * sizeof(double) && offsetof(Stress, zx) == 5 * sizeof(double));
+      const std::span<const double> t(s.tensor.empty() ? nullptr : s.tensor.front().data(), 6 * s.tensor.size());
       h5::write_doubles(g.id(), SetLayout::kTensor, t, s.tensor.size(), 6, "Pa");
       h5::write_doubles(g.id(), SetLayout::kDevNorm, s.derived.dev_norm, s.tensor.size(), 1, "Pa");
       h5::write_doubles(g.id(), SetLayout::kVonMises, s.derived.von_mises, s.tensor.size(), 1, "Pa");

@@ -26,18 +26,20 @@ std::uintmax_t fast_size(std::uintmax_t n) {
 
 // One FftPlane of nx x ny nodes: real and complex work arrays, 18 real kernel spectra, three load
 // spectra and grids (fft_plane.cpp, FftPlane::Impl), plus the six real kernel grids it holds
-// while it builds them.
-std::uintmax_t fft_plane_bytes(int nx, int ny) {
+// while it builds them; planned for normal loads: 6 spectra, one load spectrum and grid, no
+// transient grids.
+std::uintmax_t fft_plane_bytes(int nx, int ny, bool normal_only) {
   const std::uintmax_t px = fast_size(2 * std::uintmax_t(nx) - 1), py = fast_size(2 * std::uintmax_t(ny) - 1);
   const std::uintmax_t n_real = px * py, n_spec = (px / 2 + 1) * py;
-  return 8 * n_real + 16 * n_spec + 18 * 8 * n_spec + 3 * 16 * n_spec + 3 * 8 * n_real + 6 * 8 * n_real;
+  const std::uintmax_t forces = normal_only ? 1 : 3, transient = normal_only ? 0 : 6;
+  return 8 * n_real + 16 * n_spec + forces * (6 * 8 * n_spec + 16 * n_spec + 8 * n_real) + transient * 8 * n_real;
 }
 
 // A set's results per frame: the tensor (6 doubles) and ||s'||, von Mises (SetStress).
 constexpr std::uintmax_t kResultBytesPerPoint = 8 * 8;
 // Per point beyond one frame's results: the point in the scene's, the writer's and the
-// evaluator's copy of the set (3 x 24 B) and the writer's flattened tensor (48 B).
-constexpr std::uintmax_t kPointBytes = 3 * 24 + 48;
+// evaluator's copy of the set (3 x 24 B; the writer writes the tensor in place).
+constexpr std::uintmax_t kPointBytes = 3 * 24;
 
 std::uintmax_t status_field(const char* key) {
   std::ifstream in("/proc/self/status");
@@ -109,6 +111,7 @@ MemoryEstimate estimate_memory(const Scene& scene, bool stress, bool worker) {
   e.neighbors = static_cast<std::uintmax_t>(pairs * (16 + 8 + 10) + (dem_threads ? pairs : contacts) * 56);
   const OutputParams& o = scene.output;
   std::uintmax_t points = 0;  // every set's points
+  const bool normal_only = o.load_components == LoadComponents::Normal;
   if (stress) {
     for (const PlaneSet& p : o.planes) {
       const std::uintmax_t m = std::uintmax_t(p.nx) * p.ny;
@@ -116,12 +119,12 @@ MemoryEstimate estimate_memory(const Scene& scene, bool stress, bool worker) {
       // Auto and fft build an FFT plane for a grid of >= 1024 nodes (StressEvaluator::auto_uses_fft).
       const bool fft = p.nx >= 4 && p.ny >= 4 && p.depth > 0.0 && o.plane_method != "direct" &&
                        (o.plane_method == "fft" || m >= 1024);
-      e.maps += m * (kResultBytesPerPoint + kPointBytes) + (fft ? fft_plane_bytes(p.nx, p.ny) : 0);
+      e.maps += m * (kResultBytesPerPoint + kPointBytes) + (fft ? fft_plane_bytes(p.nx, p.ny, normal_only) : 0);
     }
     // The validity estimate at the end (pipeline/validity.cpp): per set in turn, a half-space FFT
     // plane of up to 64 x 64 nodes and the layer's correction plane, whose period reaches ~40
     // depths (3.6 MB at most in heaptrack on tests/golden/small.toml; 4 MB counted).
-    if (!o.planes.empty() || !o.lines.empty() || !o.probes.empty()) e.maps += fft_plane_bytes(64, 64) + 4000000;
+    if (!o.planes.empty() || !o.lines.empty() || !o.probes.empty()) e.maps += fft_plane_bytes(64, 64, normal_only) + 4000000;
     for (const LineSet& l : o.lines) points += std::uintmax_t(l.n), e.maps += std::uintmax_t(l.n) * (kResultBytesPerPoint + kPointBytes);
     for (const ProbeSet& p : o.probes)
       points += p.points.size(), e.maps += p.points.size() * (kResultBytesPerPoint + kPointBytes);
@@ -130,7 +133,7 @@ MemoryEstimate estimate_memory(const Scene& scene, bool stress, bool worker) {
       // Only plane_method = "fft" puts the volume on FFT planes (SubstrateModel::evaluate_loads).
       const bool fft = o.volume.nx >= 4 && o.volume.ny >= 4 && o.plane_method == "fft";
       // One FFT plane per cell layer, or the direct sums' midpoints, stresses and energies.
-      e.volume = fft ? std::uintmax_t(o.volume.nz) * fft_plane_bytes(o.volume.nx, o.volume.ny) : cells * (24 + 48 + 8);
+      e.volume = fft ? std::uintmax_t(o.volume.nz) * fft_plane_bytes(o.volume.nx, o.volume.ny, normal_only) : cells * (24 + 48 + 8);
     }
   }
   // Up to 8 frames queued for the worker (RealizationObserver::kMaxInFlight), each a copy of the

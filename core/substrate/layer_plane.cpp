@@ -49,12 +49,13 @@ double image_radius(const LayerSpec& layer, double z, double h, double tol, bool
   double first_below = 0.0;
   bool below = false;
   for (double r = std::min(0.5 * H, 2.0 * ze); r < 400.0 * H; r *= 1.06) {
-    double v = 0.0;
-    for (double th : {0.0, 0.25 * std::numbers::pi}) {
-      const double x = r * std::cos(th), y = r * std::sin(th);
-      v = std::max(v, max_component(kernel(Vec3(0, 0, 1), x, y, z, layer, hybrid)));
-      if (tangential) v = std::max(v, max_component(kernel(Vec3(1, 0, 0), x, y, z, layer, hybrid)));
-    }
+    // The normal load's field is axisymmetric: at (r, 0) xx, yy, zx are its rr, tt, rz parts, and
+    // at 45 degrees xx = yy = (rr + tt) / 2, xy = (rr - tt) / 2, yz = zx = rz / sqrt 2.
+    const Stress n = kernel(Vec3(0, 0, 1), r, 0.0, z, layer, hybrid);
+    double v = std::max({max_component(n), 0.5 * std::abs(n.xx + n.yy), 0.5 * std::abs(n.xx - n.yy)});
+    if (tangential)
+      for (double th : {0.0, 0.25 * std::numbers::pi})
+        v = std::max(v, max_component(kernel(Vec3(1, 0, 0), r * std::cos(th), r * std::sin(th), z, layer, hybrid)));
     if (v < level) {
       if (!below) first_below = r, below = true;
       if (r > 1.5 * first_below) return first_below;
