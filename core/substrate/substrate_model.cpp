@@ -400,16 +400,22 @@ FrameStress SubstrateModel::evaluate_loads(const ContactLoads& loads) {
       fs.volume_metric = volume_metric_fft(loads);
     } else {
       std::vector<Stress> stress;
+      // The half-space part of normal point loads in single precision (volume_metric.h: within
+      // 2e-6 of the peak, against the midpoint rule's ~2.5 %); else the double sums.
+      const auto halfspace = [&] {
+        return !options_.patch && single_precision_suits(loads, *volume_) ? box_normal_stresses_single(loads, *volume_, nu_)
+                                                                           : direct(loads, midpoints(*volume_));
+      };
       // The half-space sums plus the correction grid of each cell layer (on a stack also for
       // patches: the tables averaged over each patch, not the Hankel integrals point by point).
       if (correction_ && (!options_.patch || kind_ == SubstrateKind::Stack)) {
-        stress = direct(loads, midpoints(*volume_));
+        stress = halfspace();
         std::vector<PlaneGrid> layers;
         for (int m = 0; m < volume_->nz; ++m) layers.push_back(volume_grid(m));
         const std::vector<Stress> c = correction_->volume(sets_.size(), layers, loads);
         for (std::size_t i = 0; i < stress.size(); ++i) stress[i] += c[i];
       } else {
-        stress = points_stress(loads, midpoints(*volume_));
+        stress = correction_ ? points_stress(loads, midpoints(*volume_)) : halfspace();
       }
       VolumeMetricSum sum(*volume_);
       const std::size_t per = static_cast<std::size_t>(volume_->nx) * volume_->ny;

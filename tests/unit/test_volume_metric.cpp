@@ -3,6 +3,7 @@
 #include "substrate/layer_kernels.h"
 #include "substrate/point_kernels.h"
 #include "substrate/statistics.h"
+#include "substrate/superposition.h"
 #include "substrate/volume_metric.h"
 #include "test_util.h"
 
@@ -140,4 +141,55 @@ TEST(VolumeMetricSum, IsTheMidpointRuleOverLayersInsideAWiderGrid) {
   EXPECT_THROW(sum.value(), std::logic_error);  // one layer of two
   sum.add_layer(b.data() + 1, 4);
   EXPECT_NEAR(sum.value(), std::sqrt(10.0), 1e-14);
+}
+
+namespace {
+// 1400 normal loads of 1-30 N over a 3 m disc (the paper scene's last frame has 1414).
+ds::ContactLoads paper_like_loads() {
+  ds::ContactLoads loads(1400);
+  for (std::size_t k = 0; k < loads.size(); ++k) {
+    const double r = 3.0 * std::sqrt((k + 0.5) / loads.size()), t = 2.39996 * k;  // a sunflower spiral
+    loads[k].position = ds::Vec2(r * std::cos(t), r * std::sin(t));
+    loads[k].force = ds::Vec3(0.0, 0.0, 1.0 + 29.0 * std::fmod(0.618 * k, 1.0));
+  }
+  return loads;
+}
+}  // namespace
+
+TEST(VolumeMetric, SinglePrecisionBoxSumsAreTheDoubleSumsToTwoMillionthsOfThePeak) {
+  // The paper's box (20 x 20 x 9 cells over 6 m x 6 m, 0.05-0.5 m deep), loads up to a
+  // cell's midpoint and far beyond it.
+  const ds::BoxZone box{-3.0, 3.0, -3.0, 3.0, 0.05, 0.5, 20, 20, 9};
+  const ds::ContactLoads loads = paper_like_loads();
+  ASSERT_TRUE(ds::single_precision_suits(loads, box));
+  const auto single = ds::box_normal_stresses_single(loads, box, 0.3);
+  const auto reference = ds::superpose_point_loads(loads, ds::midpoints(box), 0.3);
+  ASSERT_EQ(single.size(), reference.size());
+  double peak = 0.0, worst = 0.0;
+  for (std::size_t i = 0; i < single.size(); ++i)
+    for (int c = 0; c < 6; ++c)
+      peak = std::max(peak, std::abs(reference[i].data()[c])),
+      worst = std::max(worst, std::abs(single[i].data()[c] - reference[i].data()[c]));
+  std::printf("single against double: %.2e of the peak stress\n", worst / peak);
+  EXPECT_LT(worst / peak, 2e-6);
+  EXPECT_GT(worst, 0.0);  // it is the float path
+  // (24) itself: the model's (single) against volume_metric (double).
+  ds::StressEvaluator ev({}, box, 0.3, ds::PlaneMethod::Direct, 10.0, std::nullopt, ds::LoadComponents::Normal);
+  const double metric = ev.evaluate(loads).volume_metric, exact = ds::volume_metric(loads, box, 0.3);
+  EXPECT_NEAR(metric, exact, 1e-6 * exact);
+  EXPECT_NE(metric, exact);
+}
+
+TEST(VolumeMetric, SinglePrecisionOnlyWhereItsRangeHolds) {
+  const ds::BoxZone box{-1.0, 1.0, -1.0, 1.0, 0.05, 0.5, 4, 4, 3};
+  ds::ContactLoads loads = paper_like_loads();
+  EXPECT_TRUE(ds::single_precision_suits(loads, box));
+  EXPECT_FALSE(ds::single_precision_suits(loads, ds::BoxZone{-1.0, 1.0, -1.0, 1.0, 0.0, 1e-5, 4, 4, 1}));  // too shallow
+  loads[3].force.x() = 0.1;  // a tangential part: the Cerruti terms are double only
+  EXPECT_FALSE(ds::single_precision_suits(loads, box));
+  loads[3].force.x() = 0.0, loads[5].force.z() = 2e10;  // beyond float's comfortable range
+  EXPECT_FALSE(ds::single_precision_suits(loads, box));
+  // The model then takes the double sums: (24) equals volume_metric's bit for bit.
+  ds::StressEvaluator ev({}, box, 0.3, ds::PlaneMethod::Direct, 10.0, std::nullopt, ds::LoadComponents::Normal);
+  EXPECT_EQ(ev.evaluate(loads).volume_metric, ds::volume_metric(loads, box, 0.3));
 }
