@@ -2,6 +2,7 @@
 
 #include "common/parallel.h"
 #include "common/types.h"
+#include "substrate/real_fft2d.h"
 
 #include <algorithm>
 #include <cmath>
@@ -14,22 +15,12 @@ namespace depostress {
 
 namespace {
 
-// substrate/fft_plane.cpp's padded length: the next 7-smooth number >= n.
-std::uintmax_t fast_size(std::uintmax_t n) {
-  for (std::uintmax_t m = std::max<std::uintmax_t>(n, 1);; ++m) {
-    std::uintmax_t r = m;
-    for (std::uintmax_t f : {2, 3, 5, 7})
-      while (r % f == 0) r /= f;
-    if (r == 1) return m;
-  }
-}
-
 // One FftPlane of nx x ny nodes: real and complex work arrays, 18 real kernel spectra, three load
 // spectra and grids (fft_plane.cpp, FftPlane::Impl), plus the six real kernel grids it holds
 // while it builds them; planned for normal loads: 6 spectra, one load spectrum and grid, no
 // transient grids.
 std::uintmax_t fft_plane_bytes(int nx, int ny, bool normal_only) {
-  const std::uintmax_t px = fast_size(2 * std::uintmax_t(nx) - 1), py = fast_size(2 * std::uintmax_t(ny) - 1);
+  const std::uintmax_t px = RealFft2d::fast_size(2 * nx - 1), py = RealFft2d::fast_size(2 * ny - 1);
   const std::uintmax_t n_real = px * py, n_spec = (px / 2 + 1) * py;
   const std::uintmax_t forces = normal_only ? 1 : 3, transient = normal_only ? 0 : 6;
   return 8 * n_real + 16 * n_spec + forces * (6 * 8 * n_spec + 16 * n_spec + 8 * n_real) + transient * 8 * n_real;

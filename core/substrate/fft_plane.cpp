@@ -256,8 +256,10 @@ std::vector<Stress> FftPlane::evaluate(const ContactLoads& loads) {
     RealFft2d& fft = *m.fft;
     for (int f = 0; f < kForces; ++f) {
       if (!active[f]) continue;
-      std::copy(m.load_grid[f].begin(), m.load_grid[f].end(), fft.real());
-      fft.forward();
+      // The load grid fills rows 0 .. ny + 2 margin - 1 of the period, the rest is zero padding.
+      const int rows = g.ny + 2 * m.margin;
+      std::copy(m.load_grid[f].begin(), m.load_grid[f].begin() + static_cast<std::ptrdiff_t>(rows) * m.px, fft.real());
+      fft.forward_rows(rows);
       std::copy(fft.spec(), fft.spec() + n_spec, m.load_hat[f].begin());
     }
     static_assert(sizeof(Stress) == kComponents * sizeof(double), "crop writes one component of packed Stress");
@@ -265,7 +267,7 @@ std::vector<Stress> FftPlane::evaluate(const ContactLoads& loads) {
       fft.clear_spec();
       for (int f = 0; f < kForces; ++f)
         if (active[f]) fft.accumulate(m.kernel_hat[c * kForces + f].data(), m.kernel_imaginary[c * kForces + f], m.load_hat[f].data());
-      fft.inverse();
+      fft.inverse_rows(m.margin, g.ny);  // the plane's rows alone are read
       fft.crop(m.margin, m.margin, g.nx, g.ny, 1.0 / static_cast<double>(n_real), out.data()->data() + c, kComponents);
     }
   }

@@ -8,11 +8,13 @@
 namespace depostress {
 
 int RealFft2d::fast_size(int n) {
+  int power = 1;
+  while (power < n) power *= 2;
   for (int m = std::max(n, 1);; ++m) {
     int r = m;
     for (int f : {2, 3, 5, 7})
       while (r % f == 0) r /= f;
-    if (r == 1) return m;
+    if (r == 1) return power <= 1.06 * n ? power : m;
   }
 }
 
@@ -26,14 +28,46 @@ RealFft2d::RealFft2d(int min_nx, int min_ny) : nx_(fast_size(min_nx)), ny_(fast_
 }
 
 RealFft2d::~RealFft2d() {
-  fftw_destroy_plan(static_cast<fftw_plan>(forward_));
-  fftw_destroy_plan(static_cast<fftw_plan>(inverse_));
+  for (void* p : {forward_, inverse_, rows_forward_, columns_forward_, columns_backward_, rows_backward_})
+    if (p) fftw_destroy_plan(static_cast<fftw_plan>(p));
   fftw_free(real_);
   fftw_free(spec_);
 }
 
 void RealFft2d::forward() { fftw_execute(static_cast<fftw_plan>(forward_)); }
 void RealFft2d::inverse() { fftw_execute(static_cast<fftw_plan>(inverse_)); }
+void RealFft2d::forward_rows(int rows_in) {
+  if (rows_in < 1 || rows_in > ny_) throw std::invalid_argument("RealFft2d::forward_rows: rows outside the grid");
+  auto* spec = reinterpret_cast<fftw_complex*>(spec_);
+  const int n_x[1] = {nx_}, n_y[1] = {ny_}, nc = nxc();
+  if (rows_in != rows_in_) {
+    if (rows_forward_) fftw_destroy_plan(static_cast<fftw_plan>(rows_forward_));
+    rows_forward_ = fftw_plan_many_dft_r2c(1, n_x, rows_in, real_, nullptr, 1, nx_, spec, nullptr, 1, nc, FFTW_ESTIMATE);
+    rows_in_ = rows_in;
+  }
+  if (!columns_forward_)
+    columns_forward_ = fftw_plan_many_dft(1, n_y, nc, spec, nullptr, nc, 1, spec, nullptr, nc, 1, FFTW_FORWARD, FFTW_ESTIMATE);
+  fftw_execute(static_cast<fftw_plan>(rows_forward_));
+  std::fill(spec_ + static_cast<std::size_t>(rows_in) * nc, spec_ + n_spec(), std::complex<double>(0.0, 0.0));
+  fftw_execute(static_cast<fftw_plan>(columns_forward_));
+}
+
+void RealFft2d::inverse_rows(int row0, int rows) {
+  if (row0 < 0 || rows < 1 || row0 + rows > ny_) throw std::invalid_argument("RealFft2d::inverse_rows: rows outside the grid");
+  auto* spec = reinterpret_cast<fftw_complex*>(spec_);
+  const int n_x[1] = {nx_}, n_y[1] = {ny_}, nc = nxc();
+  if (!columns_backward_)
+    columns_backward_ = fftw_plan_many_dft(1, n_y, nc, spec, nullptr, nc, 1, spec, nullptr, nc, 1, FFTW_BACKWARD, FFTW_ESTIMATE);
+  if (row0 != row0_out_ || rows != rows_out_) {
+    if (rows_backward_) fftw_destroy_plan(static_cast<fftw_plan>(rows_backward_));
+    rows_backward_ = fftw_plan_many_dft_c2r(1, n_x, rows, spec + static_cast<std::size_t>(row0) * nc, nullptr, 1, nc,
+                                            real_ + static_cast<std::size_t>(row0) * nx_, nullptr, 1, nx_, FFTW_ESTIMATE);
+    row0_out_ = row0, rows_out_ = rows;
+  }
+  fftw_execute(static_cast<fftw_plan>(columns_backward_));
+  fftw_execute(static_cast<fftw_plan>(rows_backward_));
+}
+
 void RealFft2d::clear_spec() { std::fill(spec_, spec_ + n_spec(), std::complex<double>(0.0, 0.0)); }
 
 void RealFft2d::accumulate(const double* kernel, bool imaginary, const std::complex<double>* load) {

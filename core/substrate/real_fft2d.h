@@ -1,9 +1,11 @@
 // The one padded real 2-D FFT engine of the FFT planes (FftPlane, LayerFftPlane,
-// LayerCorrectionGrid): its size, the smallest product of 2, 3, 5 and 7 at or above the size each
-// caller needs for a linear (zero-padded) or a periodic convolution; the FFTW buffers and plans,
+// LayerCorrectionGrid): its size, a fast FFTW size at or above the size each caller needs for a
+// linear (zero-padded) or a periodic convolution; the FFTW buffers and plans,
 // made once (FFTW_ESTIMATE: quick to plan and deterministic); forward and inverse transforms; the
 // spectral multiply-accumulate of a kernel and a load spectrum; and the crop of the inverse onto
-// an output window.
+// an output window. A zero-padded convolution may prune: forward transforms of inputs whose rows
+// beyond the first few are zero, inverse transforms of which only a band of rows is read (a row
+// pass fewer over the rest: a third to two fifths of a 250^2 transform saved).
 //
 // Layout: row-major, y rows of nx() reals (x fastest); the spectrum has nxc() = nx() / 2 + 1
 // columns. Inverse transforms are not normalized (divide by n_real(), or fold 1/n_real() into the
@@ -23,7 +25,9 @@ class RealFft2d {
   RealFft2d(const RealFft2d&) = delete;
   RealFft2d& operator=(const RealFft2d&) = delete;
 
-  // Smallest n' >= n with only the factors 2, 3, 5, 7 (fast FFTW sizes).
+  // Smallest n' >= n with only the factors 2, 3, 5, 7 (fast FFTW sizes), or the power of two
+  // above n when it is within 6 % (FFTW_ESTIMATE's transforms of 256 points are 15-20 % faster
+  // than of 250 here, verification/benchmarks/RESULTS.md).
   static int fast_size(int n);
 
   int nx() const { return nx_; }
@@ -37,6 +41,11 @@ class RealFft2d {
 
   void forward();  // real() -> spec()
   void inverse();  // spec() -> real(), not normalized
+  // The pruned pair (plans made on first use, kept for their row counts): forward_rows takes
+  // rows >= rows_in of real() as zero without reading them; inverse_rows leaves only rows
+  // [row0, row0 + rows) of real() valid. Both change spec() as forward / inverse do.
+  void forward_rows(int rows_in);
+  void inverse_rows(int row0, int rows);
   void clear_spec();
   // spec() += kernel * load over the spectrum. The kernel holds one double per entry: its
   // transform is purely real, or purely imaginary (an odd kernel: entry k stands for i k).
@@ -51,6 +60,13 @@ class RealFft2d {
   std::complex<double>* spec_ = nullptr;
   void* forward_ = nullptr;  // fftw_plan
   void* inverse_ = nullptr;
+  // Pruned plans: rows along x of the first rows_in_ rows, columns along y (forward and
+  // backward), rows along x of [row0_out_, row0_out_ + rows_out_).
+  int rows_in_ = -1, row0_out_ = -1, rows_out_ = -1;
+  void* rows_forward_ = nullptr;
+  void* columns_forward_ = nullptr;
+  void* columns_backward_ = nullptr;
+  void* rows_backward_ = nullptr;
 };
 
 }  // namespace depostress
