@@ -303,12 +303,17 @@ std::vector<Stress> FftPlane::evaluate(const ContactLoads& loads) {
     const std::size_t row_max = static_cast<std::size_t>(2 * r_lim / g.hx) + 2 + kPad;  // nodes of a row of the disc, padded
     std::vector<double> ex[kComponents], mask(row_max);
     for (auto& e : ex) e.resize(row_max);
+    // The stencil is separable: the table rows filtered along x by the load's x weights once per
+    // load (xw, a row per component and table row dj), then each node sums 4 of them by the y
+    // weights (about half the products of the 4 x 4 stencil per node).
+    const std::size_t dj_max = static_cast<std::size_t>(2 * r_lim / g.hy) + 2 + 4;  // rows of the disc + 3, and 1 to spare
+    std::vector<double> xw(kComponents * dj_max * row_max);
     for (const Spread& s : gridded) {
       const ContactLoad& l = *s.load;
       const double lx = l.position.x(), ly = l.position.y(), fz = l.force.z();
-      double fq[4][4];
-      for (int b = 0; b < 4; ++b)
-        for (int a = 0; a < 4; ++a) fq[b][a] = s.wx[a] * s.wy[b] * fz;
+      double wy[4];
+      for (int b = 0; b < 4; ++b) wy[b] = s.wy[b] * fz;
+      const double wx0 = s.wx[0], wx1 = s.wx[1], wx2 = s.wx[2], wx3 = s.wx[3];
       const int i_lo = std::max(0, static_cast<int>(std::ceil((lx - r_lim - g.x0) / g.hx)));
       const int i_hi = std::min(g.nx - 1, static_cast<int>(std::floor((lx + r_lim - g.x0) / g.hx)));
       const int j_lo = std::max(0, static_cast<int>(std::ceil((ly - r_lim - g.y0) / g.hy)));
@@ -316,6 +321,15 @@ std::vector<Stress> FftPlane::evaluate(const ContactLoads& loads) {
       // A row's length rounded up to 8 nodes: no scalar remainder loop (a row has ~13 nodes);
       // the extra ones carry zero weight, read finite table entries and write into padding.
       const int n = i_hi >= i_lo ? (i_hi - i_lo + 1 + kPad - 1) / kPad * kPad : 0;
+      // Table rows dj = j - (jb - 1 + b) for the disc's rows j and b = 0..3.
+      const int dj_lo = j_lo - (s.jb + 2), n_dj = j_hi >= j_lo ? j_hi - j_lo + 4 : 0;
+      for (int c = 0; c < kComponents && n > 0; ++c)
+        for (int r = 0; r < n_dj; ++r) {
+          const double* t = m.row_z(c, dj_lo + r) + (i_lo - (s.ib - 1));
+          double* x = xw.data() + (static_cast<std::size_t>(c) * dj_max + r) * row_max;
+#pragma omp simd
+          for (int k = 0; k < n; ++k) x[k] = wx0 * t[k] + wx1 * t[k - 1] + wx2 * t[k - 2] + wx3 * t[k - 3];
+        }
       for (int j = j_lo; j <= j_hi && n > 0; ++j) {
         const double dy = g.y0 + j * g.hy - ly;
         // Boussinesq at the row's nodes (zero weight outside the near field's disc) ...
@@ -327,16 +341,17 @@ std::vector<Stress> FftPlane::evaluate(const ContactLoads& loads) {
           add_normal_point_load(fz, dx, dy, z, nu, e0, e1, e2, e3, e4, e5);
           ex[0][k] = e0, ex[1][k] = e1, ex[2][k] = e2, ex[3][k] = e3, ex[4][k] = e4, ex[5][k] = e5;
         }
-        // ... minus the gridded part: the 4 x 4 stencil against the table rows, component by component.
+        // ... minus the gridded part: the x-filtered table rows of this row's 4 stencil rows by
+        // the y weights, component by component.
         for (int c = 0; c < kComponents; ++c) {
           const double* t[4];
-          for (int b = 0; b < 4; ++b) t[b] = m.row_z(c, j - (s.jb - 1 + b)) + (i_lo - (s.ib - 1));
+          for (int b = 0; b < 4; ++b)
+            t[b] = xw.data() + (static_cast<std::size_t>(c) * dj_max + (j - (s.jb - 1 + b) - dj_lo)) * row_max;
           double* d = near.data() + c * n_nodes + static_cast<std::size_t>(j) * g.nx + i_lo;
           const double* e = ex[c].data();
 #pragma omp simd
           for (int k = 0; k < n; ++k) {
-            double corr = 0.0;
-            for (int b = 0; b < 4; ++b) corr += fq[b][0] * t[b][k] + fq[b][1] * t[b][k - 1] + fq[b][2] * t[b][k - 2] + fq[b][3] * t[b][k - 3];
+            const double corr = wy[0] * t[0][k] + wy[1] * t[1][k] + wy[2] * t[2][k] + wy[3] * t[3][k];
             d[k] += mask[k] * (e[k] - corr);
           }
         }
