@@ -172,6 +172,12 @@ FftPlane::FftPlane(const PlaneGrid& g, double nu, double correction_radius, cons
 
 int FftPlane::load_margin() const { return impl_->margin; }
 
+int FftPlane::filled_margin(const PlaneGrid& g, int margin) {
+  // Period p = fast_size(2 (n + margin) - 1) holds 2 (n + m) - 1 <= p, m <= (p + 1) / 2 - n.
+  const int px = RealFft2d::fast_size(2 * (g.nx + margin) - 1), py = RealFft2d::fast_size(2 * (g.ny + margin) - 1);
+  return std::max(margin, std::min((px + 1) / 2 - g.nx, (py + 1) / 2 - g.ny));
+}
+
 int FftPlane::margin_for(const PlaneGrid& g, const ContactLoads& loads) {
   double out = 0.0;  // [nodes] the farthest load beyond an edge
   const double x1 = g.x0 + (g.nx - 1) * g.hx, y1 = g.y0 + (g.ny - 1) * g.hy;

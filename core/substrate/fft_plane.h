@@ -64,6 +64,9 @@ class FftPlane {
            const PointLoadCorrection* correction = nullptr, int load_margin = 4, bool normal_only = false);
   // The load margin [nodes] that grids every load of `loads` on `grid` (at least 4).
   static int margin_for(const PlaneGrid& grid, const ContactLoads& loads);
+  // The largest margin >= `margin` whose FFTs have the sizes of `margin`'s (the period is
+  // rounded up to a fast size: the room it leaves grids more loads at no cost).
+  static int filled_margin(const PlaneGrid& grid, int margin);
   ~FftPlane();
   FftPlane(const FftPlane&) = delete;
   FftPlane& operator=(const FftPlane&) = delete;

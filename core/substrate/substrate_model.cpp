@@ -480,12 +480,13 @@ double SubstrateModel::peak_under_loads(const EvaluationSet& set, const ContactL
 // 4, 6, 9, 13, ... nodes (the smallest step that covers them, up to four plane widths, beyond which
 // the few far loads are summed at every node), so a spreading deposit costs a few rebuilds and a
 // frame's stress depends on its own loads alone (a resumed run is bit-identical); made anew when
-// the step or the substrate's table changes.
+// the step or the substrate's table changes. The step is widened to all its FFT period holds
+// (FftPlane::filled_margin): a deposit reaching a node past the paper maps' edge keeps its plane.
 FftPlane& SubstrateModel::fft_plane(std::unique_ptr<FftPlane>& slot, const PlaneGrid& g, const ContactLoads& loads) {
   const int needed = FftPlane::margin_for(g, loads), cap = std::max(4, 4 * std::max(g.nx, g.ny));
   int margin = 4;
   while (margin < needed && margin < cap) margin = margin * 3 / 2;
-  margin = std::min(margin, cap);
+  margin = FftPlane::filled_margin(g, std::min(margin, cap));
   const PointLoadCorrection* kernel = correction_ ? correction_->plane_kernel(g, margin, loads) : nullptr;
   if (!slot || slot->correction() != kernel || slot->load_margin() != margin)
     slot = std::make_unique<FftPlane>(g, nu_, options_.fft_correction_radius, options_.patch ? &*options_.patch : nullptr, kernel,

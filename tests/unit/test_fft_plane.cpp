@@ -1,5 +1,6 @@
 // FFT plane superposition against the direct sum (issue 4).
 #include "substrate/fft_plane.h"
+#include "substrate/real_fft2d.h"
 #include "substrate/point_kernels.h"
 #include "substrate/superposition.h"
 
@@ -273,4 +274,23 @@ TEST(LagrangeWeights, TheFourNodeCasesAreTheGeneralRule) {
     ds::lagrange4(t + 1.0, w);
     for (int a = 0; a < 4; ++a) EXPECT_NEAR(w[a], g[a], 1e-15) << "lagrange4, t " << t;
   }
+}
+
+TEST(FftPlane, AFilledMarginKeepsThePeriodAndGridsLoadsFartherOut) {
+  const ds::PlaneGrid g{-3.0, -3.0, 0.05, 0.05, 121, 121, 0.05};  // the paper's maps: period 256 for margin 4
+  EXPECT_EQ(ds::FftPlane::filled_margin(g, 4), 7);
+  EXPECT_EQ(ds::FftPlane::filled_margin(g, 6), 7);  // the same period: the same plane
+  EXPECT_EQ(ds::FftPlane::filled_margin(g, 7), 7);
+  for (int m : {4, 9, 13, 20}) {
+    const int f = ds::FftPlane::filled_margin(g, m);
+    EXPECT_GE(f, m);
+    EXPECT_EQ(ds::RealFft2d::fast_size(2 * (121 + f) - 1), ds::RealFft2d::fast_size(2 * (121 + m) - 1)) << m;
+    EXPECT_GT(ds::RealFft2d::fast_size(2 * (121 + f + 1) - 1), ds::RealFft2d::fast_size(2 * (121 + m) - 1)) << m;
+  }
+  // A load 4 nodes past the edge: gridded with the filled margin 7, as exact as the direct sum.
+  ds::ContactLoads loads(2);
+  loads[0].position = ds::Vec2(3.2, 0.31), loads[0].force = ds::Vec3(0.0, 0.0, 5.0);
+  loads[1].position = ds::Vec2(-1.0, 2.0), loads[1].force = ds::Vec3(0.0, 0.0, 3.0);
+  ds::FftPlane plane(g, 0.3, 6.0, nullptr, nullptr, ds::FftPlane::filled_margin(g, 4), true);
+  EXPECT_LT(relative_difference(plane.evaluate(loads), ds::superpose_point_loads(loads, plane_nodes(g), 0.3)), 2e-4);
 }
