@@ -57,6 +57,7 @@ depostress_test(test_validity unit unit/test_validity.cpp)
 depostress_test(test_ordered_worker unit unit/test_ordered_worker.cpp)
 depostress_test(test_dem integration integration/test_dem.cpp)
 depostress_test(test_dem_locality integration integration/test_dem_locality.cpp)
+depostress_test(test_folded_passes integration integration/test_folded_passes.cpp)
 depostress_test(test_cli integration integration/test_cli.cpp)
 add_dependencies(test_cli depostress)
 # The golden replays' text summaries (tests/golden/README.md: how they are regenerated).

@@ -136,12 +136,14 @@ StepResult PhiIntegrator::step(ParticleSet& p, double t, double dt, double dt_ca
       // iterate (fk of this block is consumed by then). For K > 1 the blocks follow the forces at
       // the previous iterate block by block (ForceEvaluator::contacts_then).
       const StateRef next{xk_, vk_, w_iter};
+      const bool measuring = k > 1 && evaluate.measure;
       const ForceEvaluator::BlockPass update = [&](int b, int begin, int end) {
         double err_num[kBlock], err_den[kBlock];
         const int far = phi_update(view, begin, end, err_num, err_den);
         block_num_[b] = fixed_order_sum(err_num, end - begin);
         block_den_[b] = fixed_order_sum(err_den, end - begin);
         if (rotation_) spin_update(raw(w0), raw(m0_), raw(*mk), p.inv_inertia.data(), raw(wk_), h, phi, begin, end);
+        if (measuring) evaluate.measure(next, b, begin, end);
         evaluate.body(next, begin, end, buf);
         return far;
       };
@@ -169,6 +171,7 @@ StepResult PhiIntegrator::step(ParticleSet& p, double t, double dt, double dt_ca
       result.dt_used = h;
       result.iterations = k;
       result.error = eps;
+      result.measured = k > 1 && evaluate.measure;
       double next = std::isinf(factor) ? params_.dt_lim : factor * h;
       // A step shortened to land on an output frame should not shrink the next one.
       if (clipped) next = std::max(next, dt);

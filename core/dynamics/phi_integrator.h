@@ -20,6 +20,7 @@ struct StepResult {
   int restarts = 0;         // attempts thrown away before it
   int evaluations = 0;      // force evaluations spent (all attempts)
   double error = 0.0;       // eps_K at acceptance
+  bool measured = false;    // ForceEvaluator::measure saw every block of the accepted state
 };
 
 // What the integrator asks of the force model at an iterate, in two parts: `body` sets the forces
@@ -29,12 +30,18 @@ struct StepResult {
 // `contacts_then` adds the contact loads and then runs `after` on every block of particles in
 // order (ForceModel::add_contact_loads_then: on one thread one sweep, each block handed over as
 // soon as its loads are complete); it returns the sum of what `after` returned.
+// `measure` (optional) scans block `block` = particles [begin, end) of an iterate right after its
+// update, while it is in cache (Simulation: kinetic energy, largest speed, drift since the list
+// build), in the passes of K >= 2. The accepted iterate is the last one updated, so when a step
+// is accepted at K >= 2 (StepResult::measured) the last scan of every block is the accepted
+// state's; the scans of rejected iterates are overwritten by later ones. At K = 1 nothing is scanned.
 struct ForceEvaluator {
   using BlockPass = std::function<int(int block, int begin, int end)>;
   std::function<void(const StateRef& state, int begin, int end, ForceLoads& buf)> body;
   std::function<void(const StateRef& state, double time, double dt, ForceLoads& buf)> contacts;
   std::function<int(const StateRef& state, double time, double dt, ForceLoads& buf, const BlockPass& after)>
       contacts_then;
+  std::function<void(const StateRef& state, int block, int begin, int end)> measure;
 };
 
 // Phi_K of A3; exposed for tests. Returns +inf when eps_K == 0 (no change at all: grow to Dt_lim).

@@ -113,18 +113,26 @@ double Simulation::measure_state() {
                                                  end, &block_speed_sq_[b]);
     return 0;
   });
+  return sum_block_scans();
+}
+
+double Simulation::sum_block_scans() {
   kinetic_energy_ = fixed_order_sum(block_energy_.data(), static_cast<long>(block_energy_.size()));
   double v_max_sq = 0.0;
   for (const double v_sq : block_speed_sq_) v_max_sq = std::max(v_max_sq, v_sq);
   return v_max_sq;
 }
 
-void Simulation::after_accept() {
+void Simulation::after_accept(bool measured) {
   const std::size_t before = particles_.size();
   for (auto& nz : nozzles_) nz.emit_until(t_, particles_);
-  if (particles_.size() != before) model_.initialize_particles(particles_, before);
+  const bool emitted = particles_.size() != before;
+  if (emitted) model_.initialize_particles(particles_, before);
   const double zs = scene_.substrate.surface_at(t_);
-  const double v_max = std::sqrt(std::max(measure_state(), scene_.substrate.velocity_at(t_).squaredNorm()));
+  // The integrator's scans cover the accepted state unless particles were just emitted.
+  const bool scanned = measured && !emitted;
+  const double v_max_sq = scanned ? sum_block_scans() : measure_state();
+  const double v_max = std::sqrt(std::max(v_max_sq, scene_.substrate.velocity_at(t_).squaredNorm()));
   const double reach = scene_.integrator.dt_lim;
   // The coming step moves a particle about |v|max dt; 1.5x leaves room for impacts speeding a
   // particle up within the step (an iterate beyond the allowance restarts the step, see
@@ -132,17 +140,19 @@ void Simulation::after_accept() {
   const double margin = std::max(1.5 * v_max * reach + scene_.simulation.gravity.norm() * reach * reach,
                                  0.1 * scene_.neighbors.skin);
   // One scan of the displacements serves this check and the next step's travel allowance.
-  drift_ = particles_.size() != before ? NeighborList::Drift{} : nl_.drift(particles_.position);
-  if (particles_.size() != before || nl_.needs_rebuild(particles_.size(), drift_, zs, margin)) rebuild_lists(zs);
+  if (emitted) drift_ = {};
+  else if (scanned) drift_ = NeighborList::drift_of(block_drift_.data(), static_cast<long>(block_drift_.size()));
+  else drift_ = nl_.drift(particles_.position);
+  if (emitted || nl_.needs_rebuild(particles_.size(), drift_, zs, margin)) rebuild_lists(zs);
   // The integrator left the body forces at the accepted state in loads_ (not for new particles).
   evaluate_at(StateRef{particles_.position, particles_.velocity, particles_.angular_velocity}, t_, dt_, true,
-              particles_.size() == before);
+              !emitted);
 }
 
 StepResult Simulation::advance(double t_limit) {
   // The lists stay valid through the iterates: the rebuild check after each accepted step keeps
   // a margin of the coming step's travel (see NeighborList::needs_rebuild).
-  const ForceEvaluator eval{
+  ForceEvaluator eval{
       [this](const StateRef& s, int begin, int end, ForceLoads& out) { model_.body_loads(particles_, s, begin, end, out); },
       [this](const StateRef& s, double t, double dt, ForceLoads&) { evaluate_at(s, t, dt, false, true); },
       [this](const StateRef& s, double t, double dt, ForceLoads&, const ForceEvaluator::BlockPass& after) {
@@ -150,7 +160,16 @@ StepResult Simulation::advance(double t_limit) {
         return model_.add_contact_loads_then(particles_, s, nl_, WallState{scene_.substrate.surface_at(t),
                                                                            scene_.substrate.velocity_at(t)},
                                              dt, history_, work_, loads_, after);
-      }};
+      },
+      {}};
+  // after_accept's scans of the accepted state, taken in the integrator's pass.
+  if (fold_state_passes())
+    eval.measure = [this](const StateRef& s, int b, int begin, int end) {
+      block_energy_[b] = particles_.kinetic_energy(s.v.data(), s.w.data(), begin, end, &block_speed_sq_[b]);
+      block_drift_[b] = nl_.drift_part(s.x.data(), begin, end);
+    };
+  const std::size_t blocks = static_cast<std::size_t>(n_blocks(static_cast<long>(particles_.size())));
+  block_energy_.resize(blocks), block_speed_sq_.resize(blocks), block_drift_.resize(blocks);
   // Wall motion eats into the same allowance as particle motion.
   const double wall_travel = scene_.substrate.velocity_at(t_).norm() * dt_;
   const double allowance = nl_.travel_allowance(drift_, scene_.substrate.surface_at(t_), wall_travel);
@@ -165,7 +184,7 @@ StepResult Simulation::advance(double t_limit) {
   dt_ = r.dt_next;
   ++steps_;
   restarts_ += r.restarts;
-  after_accept();
+  after_accept(r.measured);
   return r;
 }
 
@@ -250,6 +269,7 @@ MemoryAccount Simulation::memory_account() const {
   history_.account_memory(a);
   work_.account_memory(a);
   a.add("simulation.block_energy", block_energy_), a.add("simulation.block_speed_sq", block_speed_sq_);
+  a.add("simulation.block_drift", block_drift_);
   return a;
 }
 

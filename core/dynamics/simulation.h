@@ -30,6 +30,13 @@ struct StepRecord {
   std::size_t n_particles = 0;
 };
 
+// Tests and benchmarks: false keeps the per-step scans as passes of their own (the reference
+// the folded passes are checked against; the same numbers).
+inline bool& fold_state_passes() {
+  static bool on = true;
+  return on;
+}
+
 class Simulation;
 
 class SimulationObserver {
@@ -86,7 +93,9 @@ class Simulation {
   // body_done: loads_ already holds the body forces at `s` (left there by the integrator).
   // update_bonds: `s` is accepted, its proposed bond state becomes the state.
   void evaluate_at(const StateRef& s, double t, double dt, bool update_bonds, bool body_done);
-  void after_accept();  // emit from nozzles, rebuild lists when needed, forces at the new state
+  // Emit from nozzles, rebuild lists when needed, forces at the new state. `measured`: the
+  // integrator's pass left the accepted state's block scans (ForceEvaluator::measure).
+  void after_accept(bool measured);
   [[noreturn]] void fail_stalled(const StallGuard::Verdict& v, std::int64_t budget) const;
   // The energy a closed, gravity-driven scene can ever have (see energy_bound_); a state beyond it
   // means the time integration is unstable.
@@ -94,6 +103,8 @@ class Simulation {
   void rebuild_lists(double surface_z);
   // Kinetic energy (kept for record) and largest |v|^2 [m^2/s^2] of the accepted state.
   double measure_state();
+  // The same from the per-block scans already taken (measure_state's, or the integrator's).
+  double sum_block_scans();
 
   const Scene& scene_;
   ParticleSet particles_;
@@ -121,6 +132,7 @@ class Simulation {
   // of a bound that follows the work gravity does (dynamics/stall_guard.h).
   double energy_bound_ = 0.0;
   std::vector<double> block_energy_, block_speed_sq_;  // per block of particles
+  std::vector<NeighborList::DriftPart> block_drift_;   // per block, the integrator's scans only
 };
 
 }  // namespace depostress

@@ -194,23 +194,44 @@ void NeighborList::build(const std::vector<Vec3>& x, const std::vector<double>& 
 
 }
 
-NeighborList::Drift NeighborList::drift(const std::vector<Vec3>& x) const {
-  const long n = static_cast<long>(std::min(x.size(), x_build_.size()));
+NeighborList::DriftPart NeighborList::drift_part(const Vec3* x, long begin, long end) const {
   constexpr double kBig = std::numeric_limits<double>::max();
   double lo_x = kBig, lo_y = kBig, lo_z = kBig, hi_x = -kBig, hi_y = -kBig, hi_z = -kBig, max_sq = 0.0;
   double clearance = std::numeric_limits<double>::infinity();
-#pragma omp parallel for schedule(static) if (n >= parallel_threshold()) \
-    reduction(min : lo_x, lo_y, lo_z, clearance) reduction(max : hi_x, hi_y, hi_z, max_sq)
-  for (long i = 0; i < n; ++i) {
+  end = std::min(end, static_cast<long>(x_build_.size()));
+  for (long i = begin; i < end; ++i) {
     const Vec3 d = x[i] - x_build_[i];
     lo_x = std::min(lo_x, d.x()), lo_y = std::min(lo_y, d.y()), lo_z = std::min(lo_z, d.z());
     hi_x = std::max(hi_x, d.x()), hi_y = std::max(hi_y, d.y()), hi_z = std::max(hi_z, d.z());
     max_sq = std::max(max_sq, d.squaredNorm());
     clearance = std::min(clearance, wall_gap_[i] + d.z());  // wall candidates: infinite
   }
-  if (n == 0) return {};
-  const double box = std::sqrt((hi_x - lo_x) * (hi_x - lo_x) + (hi_y - lo_y) * (hi_y - lo_y) + (hi_z - lo_z) * (hi_z - lo_z));
-  return {std::min(box, 2.0 * std::sqrt(max_sq)), clearance};
+  return {{lo_x, lo_y, lo_z}, {hi_x, hi_y, hi_z}, max_sq, clearance};
+}
+
+NeighborList::Drift NeighborList::drift_of(const DriftPart* parts, long n_parts) {
+  if (n_parts == 0) return {};
+  DriftPart all = parts[0];
+  for (long b = 1; b < n_parts; ++b) {
+    const DriftPart& p = parts[b];
+    for (int c = 0; c < 3; ++c) all.lo[c] = std::min(all.lo[c], p.lo[c]), all.hi[c] = std::max(all.hi[c], p.hi[c]);
+    all.max_sq = std::max(all.max_sq, p.max_sq);
+    all.clearance = std::min(all.clearance, p.clearance);
+  }
+  const double dx = all.hi[0] - all.lo[0], dy = all.hi[1] - all.lo[1], dz = all.hi[2] - all.lo[2];
+  const double box = std::sqrt(dx * dx + dy * dy + dz * dz);
+  return {std::min(box, 2.0 * std::sqrt(all.max_sq)), all.clearance};
+}
+
+// Blocks in parallel (common/parallel.h), then their extremes.
+NeighborList::Drift NeighborList::drift(const std::vector<Vec3>& x) const {
+  const long n = static_cast<long>(std::min(x.size(), x_build_.size()));
+  std::vector<DriftPart> parts(static_cast<std::size_t>(n_blocks(n)));
+  for_blocks(n, [&](int b, int begin, int end) {
+    parts[b] = drift_part(x.data(), begin, end);
+    return 0;
+  });
+  return drift_of(parts.data(), static_cast<long>(parts.size()));
 }
 
 bool NeighborList::needs_rebuild(std::size_t n_particles, const Drift& d, double surface_z, double margin) const {

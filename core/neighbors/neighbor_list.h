@@ -37,6 +37,16 @@ class NeighborList {
   };
   // Min/max reductions only: exact, so any thread split gives the same value.
   Drift drift(const std::vector<Vec3>& x) const;
+  // The same scan in parts: the extremes of the displacements of particles [begin, end) (a block
+  // of an integrator pass, taken while the block is in cache), then the Drift of all the parts.
+  // Extremes are exact, so the parts give drift(x)'s value bit for bit, in any split.
+  struct DriftPart {
+    double lo[3], hi[3];  // [m] componentwise extremes of x - x_build
+    double max_sq;        // [m^2] largest |x - x_build|^2
+    double clearance;     // [m] smallest wall gap now (infinite for wall candidates)
+  };
+  DriftPart drift_part(const Vec3* x, long begin, long end) const;
+  static Drift drift_of(const DriftPart* parts, long n_parts);
 
   // True when the lists may miss a contact within the coming step: `margin` [m] = how far a
   // particle (or the substrate) may still move before the next check (about 1.5 |v|max dt), so
