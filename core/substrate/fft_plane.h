@@ -4,8 +4,10 @@
 //  1. Each load is spread onto the 4x4 grid nodes around it with tensor cubic-Lagrange weights:
 //     the gridded field is then the cubic interpolant of the exact field in the load position,
 //     exact for loads on nodes and O((h/rho)^4) away from them.
-//  2. The 18 kernel transforms (6 stress components x 3 force components) are computed once per
-//     plane; each frame costs 3 forward and 6 inverse FFTs (FFTW plans made once).
+//  2. The 18 kernel transforms (6 stress components x 3 force components; 6 on a plane planned
+//     for normal loads) are computed once per plane; each frame costs one forward FFT per force
+//     component the loads carry and 6 inverse FFTs (FFTW plans made once; both pruned to the
+//     rows they read or write, real_fft2d.h).
 //  3. Where the kernel varies on the grid scale (rho = sqrt(r^2 + depth^2) < correction_radius h)
 //     the gridded contribution is replaced by the exact one, from a small table of kernel samples.
 //  4. The load grid reaches `load_margin` nodes beyond the plane's edges (the substrate model
