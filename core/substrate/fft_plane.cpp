@@ -22,10 +22,8 @@ constexpr int kPairs = kComponents * kForces;
 constexpr int kPad = 8;  // SIMD lanes (AVX-512 doubles): the near field's rows are padded to it
 
 // A force component the kernel carries: all three, or the normal one on a plane planned for
-// normal loads (normal_only, or a normal-load correction).
-bool carried(int f, bool normal_only, const PointLoadCorrection* correction) {
-  return f == 2 || (!normal_only && (!correction || correction->tangential()));
-}
+// normal loads (FftPlane::normal_only_: asked for, or a normal-load correction).
+bool carried(int f, bool normal_only) { return f == 2 || !normal_only; }
 
 // The stress of a unit force along f: the half-space's plus the substrate's correction.
 Stress unit_response(int f, double x, double y, double z, double nu, const PointLoadCorrection* correction) {
@@ -40,7 +38,7 @@ std::array<double, kPairs> kernel_samples(double x, double y, double z, double n
                                           const PointLoadCorrection* correction) {
   std::array<double, kPairs> out{};
   for (int f = 0; f < kForces; ++f) {
-    if (!carried(f, normal_only, correction)) continue;
+    if (!carried(f, normal_only)) continue;
     const Stress s = unit_response(f, x, y, z, nu, correction);
     const double c[kComponents] = {s.xx, s.yy, s.zz, s.xy, s.yz, s.zx};
     for (int k = 0; k < kComponents; ++k) out[k * kForces + f] = c[k];
@@ -138,7 +136,7 @@ FftPlane::FftPlane(const PlaneGrid& g, double nu, double correction_radius, cons
     std::vector<double> component[kComponents];
     for (auto& c : component) c.assign(n_real, 0.0);
     for (int f = 0; f < kForces; ++f) {
-      if (!carried(f, normal_only_, correction)) continue;  // its transforms stay empty; evaluate() refuses the force
+      if (!carried(f, normal_only_)) continue;  // its transforms stay empty; evaluate() refuses the force
       for (int dj = -wy; dj <= wy; ++dj)
         for (int di = -wx; di <= wx; ++di) {
           const std::size_t q = static_cast<std::size_t>((dj + m.py) % m.py) * m.px + (di + m.px) % m.px;
@@ -153,7 +151,7 @@ FftPlane::FftPlane(const PlaneGrid& g, double nu, double correction_radius, cons
     }
   }
   for (int f = 0; f < kForces; ++f)
-    if (carried(f, normal_only_, correction)) m.load_grid[f].assign(n_real, 0.0), m.load_hat[f].resize(n_spec);
+    if (carried(f, normal_only_)) m.load_grid[f].assign(n_real, 0.0), m.load_hat[f].resize(n_spec);
 
   const double h = std::max(g.hx, g.hy);
   m.r_correct = correction_radius * h;
@@ -161,7 +159,7 @@ FftPlane::FftPlane(const PlaneGrid& g, double nu, double correction_radius, cons
   m.table.resize(static_cast<std::size_t>(2 * m.r_table + 1) * (2 * m.r_table + 1) * kPairs);
   for (int dj = -m.r_table; dj <= m.r_table; ++dj)
     for (int di = -m.r_table; di <= m.r_table; ++di) {
-      const auto s = kernel_samples(di * g.hx, dj * g.hy, g.depth, nu, normal_only, correction);
+      const auto s = kernel_samples(di * g.hx, dj * g.hy, g.depth, nu, normal_only_, correction);
       std::copy(s.begin(), s.end(), const_cast<double*>(m.sample(di, dj)));
     }
   m.table_z.resize(m.table.size() / kForces + kPad, 0.0);  // padded: see the near field
