@@ -300,12 +300,12 @@ std::vector<Stress> FftPlane::evaluate(const ContactLoads& loads) {
   if (r2_lim > 0.0 && !active[0] && !active[1] && !patch_) {
     // Normal loads only (the paper's section 3.3): the fz column of the samples (6 products per
     // stencil node instead of 18) and Boussinesq alone, a row of nodes per SIMD pass into a
-    // component-major buffer (a stack's correction, a virtual call, node by node after it).
+    // component-major buffer (and a substrate's correction, PointLoadCorrection::add_normal_row).
     const std::size_t n_nodes = out.size();
     std::vector<double> near(kComponents * n_nodes + kPad, 0.0);
     const double r_lim = std::sqrt(r2_lim), z = g.depth, nu = m.nu;
     const std::size_t row_max = static_cast<std::size_t>(2 * r_lim / g.hx) + 2 + kPad;  // nodes of a row of the disc, padded
-    std::vector<double> ex[kComponents], mask(row_max);
+    std::vector<double> ex[kComponents], mask(row_max), dxs(row_max);
     for (auto& e : ex) e.resize(row_max);
     // The stencil is separable: the table rows filtered along x by the load's x weights once per
     // load (xw, a row per component and table row dj), then each node sums 4 of them by the y
@@ -340,6 +340,7 @@ std::vector<Stress> FftPlane::evaluate(const ContactLoads& loads) {
 #pragma omp simd
         for (int k = 0; k < n; ++k) {
           const double dx = g.x0 + (i_lo + k) * g.hx - lx;
+          dxs[k] = dx;
           mask[k] = dx * dx + dy * dy < r2_lim && i_lo + k <= i_hi ? 1.0 : 0.0;
           double e0 = 0, e1 = 0, e2 = 0, e3 = 0, e4 = 0, e5 = 0;
           add_normal_point_load(fz, dx, dy, z, nu, e0, e1, e2, e3, e4, e5);
@@ -359,13 +360,11 @@ std::vector<Stress> FftPlane::evaluate(const ContactLoads& loads) {
             d[k] += mask[k] * (e[k] - corr);
           }
         }
+        // The substrate's correction at the row's nodes (a stack's table: SIMD over the row).
+        if (correction_)
+          correction_->add_normal_row(fz, n, dxs.data(), dy, z, mask.data(),
+                                      near.data() + static_cast<std::size_t>(j) * g.nx + i_lo, n_nodes);
       }
-      if (correction_)
-        for_near_nodes(l, [&](int i, int j, double dx, double dy) {
-          const Stress c = correction_->correction(l.force, dx, dy, g.depth);
-          const double v[kComponents] = {c.xx, c.yy, c.zz, c.xy, c.yz, c.zx};
-          for (int k = 0; k < kComponents; ++k) near[k * n_nodes + static_cast<std::size_t>(j) * g.nx + i] += v[k];
-        });
     }
     for (std::size_t q = 0; q < n_nodes; ++q) {
       double* o = out[q].data();

@@ -326,6 +326,15 @@ Stress PointLoadCorrection::normal_loads_correction(double x, double y, double z
   return s;
 }
 
+void PointLoadCorrection::add_normal_row(double fz, int n, const double* dx, double dy, double z, const double* mask,
+                                         double* out, std::size_t stride) const {
+  for (int k = 0; k < n; ++k) {
+    if (mask[k] == 0.0) continue;
+    const Stress c = correction(Vec3(0.0, 0.0, fz), dx[k], dy, z);
+    for (int q = 0; q < 6; ++q) out[q * stride + k] += c.data()[q];
+  }
+}
+
 // Patches narrower than this fraction of the correction length take the four-point rule.
 constexpr double kNarrowPatch = 0.1;
 

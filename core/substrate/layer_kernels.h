@@ -125,6 +125,12 @@ class PointLoadCorrection {
   // correction() per load here; a table may sum them faster (StackDepthTable: SIMD).
   virtual Stress normal_loads_correction(double x, double y, double z, long n, const double* px, const double* py,
                                          const double* fz) const;
+  // The correction of ONE normal load fz at the n offsets (dx[k], dy), depth z, times mask[k]
+  // (0 or 1), added to out[c * stride + k] for the components c = xx, yy, zz, xy, yz, zx
+  // (FftPlane's near field, a row of nodes at a time): correction() node by node here; a table
+  // may take the row in SIMD (StackDepthTable).
+  virtual void add_normal_row(double fz, int n, const double* dx, double dy, double z, const double* mask, double* out,
+                              std::size_t stride) const;
   // (substrate - half-space) of force f spread over a disc of radius a (the profile's pressure):
   // the point correction averaged over the disc (four points for a <= smoothing_length / 10;
   // else a product rule of 4 Gauss nodes in the radius with the profile's weight and 8 angles,

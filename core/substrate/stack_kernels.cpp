@@ -358,6 +358,58 @@ Stress StackDepthTable::normal_loads_correction(double x, double y, double z, lo
   return PointLoadCorrection::normal_loads_correction(x, y, z, n, px, py, fz);
 }
 
+namespace {
+// normal_one at the n <= 64 nodes of a row (StackDepthTable::add_normal_row): (1) SIMD over
+// nodes, radius, angle terms, node index and Lagrange weights; (2) node by node, the 4 sums from
+// the 16 consecutive doubles of its 4 nodes (4 vector FMAs) and the six components.
+constexpr int kRow = 64;
+DEPOSTRESS_SIMD_CLONES
+void normal_row(const double* q, int last, double u_per_sqrt_r, double fz, int n, const double* dx, double dy,
+                const double* mask, double* out, std::size_t stride) {
+  alignas(64) double c2t[kRow], s2t[kRow], cs[kRow], sn[kRow], w0[kRow], w1[kRow], w2[kRow], w3[kRow];
+  alignas(64) int node[kRow];
+#pragma omp simd
+  for (int k = 0; k < n; ++k) {
+    const double r = std::sqrt(dx[k] * dx[k] + dy * dy);
+    const double u = std::sqrt(r) * u_per_sqrt_r;
+    const int i = std::min(static_cast<int>(u), last);
+    double a, b, c, d;
+    sqrt_node_weights(u - i + 1.0, a, b, c, d);
+    w0[k] = a, w1[k] = b, w2[k] = c, w3[k] = d;
+    node[k] = 4 * i;
+    const double inv_r = r > 0.0 ? 1.0 / r : 0.0;
+    const double co = r > 0.0 ? dx[k] * inv_r : 1.0, si = dy * inv_r;
+    cs[k] = co, sn[k] = si, c2t[k] = co * co - si * si, s2t[k] = 2.0 * co * si;
+  }
+  for (int k = 0; k < n; ++k) {
+    const double* p = q + node[k];
+    const Quad I = w0[k] * DEPOSTRESS_QUAD_AT(p) + w1[k] * DEPOSTRESS_QUAD_AT(p + 4) + w2[k] * DEPOSTRESS_QUAD_AT(p + 8) +
+                   w3[k] * DEPOSTRESS_QUAD_AT(p + 12);
+    const double f = mask[k] * fz;
+    out[k] += f * (I[0] - I[1] * c2t[k]);
+    out[stride + k] += f * (I[0] + I[1] * c2t[k]);
+    out[2 * stride + k] += f * I[3];
+    out[3 * stride + k] += -f * I[1] * s2t[k];
+    out[4 * stride + k] += -f * I[2] * sn[k];
+    out[5 * stride + k] += -f * I[2] * cs[k];
+  }
+}
+}  // namespace
+
+void StackDepthTable::add_normal_row(double fz, int n, const double* dx, double dy, double z, const double* mask,
+                                     double* out, std::size_t stride) const {
+  if (v_.empty() || q_.empty()) return;  // no layers: no correction
+  if (z != depth_) throw std::invalid_argument("StackDepthTable: asked at another depth than its own");
+  double r2_far = 0.0;  // the farthest node the row keeps
+  for (int k = 0; k < std::min(n, kRow); ++k)
+    if (mask[k] != 0.0) r2_far = std::max(r2_far, dx[k] * dx[k] + dy * dy);
+  if (n > kRow || r2_far > r_max_ * r_max_) {
+    PointLoadCorrection::add_normal_row(fz, n, dx, dy, z, mask, out, stride);
+    return;
+  }
+  normal_row(q_.data(), nq_ - 4, u_per_sqrt_r_, fz, n, dx, dy, mask, out, stride);
+}
+
 Stress StackDepthTable::correction(const Vec3& f, double x, double y, double z) const {
   if (v_.empty()) return Stress{};  // no layers: no correction
   if (z != depth_) throw std::invalid_argument("StackDepthTable: asked at another depth than its own");

@@ -97,6 +97,10 @@ class StackDepthTable final : public PointLoadCorrection {
   // normal_sum where every load lies within r_max of (x, y), else load by load (correction()).
   Stress normal_loads_correction(double x, double y, double z, long n, const double* px, const double* py,
                                  const double* fz) const override;
+  // PointLoadCorrection::add_normal_row in SIMD over the row's nodes (rows of up to 64 nodes
+  // within r_max; else node by node).
+  void add_normal_row(double fz, int n, const double* dx, double dy, double z, const double* mask, double* out,
+                      std::size_t stride) const override;
 
  private:
   const LayerStack* stack_;
