@@ -256,6 +256,11 @@ inline void sqrt_node_weights(double t, double& w0, double& w1, double& w2, doub
 inline void read_normal_sums(const double* p, double w0, double w1, double w2, double w3, double* sums) {
   for (int s = 0; s < 4; ++s) sums[s] = w0 * p[s] + w1 * p[4 + s] + w2 * p[8 + s] + w3 * p[12 + s];
 }
+// The stress of normal load fz from its 4 sums I = (I0, I2, It, Iz) at angle (cos, sin) of its
+// offset, with c2t = cos 2 theta, s2t = sin 2 theta.
+inline Stress normal_stress(const double* I, double fz, double cs, double sn, double c2t, double s2t) {
+  return Stress{fz * (I[0] - I[1] * c2t), fz * (I[0] + I[1] * c2t), fz * I[3], -fz * I[1] * s2t, -fz * I[2] * sn, -fz * I[2] * cs};
+}
 }  // namespace
 
 // Four doubles in one vector register (GCC vector extension: AVX in the x86-64-v3/v4 clones);
@@ -345,7 +350,7 @@ Stress StackDepthTable::normal_one(double dx, double dy, double fz) const {
   read_normal_sums(q_.data() + 4 * i, w0, w1, w2, w3, I);
   const double inv_r = r > 0.0 ? 1.0 / r : 0.0;
   const double cs = r > 0.0 ? dx * inv_r : 1.0, sn = dy * inv_r, c2t = cs * cs - sn * sn, s2t = 2.0 * cs * sn;
-  return Stress{fz * (I[0] - I[1] * c2t), fz * (I[0] + I[1] * c2t), fz * I[3], -fz * I[1] * s2t, -fz * I[2] * sn, -fz * I[2] * cs};
+  return normal_stress(I, fz, cs, sn, c2t, s2t);
 }
 
 Stress StackDepthTable::normal_loads_correction(double x, double y, double z, long n, const double* px, const double* py,
@@ -385,13 +390,9 @@ void normal_row(const double* q, int last, double u_per_sqrt_r, double fz, int n
     const double* p = q + node[k];
     const Quad I = w0[k] * DEPOSTRESS_QUAD_AT(p) + w1[k] * DEPOSTRESS_QUAD_AT(p + 4) + w2[k] * DEPOSTRESS_QUAD_AT(p + 8) +
                    w3[k] * DEPOSTRESS_QUAD_AT(p + 12);
-    const double f = mask[k] * fz;
-    out[k] += f * (I[0] - I[1] * c2t[k]);
-    out[stride + k] += f * (I[0] + I[1] * c2t[k]);
-    out[2 * stride + k] += f * I[3];
-    out[3 * stride + k] += -f * I[1] * s2t[k];
-    out[4 * stride + k] += -f * I[2] * sn[k];
-    out[5 * stride + k] += -f * I[2] * cs[k];
+    const double sums[4] = {I[0], I[1], I[2], I[3]};
+    const Stress c = normal_stress(sums, mask[k] * fz, cs[k], sn[k], c2t[k], s2t[k]);
+    for (int comp = 0; comp < 6; ++comp) out[comp * stride + k] += c.data()[comp];
   }
 }
 }  // namespace

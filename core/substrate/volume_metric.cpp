@@ -91,8 +91,8 @@ std::vector<Stress> box_normal_stresses_single(const ContactLoads& loads, const 
   std::vector<float> fz(n), depth(b.nz);
   for (long k = 0; k < n; ++k)
     lx[k] = loads[k].position.x(), ly[k] = loads[k].position.y(), fz[k] = static_cast<float>(loads[k].force.z());
-  const double hx = (b.x_max - b.x_min) / b.nx, hy = (b.y_max - b.y_min) / b.ny, hz = (b.depth_max - b.depth_min) / b.nz;
-  for (int m = 0; m < b.nz; ++m) depth[m] = static_cast<float>(b.depth_min + (m + 0.5) * hz);
+  const std::vector<Vec3> points = midpoints(b);  // column p's points: p + m * per
+  for (int m = 0; m < b.nz; ++m) depth[m] = static_cast<float>(points[m * per].z());
   const long columns = static_cast<long>(per);
 #pragma omp parallel if (columns * n * b.nz >= 50 * parallel_threshold())
   {
@@ -101,7 +101,7 @@ std::vector<Stress> box_normal_stresses_single(const ContactLoads& loads, const 
     std::vector<float> dx(n), dy(n);
 #pragma omp for schedule(static)
     for (long p = 0; p < columns; ++p) {
-      const double x = b.x_min + (p % b.nx + 0.5) * hx, y = b.y_min + (p / b.nx + 0.5) * hy;
+      const double x = points[p].x(), y = points[p].y();
       for (long k = 0; k < n; ++k) dx[k] = static_cast<float>(x - lx[k]), dy[k] = static_cast<float>(y - ly[k]);
       column_stresses(n, dx.data(), dy.data(), fz.data(), depth.data(), b.nz, static_cast<float>(nu), out.data() + p, per);
     }
