@@ -71,7 +71,7 @@ struct FftPlane::Impl {
   std::vector<double> kernel_hat[kPairs];
   bool kernel_imaginary[kPairs] = {};
   std::vector<std::complex<double>> load_hat[kForces];
-  std::vector<double> load_grid[kForces];  // the first ny + 2 margin rows of the period (the rest is zero padding)
+  std::vector<double> load_grid[kForces];
   // Near-field table of kernel samples at node offsets |di|, |dj| <= r_table.
   int r_table = 0;
   double r_correct = 0.0;  // [m] correction radius in rho
@@ -151,8 +151,7 @@ FftPlane::FftPlane(const PlaneGrid& g, double nu, double correction_radius, cons
     }
   }
   for (int f = 0; f < kForces; ++f)
-    if (carried(f, normal_only_))
-      m.load_grid[f].assign(static_cast<std::size_t>(g.ny + 2 * m.margin) * m.px, 0.0), m.load_hat[f].resize(n_spec);
+    if (carried(f, normal_only_)) m.load_grid[f].assign(n_real, 0.0), m.load_hat[f].resize(n_spec);
 
   const double h = std::max(g.hx, g.hy);
   m.r_correct = correction_radius * h;
@@ -192,9 +191,7 @@ std::size_t FftPlane::memory_bytes() const {
   const Impl& m = *impl_;
   const std::size_t n_spec = static_cast<std::size_t>(m.pxc) * m.py, n_real = static_cast<std::size_t>(m.px) * m.py;
   const std::size_t forces = normal_only_ ? 1 : kForces;  // the kernels and load grids made
-  std::size_t grids = 0;
-  for (const auto& lg : m.load_grid) grids += lg.size();
-  return forces * kComponents * n_spec * 8 + forces * n_spec * 16 + (n_real + grids) * 8 + n_spec * 16 +
+  return forces * kComponents * n_spec * 8 + forces * n_spec * 16 + (forces + 1) * n_real * 8 + n_spec * 16 +
          (m.table.size() + m.table_z.size()) * 8;
 }
 
@@ -265,7 +262,7 @@ std::vector<Stress> FftPlane::evaluate(const ContactLoads& loads) {
       if (!active[f]) continue;
       // The load grid fills rows 0 .. ny + 2 margin - 1 of the period, the rest is zero padding.
       const int rows = g.ny + 2 * m.margin;
-      std::copy(m.load_grid[f].begin(), m.load_grid[f].end(), fft.real());
+      std::copy(m.load_grid[f].begin(), m.load_grid[f].begin() + static_cast<std::ptrdiff_t>(rows) * m.px, fft.real());
       fft.forward_rows(rows);
       std::copy(fft.spec(), fft.spec() + n_spec, m.load_hat[f].begin());
     }
