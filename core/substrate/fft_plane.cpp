@@ -70,7 +70,7 @@ struct FftPlane::Impl {
   // with `kernel_imaginary` saying which (half the memory of complex spectra).
   std::vector<double> kernel_hat[kPairs];
   bool kernel_imaginary[kPairs] = {};
-  std::vector<std::complex<double>> load_hat[kForces];
+  RealFft2d::Spectrum load_hat[kForces];  // written by the forward transform itself
   std::vector<double> load_grid[kForces];
   // Near-field table of kernel samples at node offsets |di|, |dj| <= r_table.
   int r_table = 0;
@@ -151,7 +151,7 @@ FftPlane::FftPlane(const PlaneGrid& g, double nu, double correction_radius, cons
     }
   }
   for (int f = 0; f < kForces; ++f)
-    if (carried(f, normal_only_)) m.load_grid[f].assign(n_real, 0.0), m.load_hat[f].resize(n_spec);
+    if (carried(f, normal_only_)) m.load_grid[f].assign(n_real, 0.0), m.load_hat[f] = m.fft->make_spectrum();
 
   const double h = std::max(g.hx, g.hy);
   m.r_correct = correction_radius * h;
@@ -214,7 +214,6 @@ std::vector<Stress> FftPlane::evaluate(const ContactLoads& loads) {
   Impl& m = *impl_;
   const PlaneGrid& g = grid_;
   const std::size_t n_real = static_cast<std::size_t>(m.px) * m.py;
-  const std::size_t n_spec = static_cast<std::size_t>(m.pxc) * m.py;
   std::vector<Stress> out(static_cast<std::size_t>(g.nx) * g.ny);
   if (normal_only_)
     for (const ContactLoad& l : loads)
@@ -228,7 +227,11 @@ std::vector<Stress> FftPlane::evaluate(const ContactLoads& loads) {
   };
   std::vector<Spread> gridded;
   std::vector<const ContactLoad*> direct;
-  for (auto& lg : m.load_grid) std::fill(lg.begin(), lg.end(), 0.0);
+  // The load grid fills rows 0 .. ny + 2 margin - 1 of the period, the rest is zero padding
+  // (never written, never read: the pruned forward transform takes it as zero).
+  const int rows = g.ny + 2 * m.margin;
+  for (auto& lg : m.load_grid)
+    if (!lg.empty()) std::fill(lg.begin(), lg.begin() + static_cast<std::ptrdiff_t>(rows) * m.px, 0.0);
   for (const ContactLoad& l : loads) {
     const double u = (l.position.x() - g.x0) / g.hx, v = (l.position.y() - g.y0) / g.hy;
     const double fu = std::floor(u), fv = std::floor(v);
@@ -260,17 +263,18 @@ std::vector<Stress> FftPlane::evaluate(const ContactLoads& loads) {
     RealFft2d& fft = *m.fft;
     for (int f = 0; f < kForces; ++f) {
       if (!active[f]) continue;
-      // The load grid fills rows 0 .. ny + 2 margin - 1 of the period, the rest is zero padding.
-      const int rows = g.ny + 2 * m.margin;
       std::copy(m.load_grid[f].begin(), m.load_grid[f].begin() + static_cast<std::ptrdiff_t>(rows) * m.px, fft.real());
-      fft.forward_rows(rows);
-      std::copy(fft.spec(), fft.spec() + n_spec, m.load_hat[f].begin());
+      fft.forward_rows(rows, m.load_hat[f].get());
     }
     static_assert(sizeof(Stress) == kComponents * sizeof(double), "crop writes one component of packed Stress");
     for (int c = 0; c < kComponents; ++c) {
-      fft.clear_spec();
+      bool first = true;  // the first force's product assigns the spectrum (no clearing pass)
       for (int f = 0; f < kForces; ++f)
-        if (active[f]) fft.accumulate(m.kernel_hat[c * kForces + f].data(), m.kernel_imaginary[c * kForces + f], m.load_hat[f].data());
+        if (active[f]) {
+          fft.accumulate(m.kernel_hat[c * kForces + f].data(), m.kernel_imaginary[c * kForces + f], m.load_hat[f].get(), first);
+          first = false;
+        }
+      if (first) fft.clear_spec();
       fft.inverse_rows(m.margin, g.ny);  // the plane's rows alone are read
       fft.crop(m.margin, m.margin, g.nx, g.ny, 1.0 / static_cast<double>(n_real), out.data()->data() + c, kComponents);
     }

@@ -300,9 +300,13 @@ std::vector<Stress> LayerFftPlane::evaluate(const ContactLoads& loads) {
 
   std::vector<Stress> out(static_cast<std::size_t>(g.nx) * g.ny);
   for (int c = 0; c < kComponents; ++c) {
-    m.fft->clear_spec();
+    bool first = true;  // the first force's product assigns the spectrum (no clearing pass)
     for (int f = 0; f < kForces; ++f)
-      if (active[f]) m.fft->accumulate(m.transfer[c * kForces + f].data(), m.imaginary[c * kForces + f], m.load_hat[f].data());
+      if (active[f]) {
+        m.fft->accumulate(m.transfer[c * kForces + f].data(), m.imaginary[c * kForces + f], m.load_hat[f].data(), first);
+        first = false;
+      }
+    if (first) m.fft->clear_spec();
     m.fft->inverse();
     m.fft->crop(0, 0, g.nx, g.ny, 1.0, out.data()->data() + c, kComponents);
   }
@@ -456,9 +460,12 @@ std::vector<Stress> LayerCorrectionGrid::evaluate(const ContactLoads& loads) {
   std::vector<Stress> coarse(n_coarse);
   const bool any = active[0] || active[1] || active[2];
   for (int c = 0; c < kComponents && any; ++c) {
-    m.fft->clear_spec();
+    bool first = true;
     for (int f = 0; f < kForces; ++f)
-      if (active[f]) m.fft->accumulate(m.kernel[c * kForces + f].data(), m.load_hat[f].data());
+      if (active[f]) {
+        m.fft->accumulate(m.kernel[c * kForces + f].data(), m.load_hat[f].data(), first);
+        first = false;
+      }
     m.fft->inverse();
     m.fft->crop(0, 0, m.nox, m.noy, 1.0, coarse.data()->data() + c, kComponents);
   }

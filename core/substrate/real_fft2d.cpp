@@ -36,8 +36,20 @@ RealFft2d::~RealFft2d() {
 
 void RealFft2d::forward() { fftw_execute(static_cast<fftw_plan>(forward_)); }
 void RealFft2d::inverse() { fftw_execute(static_cast<fftw_plan>(inverse_)); }
-void RealFft2d::forward_rows(int rows_in) {
+void RealFft2d::forward_rows(int rows_in) { forward_rows(rows_in, spec_); }
+
+void RealFft2d::FftwFree::operator()(std::complex<double>* p) const { fftw_free(p); }
+
+RealFft2d::Spectrum RealFft2d::make_spectrum() const {
+  Spectrum s(reinterpret_cast<std::complex<double>*>(fftw_alloc_complex(n_spec())));
+  if (!s) throw std::bad_alloc();
+  return s;
+}
+
+void RealFft2d::forward_rows(int rows_in, std::complex<double>* out) {
   if (rows_in < 1 || rows_in > ny_) throw std::invalid_argument("RealFft2d::forward_rows: rows outside the grid");
+  if (fftw_alignment_of(reinterpret_cast<double*>(out)) != fftw_alignment_of(reinterpret_cast<double*>(spec_)))
+    throw std::invalid_argument("RealFft2d::forward_rows: the output is not aligned as spec() (make_spectrum())");
   auto* spec = reinterpret_cast<fftw_complex*>(spec_);
   const int n_x[1] = {nx_}, n_y[1] = {ny_}, nc = nxc();
   if (rows_in != rows_in_) {
@@ -47,9 +59,12 @@ void RealFft2d::forward_rows(int rows_in) {
   }
   if (!columns_forward_)
     columns_forward_ = fftw_plan_many_dft(1, n_y, nc, spec, nullptr, nc, 1, spec, nullptr, nc, 1, FFTW_FORWARD, FFTW_ESTIMATE);
-  fftw_execute(static_cast<fftw_plan>(rows_forward_));
-  std::fill(spec_ + static_cast<std::size_t>(rows_in) * nc, spec_ + n_spec(), std::complex<double>(0.0, 0.0));
-  fftw_execute(static_cast<fftw_plan>(columns_forward_));
+  // The plans were made on spec(); FFTW's new-array execution runs them on `out` (same
+  // alignment, same in-placeness), with the same arithmetic.
+  auto* o = reinterpret_cast<fftw_complex*>(out);
+  fftw_execute_dft_r2c(static_cast<fftw_plan>(rows_forward_), real_, o);
+  std::fill(out + static_cast<std::size_t>(rows_in) * nc, out + n_spec(), std::complex<double>(0.0, 0.0));
+  fftw_execute_dft(static_cast<fftw_plan>(columns_forward_), o, o);
 }
 
 void RealFft2d::inverse_rows(int row0, int rows) {
@@ -70,20 +85,30 @@ void RealFft2d::inverse_rows(int row0, int rows) {
 
 void RealFft2d::clear_spec() { std::fill(spec_, spec_ + n_spec(), std::complex<double>(0.0, 0.0)); }
 
-void RealFft2d::accumulate(const double* kernel, bool imaginary, const std::complex<double>* load) {
+void RealFft2d::accumulate(const double* kernel, bool imaginary, const std::complex<double>* load, bool assign) {
   const std::size_t n = n_spec();
   std::complex<double>* s = spec_;
   if (imaginary) {
     // (i k) (a + i b) = -k b + i k a
-    for (std::size_t q = 0; q < n; ++q) s[q] += std::complex<double>(-kernel[q] * load[q].imag(), kernel[q] * load[q].real());
+    if (assign) {
+      for (std::size_t q = 0; q < n; ++q) s[q] = std::complex<double>(-kernel[q] * load[q].imag(), kernel[q] * load[q].real());
+    } else {
+      for (std::size_t q = 0; q < n; ++q) s[q] += std::complex<double>(-kernel[q] * load[q].imag(), kernel[q] * load[q].real());
+    }
+  } else if (assign) {
+    for (std::size_t q = 0; q < n; ++q) s[q] = kernel[q] * load[q];
   } else {
     for (std::size_t q = 0; q < n; ++q) s[q] += kernel[q] * load[q];
   }
 }
 
-void RealFft2d::accumulate(const std::complex<double>* kernel, const std::complex<double>* load) {
+void RealFft2d::accumulate(const std::complex<double>* kernel, const std::complex<double>* load, bool assign) {
   const std::size_t n = n_spec();
-  for (std::size_t q = 0; q < n; ++q) spec_[q] += kernel[q] * load[q];
+  if (assign) {
+    for (std::size_t q = 0; q < n; ++q) spec_[q] = kernel[q] * load[q];
+  } else {
+    for (std::size_t q = 0; q < n; ++q) spec_[q] += kernel[q] * load[q];
+  }
 }
 
 void RealFft2d::crop(int x0, int y0, int nx, int ny, double scale, double* out, std::size_t stride) const {

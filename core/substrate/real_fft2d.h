@@ -14,6 +14,7 @@
 
 #include <complex>
 #include <cstddef>
+#include <memory>
 
 namespace depostress {
 
@@ -46,11 +47,21 @@ class RealFft2d {
   // [row0, row0 + rows) of real() valid. Both change spec() as forward / inverse do.
   void forward_rows(int rows_in);
   void inverse_rows(int row0, int rows);
+  // A spectrum of n_spec() entries aligned as spec() is (FFTW's new-array rule): the forward
+  // transform can write one directly (no copy out of spec()).
+  struct FftwFree {
+    void operator()(std::complex<double>* p) const;
+  };
+  using Spectrum = std::unique_ptr<std::complex<double>[], FftwFree>;
+  Spectrum make_spectrum() const;
+  // forward_rows with the spectrum written to `out` (from make_spectrum()); spec() untouched.
+  void forward_rows(int rows_in, std::complex<double>* out);
   void clear_spec();
-  // spec() += kernel * load over the spectrum. The kernel holds one double per entry: its
-  // transform is purely real, or purely imaginary (an odd kernel: entry k stands for i k).
-  void accumulate(const double* kernel, bool imaginary, const std::complex<double>* load);
-  void accumulate(const std::complex<double>* kernel, const std::complex<double>* load);
+  // spec() += kernel * load over the spectrum, or spec() = kernel * load with `assign` (the first
+  // term of a sum: no clear_spec() and no read of spec()). The kernel holds one double per entry:
+  // its transform is purely real, or purely imaginary (an odd kernel: entry k stands for i k).
+  void accumulate(const double* kernel, bool imaginary, const std::complex<double>* load, bool assign = false);
+  void accumulate(const std::complex<double>* kernel, const std::complex<double>* load, bool assign = false);
   // out[(j * nx + i) * stride] = scale * real()[(j + y0) * nx() + (i + x0)] for i < nx, j < ny.
   void crop(int x0, int y0, int nx, int ny, double scale, double* out, std::size_t stride) const;
 

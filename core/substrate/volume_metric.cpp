@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 
@@ -55,22 +56,76 @@ namespace {
 
 constexpr long kSumBlock = 256;  // loads summed in float before the double accumulation
 
-// The stresses at one lateral point and nz depths, out[m * stride], from the loads' offsets
-// (point - load) dx, dy and forces fz, already in float.
+// A column's loads in float, each with what every depth shares: r^2 = dx^2 + dy^2 of its offset
+// (point - load) and its force times 1, dx^2, dy^2, dx dy, dx, dy.
+struct ColumnLoads {
+  std::vector<float> r2, w, wxx, wyy, wxy, wx, wy;
+  explicit ColumnLoads(std::size_t n) : r2(n), w(n), wxx(n), wyy(n), wxy(n), wx(n), wy(n) {}
+};
+
+// The loads seen from the lateral point (x, y). The offsets in double, then rounded: each is
+// float's nearest to the exact one (a load close to the point keeps its relative accuracy; x and
+// the load's x rounded apart would not).
 DEPOSTRESS_SIMD_CLONES
-void column_stresses(long n, const float* dx, const float* dy, const float* fz, const float* depth, int nz, float nu,
-                     Stress* out, std::size_t stride) {
+void fill_column_loads(long n, double x, double y, const double* __restrict lx, const double* __restrict ly,
+                       const float* __restrict fz, ColumnLoads& cl) {
+  float* __restrict r2 = cl.r2.data();
+  float* __restrict w = cl.w.data();
+  float* __restrict wxx = cl.wxx.data();
+  float* __restrict wyy = cl.wyy.data();
+  float* __restrict wxy = cl.wxy.data();
+  float* __restrict wx = cl.wx.data();
+  float* __restrict wy = cl.wy.data();
+#pragma omp simd
+  for (long k = 0; k < n; ++k) {
+    const float dx = static_cast<float>(x - lx[k]), dy = static_cast<float>(y - ly[k]), f = fz[k];
+    r2[k] = dx * dx + dy * dy, w[k] = f;
+    wxx[k] = f * dx * dx, wyy[k] = f * dy * dy, wxy[k] = f * dx * dy, wx[k] = f * dx, wy[k] = f * dy;
+  }
+}
+
+// The stresses at one lateral point and nz depths, out[m * stride]. Boussinesq's normal point
+// load (point_kernels.h, add_normal_point_load) with the force and the offsets' products taken
+// out of the depth loop and its constant factors out of the sum over loads:
+//   s_xx = c (-a T + D_xx), s_yy = c (-a T + D_yy), s_xy = c D_xy,
+//   s_zz = -3 c z^3 E, s_zx = -3 c z^2 E_x, s_yz = -3 c z^2 E_y,
+// with c = 1 / (2 pi), a = 1 - 2 nu, and over the loads (weights w = f_z, w_xx = f_z dx^2, ...)
+//   T = sum w (1 / (rho (rho + z)) - z / rho^3),
+//   D_ij = sum w_ij (a (2 rho + z) / (rho^3 (rho + z)^2) - 3 z / rho^5), E_i = sum w_i / rho^5:
+// 19 operations per load and depth besides the square root and two divisions (34 before).
+DEPOSTRESS_SIMD_CLONES
+void column_stresses(long n, const ColumnLoads& l, const float* depth, int nz, float nu, Stress* out, std::size_t stride) {
+  const float* __restrict r2 = l.r2.data();
+  const float* __restrict w = l.w.data();
+  const float* __restrict wxx = l.wxx.data();
+  const float* __restrict wyy = l.wyy.data();
+  const float* __restrict wxy = l.wxy.data();
+  const float* __restrict wx = l.wx.data();
+  const float* __restrict wy = l.wy.data();
+  const float a = 1.0f - 2.0f * nu;
+  constexpr double c = 1.0 / (2.0 * std::numbers::pi);
   for (int m = 0; m < nz; ++m) {
-    const float z = depth[m];
-    double acc[6] = {0, 0, 0, 0, 0, 0};
+    const float z = depth[m], z2 = z * z, z3 = 3.0f * z, a2 = 2.0f * a, az = a * z;
+    double acc[7] = {0, 0, 0, 0, 0, 0, 0};
     for (long k0 = 0; k0 < n; k0 += kSumBlock) {
       const long k1 = std::min(n, k0 + kSumBlock);
-      float sxx = 0, syy = 0, szz = 0, sxy = 0, syz = 0, szx = 0;
-#pragma omp simd reduction(+ : sxx, syy, szz, sxy, syz, szx)
-      for (long k = k0; k < k1; ++k) add_normal_point_load<float>(fz[k], dx[k], dy[k], z, nu, sxx, syy, szz, sxy, syz, szx);
-      acc[0] += sxx, acc[1] += syy, acc[2] += szz, acc[3] += sxy, acc[4] += syz, acc[5] += szx;
+      float t = 0, dxx = 0, dyy = 0, dxy = 0, e = 0, ex = 0, ey = 0;
+#pragma omp simd reduction(+ : t, dxx, dyy, dxy, e, ex, ey)
+      for (long k = k0; k < k1; ++k) {
+        const float rho = std::sqrt(r2[k] + z2);
+        const float i_rho = 1.0f / rho, i_rho2 = i_rho * i_rho, i_rho3 = i_rho2 * i_rho, i_rho5 = i_rho3 * i_rho2;
+        const float i_s = 1.0f / (rho + z);
+        const float d = (a2 * rho + az) * i_rho3 * (i_s * i_s) - z3 * i_rho5;
+        t += w[k] * (i_rho * i_s - z * i_rho3);
+        dxx += wxx[k] * d, dyy += wyy[k] * d, dxy += wxy[k] * d;
+        e += w[k] * i_rho5, ex += wx[k] * i_rho5, ey += wy[k] * i_rho5;
+      }
+      acc[0] += t, acc[1] += dxx, acc[2] += dyy, acc[3] += dxy, acc[4] += e, acc[5] += ex, acc[6] += ey;
     }
-    out[static_cast<std::size_t>(m) * stride] = Stress{acc[0], acc[1], acc[2], acc[3], acc[4], acc[5]};
+    const double zd = z, at = a * acc[0];
+    out[static_cast<std::size_t>(m) * stride] =
+        Stress{c * (acc[1] - at), c * (acc[2] - at), -3.0 * c * zd * zd * zd * acc[4], c * acc[3],
+               -3.0 * c * zd * zd * acc[6], -3.0 * c * zd * zd * acc[5]};
   }
 }
 
@@ -96,14 +151,12 @@ std::vector<Stress> box_normal_stresses_single(const ContactLoads& loads, const 
   const long columns = static_cast<long>(per);
 #pragma omp parallel if (columns * n * b.nz >= 50 * parallel_threshold())
   {
-    // The offsets in double, then rounded: each is float's nearest to the exact one (a load close
-    // to the point keeps its relative accuracy; x and px rounded apart would not).
-    std::vector<float> dx(n), dy(n);
+    ColumnLoads cl(static_cast<std::size_t>(n));
 #pragma omp for schedule(static)
     for (long p = 0; p < columns; ++p) {
       const double x = points[p].x(), y = points[p].y();
-      for (long k = 0; k < n; ++k) dx[k] = static_cast<float>(x - lx[k]), dy[k] = static_cast<float>(y - ly[k]);
-      column_stresses(n, dx.data(), dy.data(), fz.data(), depth.data(), b.nz, static_cast<float>(nu), out.data() + p, per);
+      fill_column_loads(n, x, y, lx.data(), ly.data(), fz.data(), cl);
+      column_stresses(n, cl, depth.data(), b.nz, static_cast<float>(nu), out.data() + p, per);
     }
   }
   return out;
