@@ -133,11 +133,11 @@ MemoryEstimate estimate_memory(const Scene& scene, bool stress, bool worker) {
   const std::uintmax_t frames = interval > 0.0 ? static_cast<std::uintmax_t>(duration / interval) + 2 : 2;
   if (worker && stress) e.in_flight = std::min<std::uintmax_t>(8, frames) * (n * (164 + 64) + points * kResultBytesPerPoint);
   const std::uintmax_t m = static_cast<std::uintmax_t>(std::max(scene.realizations.count, 1));
-  // ||s'|| of every point and frame, kept for the statistics (and, with M > 1, their running mean,
-  // spread and maximum); one step-series row (72 B) per step of at least dt_lim; HDF5's metadata
-  // and chunk caches (a few MB).
+  // With M > 1, ||s'|| of every point and frame, kept for the statistics, and their running mean,
+  // spread and maximum (RealizationObserver::dev_norm_frames: nothing with one realization); one
+  // step-series row (72 B) per step of at least dt_lim; HDF5's metadata and chunk caches (a few MB).
   const std::uintmax_t steps = scene.integrator.dt_lim > 0.0 ? static_cast<std::uintmax_t>(duration / scene.integrator.dt_lim) : 0;
-  e.history = frames * points * 8 * (m > 1 ? 4 : 1) + steps * 72 * 2 + 4000000;
+  e.history = (m > 1 ? frames * points * 8 * 4 : 0) + steps * 72 * 2 + 4000000;
   return e;
 }
 

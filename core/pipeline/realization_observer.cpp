@@ -132,10 +132,13 @@ void RealizationObserver::write(const FrameView& job) {
   if (job.stress) {
     stress_seconds += job.seconds;
     row.volume_metric = job.stress->volume_metric;
+    const bool keep = scene_.realizations.count > 1;
     std::vector<std::vector<double>> dev;
-    for (const SetStress& s : job.stress->sets)
-      row.peak_dev_norm.push_back(s.peak_dev_norm), dev.push_back(s.derived.dev_norm);
-    dev_norm_frames.push_back(std::move(dev));
+    for (const SetStress& s : job.stress->sets) {
+      row.peak_dev_norm.push_back(s.peak_dev_norm);
+      if (keep) dev.push_back(s.derived.dev_norm);
+    }
+    if (keep) dev_norm_frames.push_back(std::move(dev));
   }
   const auto t1 = Clock::now();
   writer_.write_frame(realization_, job.frame, job.time, job.particles, job.loads, job.stress);

@@ -65,7 +65,10 @@ class RealizationObserver : public SimulationObserver {
   double max_contact_radius = 0.0;  // [m] over every frame's loads (the validity estimate)
   double max_total_load = 0.0;      // [N] the largest total normal load of a frame
   ContactLoads heaviest_loads;      // that frame's loads (the half-space error estimate)
-  std::vector<std::vector<std::vector<double>>> dev_norm_frames;  // [frame][set][point]
+  // [frame][set][point], for the statistics across realizations: kept only when the scene has
+  // two or more (one realization's would be ~2 x 117 kB per frame on the paper scene, held to
+  // the end of the run for nothing).
+  std::vector<std::vector<std::vector<double>>> dev_norm_frames;
   // stress: evaluation time (on the worker, overlapping the DEM); wait: time the DEM thread
   // stood waiting for it; output: writing.
   double stress_seconds = 0.0, wait_seconds = 0.0, output_seconds = 0.0;
