@@ -29,9 +29,15 @@ double max_component(const Stress& s) {
   return m;
 }
 
-// hybrid: the kernel is layer - half-space (the correction plane's).
+// hybrid: the kernel is layer - half-space (the correction plane's). For the image-radius scan
+// alone, which compares it with a level of 1e-4 - 1e-3 of the peak: 8 Gauss nodes per panel,
+// not 16 (half the cost; the two agree to 1e-10 of the peak and 3e-9 of the value: bonded and
+// smooth bases, normal and tangential loads, z = 0.02-1 H, r = 0.2-400 H), so a radius could move
+// only where the kernel lies that close to the level.
 Stress kernel(const Vec3& f, double x, double y, double z, const LayerSpec& layer, bool hybrid) {
-  Stress s = layer_point_load(f, 0.0, PatchProfile::Uniform, x, y, z, layer);
+  LayerPointOptions o;
+  o.nodes_per_panel = 8;
+  Stress s = layer_point_load(f, 0.0, PatchProfile::Uniform, x, y, z, layer, o);
   if (hybrid) s += point_load(f, x, y, z, layer.nu) * -1.0;
   return s;
 }
