@@ -54,7 +54,7 @@ double volume_metric(const ContactLoads& loads, const BoxZone& box, double nu) {
 
 namespace {
 
-constexpr long kSumBlock = 256;  // loads summed in float before the double accumulation
+constexpr long kSumBlock = 512;  // loads summed in float before the double accumulation
 
 // A column's loads in float, each with what every depth shares: r^2 = dx^2 + dy^2 of its offset
 // (point - load) and its force times 1, dx^2, dy^2, dx dy, dx, dy.
@@ -139,12 +139,14 @@ bool single_precision_suits(const ContactLoads& loads, const BoxZone& box) {
 }
 
 std::vector<Stress> box_normal_stresses_single(const ContactLoads& loads, const BoxZone& b, double nu) {
-  const long n = static_cast<long>(loads.size());
+  // Padded to whole SIMD vectors (16 floats) by loads of zero force at the origin (zero terms,
+  // finite at every depth > 0): no scalar remainder loop per column and depth.
+  const long n = (static_cast<long>(loads.size()) + 15) / 16 * 16;
   const std::size_t per = static_cast<std::size_t>(b.nx) * b.ny;
   std::vector<Stress> out(per * b.nz);
-  std::vector<double> lx(n), ly(n);
-  std::vector<float> fz(n), depth(b.nz);
-  for (long k = 0; k < n; ++k)
+  std::vector<double> lx(n, 0.0), ly(n, 0.0);
+  std::vector<float> fz(n, 0.0f), depth(b.nz);
+  for (long k = 0; k < static_cast<long>(loads.size()); ++k)
     lx[k] = loads[k].position.x(), ly[k] = loads[k].position.y(), fz[k] = static_cast<float>(loads[k].force.z());
   const std::vector<Vec3> points = midpoints(b);  // column p's points: p + m * per
   for (int m = 0; m < b.nz; ++m) depth[m] = static_cast<float>(points[m * per].z());
