@@ -268,13 +268,9 @@ std::vector<Stress> FftPlane::evaluate(const ContactLoads& loads) {
     }
     static_assert(sizeof(Stress) == kComponents * sizeof(double), "crop writes one component of packed Stress");
     for (int c = 0; c < kComponents; ++c) {
-      bool first = true;  // the first force's product assigns the spectrum (no clearing pass)
-      for (int f = 0; f < kForces; ++f)
-        if (active[f]) {
-          fft.accumulate(m.kernel_hat[c * kForces + f].data(), m.kernel_imaginary[c * kForces + f], m.load_hat[f].get(), first);
-          first = false;
-        }
-      if (first) fft.clear_spec();
+      fft.sum_products(active, kForces, [&](int f, bool assign) {
+        fft.accumulate(m.kernel_hat[c * kForces + f].data(), m.kernel_imaginary[c * kForces + f], m.load_hat[f].get(), assign);
+      });
       fft.inverse_rows(m.margin, g.ny);  // the plane's rows alone are read
       fft.crop(m.margin, m.margin, g.nx, g.ny, 1.0 / static_cast<double>(n_real), out.data()->data() + c, kComponents);
     }

@@ -306,13 +306,9 @@ std::vector<Stress> LayerFftPlane::evaluate(const ContactLoads& loads) {
 
   std::vector<Stress> out(static_cast<std::size_t>(g.nx) * g.ny);
   for (int c = 0; c < kComponents; ++c) {
-    bool first = true;  // the first force's product assigns the spectrum (no clearing pass)
-    for (int f = 0; f < kForces; ++f)
-      if (active[f]) {
-        m.fft->accumulate(m.transfer[c * kForces + f].data(), m.imaginary[c * kForces + f], m.load_hat[f].data(), first);
-        first = false;
-      }
-    if (first) m.fft->clear_spec();
+    m.fft->sum_products(active, kForces, [&](int f, bool assign) {
+      m.fft->accumulate(m.transfer[c * kForces + f].data(), m.imaginary[c * kForces + f], m.load_hat[f].data(), assign);
+    });
     m.fft->inverse();
     m.fft->crop(0, 0, g.nx, g.ny, 1.0, out.data()->data() + c, kComponents);
   }
@@ -466,12 +462,9 @@ std::vector<Stress> LayerCorrectionGrid::evaluate(const ContactLoads& loads) {
   std::vector<Stress> coarse(n_coarse);
   const bool any = active[0] || active[1] || active[2];
   for (int c = 0; c < kComponents && any; ++c) {
-    bool first = true;
-    for (int f = 0; f < kForces; ++f)
-      if (active[f]) {
-        m.fft->accumulate(m.kernel[c * kForces + f].data(), m.load_hat[f].data(), first);
-        first = false;
-      }
+    m.fft->sum_products(active, kForces, [&](int f, bool assign) {
+      m.fft->accumulate(m.kernel[c * kForces + f].data(), m.load_hat[f].data(), assign);
+    });
     m.fft->inverse();
     m.fft->crop(0, 0, m.nox, m.noy, 1.0, coarse.data()->data() + c, kComponents);
   }

@@ -101,19 +101,19 @@ inline void add_point_load(double fx, double fy, double fz, double x, double y, 
 
 // Boussinesq alone (add_point_load with fx = fy = 0, about half its work): the superposition of
 // normal-only loads (output.load_components = "normal") runs this.
-template <class T>  // double everywhere; float only in the volume metric's sums (volume_metric.h)
-inline void add_normal_point_load(T fz, T x, T y, T z, T nu, T& sxx, T& syy, T& szz, T& sxy, T& syz, T& szx) {
-  const T rho2 = x * x + y * y + z * z;
-  const T rho = std::sqrt(rho2);
-  const T i_rho = T(1) / rho, i_rho2 = i_rho * i_rho, i_rho3 = i_rho2 * i_rho;
-  const T p5 = T(3) * i_rho3 * i_rho2;
-  const T i_s = T(1) / (rho + z), i_s2 = i_s * i_s;
-  constexpr T c = T(1.0 / (2.0 * std::numbers::pi));
-  const T a = T(1) - T(2) * nu;
-  const T kz = c * fz;
-  const T s_tt = -kz * a * (i_rho * i_s - z * i_rho3);
-  const T d = kz * (a * (T(2) * rho + z) * i_rho3 * i_s2 - p5 * z);
-  const T shear = -kz * p5 * z * z;
+inline void add_normal_point_load(double fz, double x, double y, double z, double nu, double& sxx, double& syy,
+                                  double& szz, double& sxy, double& syz, double& szx) {
+  const double rho2 = x * x + y * y + z * z;
+  const double rho = std::sqrt(rho2);
+  const double i_rho = 1.0 / rho, i_rho2 = i_rho * i_rho, i_rho3 = i_rho2 * i_rho;
+  const double p5 = 3.0 * i_rho3 * i_rho2;
+  const double i_s = 1.0 / (rho + z), i_s2 = i_s * i_s;
+  constexpr double c = 1.0 / (2.0 * std::numbers::pi);
+  const double a = 1.0 - 2.0 * nu;
+  const double kz = c * fz;
+  const double s_tt = -kz * a * (i_rho * i_s - z * i_rho3);
+  const double d = kz * (a * (2.0 * rho + z) * i_rho3 * i_s2 - p5 * z);
+  const double shear = -kz * p5 * z * z;
   sxx += s_tt + d * x * x;
   syy += s_tt + d * y * y;
   sxy += d * x * y;

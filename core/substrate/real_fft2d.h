@@ -62,6 +62,15 @@ class RealFft2d {
   // its transform is purely real, or purely imaginary (an odd kernel: entry k stands for i k).
   void accumulate(const double* kernel, bool imaginary, const std::complex<double>* load, bool assign = false);
   void accumulate(const std::complex<double>* kernel, const std::complex<double>* load, bool assign = false);
+  // spec() = the sum of the products of the forces f < n with active[f]: product(f, assign) makes
+  // f's by accumulate(..., assign), assign true for the first; zero when no force is active.
+  template <class Product>
+  void sum_products(const bool* active, int n, Product&& product) {
+    bool first = true;
+    for (int f = 0; f < n; ++f)
+      if (active[f]) product(f, first), first = false;
+    if (first) clear_spec();
+  }
   // out[(j * nx + i) * stride] = scale * real()[(j + y0) * nx() + (i + x0)] for i < nx, j < ny.
   void crop(int x0, int y0, int nx, int ny, double scale, double* out, std::size_t stride) const;
 

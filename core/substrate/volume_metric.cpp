@@ -92,7 +92,8 @@ void fill_column_loads(long n, double x, double y, const double* __restrict lx, 
 // with c = 1 / (2 pi), a = 1 - 2 nu, and over the loads (weights w = f_z, w_xx = f_z dx^2, ...)
 //   T = sum w (1 / (rho (rho + z)) - z / rho^3),
 //   D_ij = sum w_ij (a (2 rho + z) / (rho^3 (rho + z)^2) - 3 z / rho^5), E_i = sum w_i / rho^5:
-// 19 operations per load and depth besides the square root and two divisions (34 before).
+// 19 operations per load and depth besides the square root and two divisions (34 in
+// add_normal_point_load's form).
 DEPOSTRESS_SIMD_CLONES
 void column_stresses(long n, const ColumnLoads& l, const float* depth, int nz, float nu, Stress* out, std::size_t stride) {
   const float* __restrict r2 = l.r2.data();

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <vector>
 
 namespace ds = depostress;
@@ -59,4 +60,56 @@ TEST(RealFft2d, PrunedTransformsAreTheFullOnesOnTheirRows) {
   }
   EXPECT_THROW(pruned.forward_rows(0), std::invalid_argument);
   EXPECT_THROW(pruned.inverse_rows(20, 9), std::invalid_argument);
+}
+
+TEST(RealFft2d, AForwardIntoItsOwnSpectrumIsTheForwardIntoSpecBitForBit) {
+  // FftPlane keeps each force's load spectrum in a buffer of make_spectrum() that the pruned
+  // forward writes directly (FFTW's new-array execution of the same plans).
+  ds::RealFft2d fft(40, 36);
+  const int rows_in = 15;
+  std::vector<double> input(static_cast<std::size_t>(rows_in) * fft.nx());
+  for (std::size_t q = 0; q < input.size(); ++q) input[q] = std::cos(0.37 * q) + 1e-3 * q;
+  std::copy(input.begin(), input.end(), fft.real());
+  fft.forward_rows(rows_in);
+  const std::vector<std::complex<double>> expected(fft.spec(), fft.spec() + fft.n_spec());
+  std::fill(fft.spec(), fft.spec() + fft.n_spec(), std::complex<double>(7.0, -7.0));
+  ds::RealFft2d::Spectrum own = fft.make_spectrum();
+  std::copy(input.begin(), input.end(), fft.real());
+  fft.forward_rows(rows_in, own.get());
+  for (std::size_t q = 0; q < fft.n_spec(); ++q) {
+    ASSERT_EQ(own[q], expected[q]) << q;
+    ASSERT_EQ(fft.spec()[q], std::complex<double>(7.0, -7.0)) << q;  // spec() untouched
+  }
+  // A buffer aligned otherwise than spec() is refused (FFTW would run the plans wrong).
+  std::vector<std::complex<double>> plain(fft.n_spec() + 1);
+  std::complex<double>* odd = reinterpret_cast<std::complex<double>*>(reinterpret_cast<double*>(plain.data()) + 1);
+  EXPECT_THROW(fft.forward_rows(rows_in, odd), std::invalid_argument);
+}
+
+TEST(RealFft2d, AnAssignedProductIsTheAccumulatedOneAfterAClear) {
+  ds::RealFft2d fft(12, 10);
+  const std::size_t n = fft.n_spec();
+  std::vector<double> kernel(n);
+  std::vector<std::complex<double>> ckernel(n), load(n);
+  for (std::size_t q = 0; q < n; ++q)
+    kernel[q] = 0.5 + std::sin(1.1 * q), ckernel[q] = {kernel[q], -0.25 * kernel[q]}, load[q] = {std::cos(0.3 * q), 0.2 * q};
+  for (int variant = 0; variant < 3; ++variant) {
+    const auto product = [&](bool assign) {
+      if (variant == 2) fft.accumulate(ckernel.data(), load.data(), assign);
+      else fft.accumulate(kernel.data(), variant == 1, load.data(), assign);
+    };
+    fft.clear_spec();
+    product(false);
+    product(false);  // twice: the sum of two terms
+    const std::vector<std::complex<double>> added(fft.spec(), fft.spec() + n);
+    std::fill(fft.spec(), fft.spec() + n, std::complex<double>(1e300, 1e300));  // not read by an assign
+    product(true);
+    product(false);
+    for (std::size_t q = 0; q < n; ++q) ASSERT_EQ(fft.spec()[q], added[q]) << variant << " " << q;
+  }
+  // sum_products: no active force leaves the spectrum zero.
+  std::fill(fft.spec(), fft.spec() + n, std::complex<double>(3.0, 3.0));
+  const bool none[3] = {false, false, false};
+  fft.sum_products(none, 3, [&](int, bool) { FAIL() << "no force is active"; });
+  for (std::size_t q = 0; q < n; ++q) ASSERT_EQ(fft.spec()[q], std::complex<double>(0.0, 0.0));
 }
