@@ -135,9 +135,16 @@ MemoryEstimate estimate_memory(const Scene& scene, bool stress, bool worker) {
   const std::uintmax_t m = static_cast<std::uintmax_t>(std::max(scene.realizations.count, 1));
   // With M > 1, ||s'|| of every point and frame, kept for the statistics, and their running mean,
   // spread and maximum (RealizationObserver::dev_norm_frames: nothing with one realization); one
-  // step-series row (72 B) per step of at least dt_lim; HDF5's metadata and chunk caches (a few MB).
+  // step-series row (72 B) per step of at least dt_lim; HDF5's chunk caches (4 MB) and what its
+  // metadata cache and free lists keep of every group and dataset the run writes: ~6 kB each up
+  // to ~30 MB (the paper scene without stresses or particle output, 8 objects a frame: peak RSS
+  // 27.9 MB at 101 frames, 42.5 MB at 401, 52.0 MB at 2 001). A frame writes its group, its
+  // loads' group and 6 datasets; with particles a group and 6 more; with stresses a group, and a
+  // group and 3 datasets per set.
   const std::uintmax_t steps = scene.integrator.dt_lim > 0.0 ? static_cast<std::uintmax_t>(duration / scene.integrator.dt_lim) : 0;
-  e.history = (m > 1 ? frames * points * 8 * 4 : 0) + steps * 72 * 2 + 4000000;
+  const std::uintmax_t sets = o.planes.size() + o.lines.size() + o.probes.size();
+  const std::uintmax_t objects = frames * m * (8 + (o.particles ? 7 : 0) + (stress ? 1 + 4 * sets : 0));
+  e.history = (m > 1 ? frames * points * 8 * 4 : 0) + steps * 72 * 2 + 4000000 + std::min<std::uintmax_t>(objects * 6000, 32000000);
   return e;
 }
 

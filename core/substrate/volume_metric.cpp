@@ -55,6 +55,9 @@ double volume_metric(const ContactLoads& loads, const BoxZone& box, double nu) {
 namespace {
 
 constexpr long kSumBlock = 512;  // loads summed in float before the double accumulation
+// The largest term, f_z / rho^5 of E below, within single_precision_suits()'s range (forces
+// below 1e10 N, depths from 1e-5 m): a block's sum of them stays finite in float.
+static_assert(kSumBlock * (1e10 * 1e25) < 3.4e38, "a block of (24)'s float terms could overflow");
 
 // A column's loads in float, each with what every depth shares: r^2 = dx^2 + dy^2 of its offset
 // (point - load) and its force times 1, dx^2, dy^2, dx dy, dx, dy.

@@ -1,6 +1,7 @@
 // The padded FFT engine (substrate/real_fft2d.h): its sizes and its pruned transforms.
 #include "substrate/real_fft2d.h"
 
+#include <fftw3.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -80,10 +81,14 @@ TEST(RealFft2d, AForwardIntoItsOwnSpectrumIsTheForwardIntoSpecBitForBit) {
     ASSERT_EQ(own[q], expected[q]) << q;
     ASSERT_EQ(fft.spec()[q], std::complex<double>(7.0, -7.0)) << q;  // spec() untouched
   }
-  // A buffer aligned otherwise than spec() is refused (FFTW would run the plans wrong).
+  // A buffer aligned otherwise than spec() is refused (FFTW would run the plans wrong); an FFTW
+  // built without SIMD has one alignment class only, and then nothing is to refuse.
   std::vector<std::complex<double>> plain(fft.n_spec() + 1);
-  std::complex<double>* odd = reinterpret_cast<std::complex<double>*>(reinterpret_cast<double*>(plain.data()) + 1);
-  EXPECT_THROW(fft.forward_rows(rows_in, odd), std::invalid_argument);
+  double* odd_d = reinterpret_cast<double*>(plain.data()) + 1;
+  std::complex<double>* odd = reinterpret_cast<std::complex<double>*>(odd_d);
+  if (fftw_alignment_of(odd_d) != fftw_alignment_of(reinterpret_cast<double*>(fft.spec()))) {
+    EXPECT_THROW(fft.forward_rows(rows_in, odd), std::invalid_argument);
+  }
 }
 
 TEST(RealFft2d, AnAssignedProductIsTheAccumulatedOneAfterAClear) {
