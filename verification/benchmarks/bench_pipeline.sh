@@ -35,7 +35,7 @@ row() {
                   match(line, /DEM [0-9.e+-]+/); dem = substr(line, RSTART + 4, RLENGTH - 4)
                   match(line, /stress [0-9.e+-]+/); stress = substr(line, RSTART + 7, RLENGTH - 7)
                   match(line, /output [0-9.e+-]+/); out = substr(line, RSTART + 7, RLENGTH - 7) }
-    /PEAK_KB/ { peak = $2 / 1024; cpu = $4 + $6 }
+    /PEAK_KB/ { peak = $2 / 1024; cpu = $4 + $5 }  # PEAK_KB kB CPU_S user sys
     END {
       printf "%.6f|| %s | %d | %d | %.2f | %.2f | %.2f | %.2f | %.2f | %d | %.2f | %.1f | %.1f | %.0f | %.0f |\n",
         dem, label, n, threads, wall, dem, stress, out, cpu, steps, evals / steps, dem / (n * steps) * 1e9,
