@@ -268,13 +268,18 @@ inline Stress normal_stress(const double* I, double fz, double cs, double sn, do
 typedef double Quad __attribute__((vector_size(32)));
 typedef double QuadIn __attribute__((vector_size(32), aligned(8), may_alias));
 #define DEPOSTRESS_QUAD_AT(p) (*reinterpret_cast<const QuadIn*>(p))
+// Eight doubles (one AVX-512 register in the x86-64-v4 clone): two nodes' 4 sums at a time.
+typedef double Oct __attribute__((vector_size(64)));
+typedef double OctIn __attribute__((vector_size(64), aligned(8), may_alias));
+#define DEPOSTRESS_OCT_AT(p) (*reinterpret_cast<const OctIn*>(p))
 
 // In blocks of loads, per block: (1) SIMD over loads, each load's sqrt(r) and its angle terms as
 // two coefficient vectors over the 4 sums (I0, I2, It, Iz), shared by every depth of the column;
 // then per depth (2) SIMD over loads, the node index and the Lagrange weights (u = sqrt(r) /
-// (du sqrt(delta)): one multiply); (3) load by load, the 4 sums interpolated from the 16
-// consecutive doubles of its 4 nodes (4 vector FMAs) and accumulated against the coefficients
-// (2 vector FMAs; one SIMD pass over loads would gather 16 scattered doubles per load instead).
+// (du sqrt(delta)): one multiply); (3) load by load, the 16 consecutive doubles of its 4 nodes
+// as two 8-lane vectors, weighted (2 vector FMAs) and accumulated against the coefficients
+// (2 vector FMAs; 6 in 4-lane vectors, 1.1x the time; one SIMD pass over loads would gather 16
+// scattered doubles per load instead).
 DEPOSTRESS_SIMD_CLONES
 void StackDepthTable::normal_sums(const StackDepthTable* const* tables, int n_tables, double x, double y, long n,
                                   const double* px, const double* py, const double* fz, Stress* out) {
@@ -309,24 +314,26 @@ void StackDepthTable::normal_sums(const StackDepthTable* const* tables, int n_ta
         sqrt_node_weights(u - i + 1.0, w[0][j], w[1][j], w[2][j], w[3][j]);
         node[j] = 4 * i;
       }
+      // Eight lanes: the low half carries nodes 0 and 2 of a load's stencil, the high half nodes
+      // 1 and 3 (v = [w0 w0 w0 w0 w1 w1 w1 w1] q[0..7] + [w2 .. w3 ..] q[8..15]); the halves are
+      // added once at the end (sum of both = the 4 interpolated sums against the coefficients).
       // Two accumulator pairs: consecutive loads do not wait on one FMA chain.
-      Quad a0 = {0, 0, 0, 0}, a1 = a0, b0 = a0, b1 = a0;
+      Oct a0 = {0, 0, 0, 0, 0, 0, 0, 0}, a1 = a0, b0 = a0, b1 = a0;
+      const auto add = [&](long k, Oct& a, Oct& b) {
+        const double* p = q + node[k];
+        const double w0 = w[0][k], w1 = w[1][k], w2 = w[2][k], w3 = w[3][k];
+        const Oct w01 = {w0, w0, w0, w0, w1, w1, w1, w1}, w23 = {w2, w2, w2, w2, w3, w3, w3, w3};
+        const Oct v = w01 * DEPOSTRESS_OCT_AT(p) + w23 * DEPOSTRESS_OCT_AT(p + 8);
+        const Quad ck = DEPOSTRESS_QUAD_AT(ca[k]), bk = DEPOSTRESS_QUAD_AT(cb[k]);
+        a += __builtin_shufflevector(ck, ck, 0, 1, 2, 3, 0, 1, 2, 3) * v;
+        b += __builtin_shufflevector(bk, bk, 0, 1, 2, 3, 0, 1, 2, 3) * v;
+      };
       long j = 0;
-      for (; j + 1 < m; j += 2) {
-        const double* p = q + node[j];
-        const double* r = q + node[j + 1];
-        const Quad v = w[0][j] * DEPOSTRESS_QUAD_AT(p) + w[1][j] * DEPOSTRESS_QUAD_AT(p + 4) + w[2][j] * DEPOSTRESS_QUAD_AT(p + 8) + w[3][j] * DEPOSTRESS_QUAD_AT(p + 12);
-        const Quad u = w[0][j + 1] * DEPOSTRESS_QUAD_AT(r) + w[1][j + 1] * DEPOSTRESS_QUAD_AT(r + 4) + w[2][j + 1] * DEPOSTRESS_QUAD_AT(r + 8) +
-                       w[3][j + 1] * DEPOSTRESS_QUAD_AT(r + 12);
-        a0 += DEPOSTRESS_QUAD_AT(ca[j]) * v, b0 += DEPOSTRESS_QUAD_AT(cb[j]) * v;
-        a1 += DEPOSTRESS_QUAD_AT(ca[j + 1]) * u, b1 += DEPOSTRESS_QUAD_AT(cb[j + 1]) * u;
-      }
-      if (j < m) {
-        const double* p = q + node[j];
-        const Quad v = w[0][j] * DEPOSTRESS_QUAD_AT(p) + w[1][j] * DEPOSTRESS_QUAD_AT(p + 4) + w[2][j] * DEPOSTRESS_QUAD_AT(p + 8) + w[3][j] * DEPOSTRESS_QUAD_AT(p + 12);
-        a0 += DEPOSTRESS_QUAD_AT(ca[j]) * v, b0 += DEPOSTRESS_QUAD_AT(cb[j]) * v;
-      }
-      const Quad a = a0 + a1, b = b0 + b1;
+      for (; j + 1 < m; j += 2) add(j, a0, b0), add(j + 1, a1, b1);
+      if (j < m) add(j, a0, b0);
+      const Oct a8 = a0 + a1, b8 = b0 + b1;
+      const Quad a = __builtin_shufflevector(a8, a8, 0, 1, 2, 3) + __builtin_shufflevector(a8, a8, 4, 5, 6, 7);
+      const Quad b = __builtin_shufflevector(b8, b8, 0, 1, 2, 3) + __builtin_shufflevector(b8, b8, 4, 5, 6, 7);
       out[d] += Stress{a[0] - a[1], a[0] + a[1], a[3], -b[1], -b[2], -a[2]};
     }
   }
