@@ -54,7 +54,7 @@ double volume_metric(const ContactLoads& loads, const BoxZone& box, double nu) {
 
 namespace {
 
-constexpr long kSumBlock = 512;  // loads summed in float before the double accumulation
+constexpr long kSumBlock = 256;  // loads summed in float before the double accumulation
 // The largest term, f_z / rho^5 of E below, within single_precision_suits()'s range (forces
 // below 1e10 N, depths from 1e-5 m): a block's sum of them stays finite in float.
 static_assert(kSumBlock * (1e10 * 1e25) < 3.4e38, "a block of (24)'s float terms could overflow");
