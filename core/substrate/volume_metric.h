@@ -44,11 +44,12 @@ double volume_metric(const ContactLoads& loads, const BoxZone& box, double nu);
 // The half-space stresses of normal point loads at the box's cell midpoints (midpoints' order),
 // each load's term in single precision, summed in single precision over blocks of 256 loads and
 // in double across blocks: twice the load-point pairs per SIMD instruction of
-// superpose_point_loads, within 2e-6 of the box's peak stress of it (3.0e-7 measured; 7.7e-7 without SIMD,
-// tests/unit/test_volume_metric.cpp), where (24)'s own midpoint rule is ~2.5 % off on the paper's box. For
-// (24) only, never a stored map. single_precision_suits() says when it applies: point loads
-// normal to the surface, cells no shallower than 1e-5 m and forces below 1e10 N (far from
-// float's range; beyond them, superpose_point_loads).
+// superpose_point_loads, within 2e-6 of the box's peak stress of it (3.0e-7 measured, 7.7e-7
+// in a build without SIMD clones; tests/unit/test_volume_metric.cpp), where (24)'s own midpoint
+// rule is ~2.5 % off on the paper's box. For (24) only, never a stored map.
+// single_precision_suits() says when it applies: point loads normal to the surface, cells no
+// shallower than 1e-5 m and forces below 1e10 N (far from float's range; beyond them,
+// superpose_point_loads).
 std::vector<Stress> box_normal_stresses_single(const ContactLoads& loads, const BoxZone& box, double nu);
 bool single_precision_suits(const ContactLoads& loads, const BoxZone& box);
 
