@@ -60,10 +60,11 @@ constexpr long kSumBlock = 256;  // loads summed in float before the double accu
 static_assert(kSumBlock * (1e10 * 1e25) < 3.4e38, "a block of (24)'s float terms could overflow");
 
 // A column's loads in float, each with what every depth shares: r^2 = dx^2 + dy^2 of its offset
-// (point - load) and its force times 1, dx^2, dy^2, dx dy, dx, dy.
+// (point - load) and its force times dx^2, dy^2, dx dy, dx, dy (the force itself is the column's
+// fz, the same for every column).
 struct ColumnLoads {
-  std::vector<float> r2, w, wxx, wyy, wxy, wx, wy;
-  explicit ColumnLoads(std::size_t n) : r2(n), w(n), wxx(n), wyy(n), wxy(n), wx(n), wy(n) {}
+  std::vector<float> r2, wxx, wyy, wxy, wx, wy;
+  explicit ColumnLoads(std::size_t n) : r2(n), wxx(n), wyy(n), wxy(n), wx(n), wy(n) {}
 };
 
 // The loads seen from the lateral point (x, y). The offsets in double, then rounded: each is
@@ -73,7 +74,6 @@ DEPOSTRESS_SIMD_CLONES
 void fill_column_loads(long n, double x, double y, const double* __restrict lx, const double* __restrict ly,
                        const float* __restrict fz, ColumnLoads& cl) {
   float* __restrict r2 = cl.r2.data();
-  float* __restrict w = cl.w.data();
   float* __restrict wxx = cl.wxx.data();
   float* __restrict wyy = cl.wyy.data();
   float* __restrict wxy = cl.wxy.data();
@@ -82,7 +82,7 @@ void fill_column_loads(long n, double x, double y, const double* __restrict lx, 
 #pragma omp simd
   for (long k = 0; k < n; ++k) {
     const float dx = static_cast<float>(x - lx[k]), dy = static_cast<float>(y - ly[k]), f = fz[k];
-    r2[k] = dx * dx + dy * dy, w[k] = f;
+    r2[k] = dx * dx + dy * dy;
     wxx[k] = f * dx * dx, wyy[k] = f * dy * dy, wxy[k] = f * dx * dy, wx[k] = f * dx, wy[k] = f * dy;
   }
 }
@@ -98,9 +98,9 @@ void fill_column_loads(long n, double x, double y, const double* __restrict lx, 
 // 19 operations per load and depth besides the square root and two divisions (34 in
 // add_normal_point_load's form).
 DEPOSTRESS_SIMD_CLONES
-void column_stresses(long n, const ColumnLoads& l, const float* depth, int nz, float nu, Stress* out, std::size_t stride) {
+void column_stresses(long n, const float* __restrict w, const ColumnLoads& l, const float* depth, int nz, float nu,
+                     Stress* out, std::size_t stride) {
   const float* __restrict r2 = l.r2.data();
-  const float* __restrict w = l.w.data();
   const float* __restrict wxx = l.wxx.data();
   const float* __restrict wyy = l.wyy.data();
   const float* __restrict wxy = l.wxy.data();
@@ -162,7 +162,7 @@ std::vector<Stress> box_normal_stresses_single(const ContactLoads& loads, const 
     for (long p = 0; p < columns; ++p) {
       const double x = points[p].x(), y = points[p].y();
       fill_column_loads(n, x, y, lx.data(), ly.data(), fz.data(), cl);
-      column_stresses(n, cl, depth.data(), b.nz, static_cast<float>(nu), out.data() + p, per);
+      column_stresses(n, fz.data(), cl, depth.data(), b.nz, static_cast<float>(nu), out.data() + p, per);
     }
   }
   return out;
